@@ -1,0 +1,378 @@
+//! The JavaScript API of SPEC.md: thin wasm-bindgen newtypes over the core, converting
+//! typed arrays and options objects in, and the core's [`Error`] into a JS `Error` out.
+
+use crate::{grid, Error, HeightField, LineArrays, LineSet, PlanarDomain, Smoothness, Surface};
+use js_sys::{Array, Float32Array, Float64Array, Object, Reflect, Uint32Array};
+use serde::Deserialize;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+
+#[wasm_bindgen(typescript_custom_section)]
+const TYPES: &'static str = r#"
+/** Coordinates in: a Float32Array, a Float64Array or a plain array of numbers. */
+export type Coordinates = Float32Array | Float64Array | number[];
+
+/** A line set: `p0`, `p1` hold x, y, z per line (3N numbers); `uv0`, `uv1` hold u, v per line
+ * (2N numbers). Without `uv0`/`uv1`, u and v come from x and y through `options.bounds` or the
+ * lines' bounding box (the planar parametrization). */
+export interface LineArrays {
+  p0: Coordinates;
+  p1: Coordinates;
+  uv0?: Coordinates;
+  uv1?: Coordinates;
+}
+
+export interface SurfaceOptions {
+  /** Parameter domain: "plane" (default), "cylinder" (u periodic) or "torus" (u and v periodic). */
+  topology?: "plane" | "cylinder" | "torus";
+  /** Smoothness, in parameter units; required, > 0. */
+  sigma: number;
+  /** Elongation along each line: sigma_along = sigma + stretch * length. Default 0.5, >= 0. */
+  stretch?: number;
+  /** [xmin, xmax, ymin, ymax] for the planar parametrization when uv0/uv1 are not given. */
+  bounds?: [number, number, number, number];
+}
+
+export interface HeightFieldOptions {
+  /** Smoothness, in data units; required, > 0. */
+  sigma: number;
+  /** Elongation along each line. Default 0.5, >= 0. */
+  stretch?: number;
+}
+
+/** A triangulated grid. Vertex (i, j) is at index j * nu + i (v outer). positions and normals
+ * hold x, y, z per vertex; indices three vertices per triangle, counter-clockwise seen from the
+ * side the normal points to. Periodic axes wrap with no duplicated seam vertices. A normal is
+ * (0, 0, 0) where the surface has none. */
+export interface Mesh {
+  positions: Float32Array;
+  normals: Float32Array;
+  indices: Uint32Array;
+  nu: number;
+  nv: number;
+}
+"#;
+
+fn js_error(error: Error) -> JsError {
+    JsError::new(&error.to_string())
+}
+
+/// Reads a coordinate array: `Float32Array`, `Float64Array` or an array of numbers.
+fn numbers(argument: &str, value: &JsValue) -> Result<Vec<f64>, JsError> {
+    if let Some(a) = value.dyn_ref::<Float64Array>() {
+        return Ok(a.to_vec());
+    }
+    if let Some(a) = value.dyn_ref::<Float32Array>() {
+        return Ok(a.to_vec().into_iter().map(f64::from).collect());
+    }
+    if Array::is_array(value) {
+        let array = Array::from(value);
+        return array
+            .iter()
+            .enumerate()
+            .map(|(i, x)| {
+                x.as_f64()
+                    .ok_or_else(|| JsError::new(&format!("{argument}[{i}]: not a number")))
+            })
+            .collect();
+    }
+    let what = if value.is_undefined() {
+        "missing"
+    } else {
+        "of the wrong type"
+    };
+    Err(JsError::new(&format!(
+        "{argument}: {what}; expected a Float32Array, a Float64Array or an array of numbers"
+    )))
+}
+
+/// Reads an optional coordinate array property of the lines object.
+fn property(object: &JsValue, name: &str) -> Result<Option<Vec<f64>>, JsError> {
+    let value = Reflect::get(object, &JsValue::from_str(name)).unwrap_or(JsValue::UNDEFINED);
+    if value.is_undefined() || value.is_null() {
+        Ok(None)
+    } else {
+        numbers(name, &value).map(Some)
+    }
+}
+
+fn required(object: &JsValue, name: &str) -> Result<Vec<f64>, JsError> {
+    property(object, name)?.ok_or_else(|| {
+        JsError::new(&format!(
+            "{name}: missing; expected a Float32Array, a Float64Array or an array of numbers"
+        ))
+    })
+}
+
+fn lines_object(lines: &JsValue) -> Result<(), JsError> {
+    if lines.is_object() {
+        Ok(())
+    } else {
+        Err(JsError::new(
+            "lines: expected an object { p0, p1, uv0, uv1 } of coordinate arrays",
+        ))
+    }
+}
+
+#[derive(Deserialize)]
+struct Options {
+    topology: Option<String>,
+    sigma: Option<f64>,
+    stretch: Option<f64>,
+    bounds: Option<[f64; 4]>,
+}
+
+/// Reads an options object, refusing keys outside `known` (a misspelt `sigam` would otherwise
+/// be ignored silently).
+fn options(value: JsValue, known: &[&str]) -> Result<Options, JsError> {
+    if value.is_undefined() || value.is_null() {
+        return Err(JsError::new(
+            "options.sigma: missing; sigma is required (a number > 0)",
+        ));
+    }
+    if !value.is_object() {
+        return Err(JsError::new(
+            "options: expected an object such as { sigma: 0.05 }",
+        ));
+    }
+    for key in Object::keys(value.unchecked_ref::<Object>()).iter() {
+        let key = key.as_string().unwrap_or_default();
+        if !known.contains(&key.as_str()) {
+            return Err(JsError::new(&format!(
+                "options.{key}: unknown option; expected one of {}",
+                known.join(", ")
+            )));
+        }
+    }
+    serde_wasm_bindgen::from_value(value).map_err(|e| JsError::new(&format!("options: {e}")))
+}
+
+fn smoothness(options: &Options) -> Result<Smoothness, JsError> {
+    let sigma = options
+        .sigma
+        .ok_or_else(|| JsError::new("options.sigma: missing; sigma is required (a number > 0)"))?;
+    Smoothness {
+        sigma,
+        stretch: options.stretch.unwrap_or(crate::DEFAULT_STRETCH),
+    }
+    .validated()
+    .map_err(js_error)
+}
+
+fn f32_array(values: &[f32]) -> Float32Array {
+    Float32Array::from(values)
+}
+
+/// A parametric surface F(u, v) fitted to 3-D lines. Free it with `.free()` when done.
+#[wasm_bindgen(js_name = Surface)]
+pub struct JsSurface {
+    inner: Surface,
+}
+
+#[wasm_bindgen(js_class = Surface)]
+impl JsSurface {
+    /// Validates the lines once and prepares the surface.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "LineArrays")] lines: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "SurfaceOptions")] options: JsValue,
+    ) -> Result<JsSurface, JsError> {
+        lines_object(&lines)?;
+        let options = self::options(options, &["topology", "sigma", "stretch", "bounds"])?;
+        let smoothness = smoothness(&options)?;
+        let topology = options
+            .topology
+            .as_deref()
+            .unwrap_or("plane")
+            .parse()
+            .map_err(js_error)?;
+        let domain = match options.bounds {
+            Some([x0, x1, y0, y1]) => Some(PlanarDomain::new(x0, x1, y0, y1).map_err(js_error)?),
+            None => None,
+        };
+        let (p0, p1) = (required(&lines, "p0")?, required(&lines, "p1")?);
+        let (uv0, uv1) = (property(&lines, "uv0")?, property(&lines, "uv1")?);
+        let arrays = LineArrays {
+            p0: &p0,
+            p1: &p1,
+            uv0: uv0.as_deref(),
+            uv1: uv1.as_deref(),
+        };
+        let set = LineSet::from_arrays(&arrays, topology, domain).map_err(js_error)?;
+        Ok(JsSurface {
+            inner: Surface::new(set, smoothness).map_err(js_error)?,
+        })
+    }
+
+    /// Smoothness in parameter units. Setting it is cheap: the lines are not re-sent.
+    #[wasm_bindgen(getter)]
+    pub fn sigma(&self) -> f64 {
+        self.inner.smoothness().sigma
+    }
+
+    /// Sets sigma (> 0); on error the surface keeps its old sigma.
+    #[wasm_bindgen(setter)]
+    pub fn set_sigma(&mut self, sigma: f64) -> Result<(), JsError> {
+        let s = Smoothness {
+            sigma,
+            ..self.inner.smoothness()
+        };
+        self.inner.set_smoothness(s).map_err(js_error)
+    }
+
+    /// Elongation along each line (>= 0).
+    #[wasm_bindgen(getter)]
+    pub fn stretch(&self) -> f64 {
+        self.inner.smoothness().stretch
+    }
+
+    /// Sets stretch (>= 0); on error the surface keeps its old stretch.
+    #[wasm_bindgen(setter)]
+    pub fn set_stretch(&mut self, stretch: f64) -> Result<(), JsError> {
+        let s = Smoothness {
+            stretch,
+            ..self.inner.smoothness()
+        };
+        self.inner.set_smoothness(s).map_err(js_error)
+    }
+
+    /// The number of lines, N.
+    #[wasm_bindgen(getter, js_name = lineCount)]
+    pub fn line_count(&self) -> usize {
+        self.inner.lines().len()
+    }
+
+    /// "plane", "cylinder" or "torus".
+    #[wasm_bindgen(getter)]
+    pub fn topology(&self) -> String {
+        self.inner.lines().topology().name().to_string()
+    }
+
+    /// Positions at the parameter points (u[k], v[k]): a Float32Array of x, y, z per point.
+    #[wasm_bindgen(js_name = evaluateAt)]
+    pub fn evaluate_at(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "Coordinates")] u: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Coordinates")] v: JsValue,
+    ) -> Result<Float32Array, JsError> {
+        let (u, v) = (numbers("u", &u)?, numbers("v", &v)?);
+        Ok(f32_array(
+            &self.inner.evaluate_at(&u, &v).map_err(js_error)?,
+        ))
+    }
+
+    /// The surface on an nu x nv grid over the unit square, with analytic normals and
+    /// triangles. Each resolution is an integer from 2 (3 on a periodic axis) to 4096.
+    #[wasm_bindgen(js_name = evaluateGrid, unchecked_return_type = "Mesh")]
+    pub fn evaluate_grid(&self, nu: f64, nv: f64) -> Result<JsValue, JsError> {
+        let topology = self.inner.lines().topology();
+        let nu = grid::resolution("nu", nu, topology.periodic_u()).map_err(js_error)?;
+        let nv = grid::resolution("nv", nv, topology.periodic_v()).map_err(js_error)?;
+        let mesh = self.inner.evaluate_grid(nu, nv).map_err(js_error)?;
+        let object = Object::new();
+        let set =
+            |key: &str, value: JsValue| Reflect::set(&object, &JsValue::from_str(key), &value);
+        set("positions", f32_array(&mesh.positions).into())
+            .and(set("normals", f32_array(&mesh.normals).into()))
+            .and(set("indices", Uint32Array::from(&mesh.indices[..]).into()))
+            .and(set("nu", JsValue::from(mesh.nu as u32)))
+            .and(set("nv", JsValue::from(mesh.nv as u32)))
+            .map_err(|_| JsError::new("evaluateGrid: could not build the mesh object"))?;
+        Ok(object.into())
+    }
+}
+
+/// A single-valued height field z = f(x, y) over 3-D lines. Free it with `.free()` when done.
+#[wasm_bindgen(js_name = HeightField)]
+pub struct JsHeightField {
+    inner: HeightField,
+}
+
+#[wasm_bindgen(js_class = HeightField)]
+impl JsHeightField {
+    /// Validates the lines ({ p0, p1 }: x, y, z per endpoint) and prepares the field.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "{ p0: Coordinates; p1: Coordinates }")]
+        lines: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "HeightFieldOptions")] options: JsValue,
+    ) -> Result<JsHeightField, JsError> {
+        lines_object(&lines)?;
+        let smoothness = smoothness(&self::options(options, &["sigma", "stretch"])?)?;
+        let (p0, p1) = (required(&lines, "p0")?, required(&lines, "p1")?);
+        Ok(JsHeightField {
+            inner: HeightField::from_arrays(&p0, &p1, smoothness).map_err(js_error)?,
+        })
+    }
+
+    /// Smoothness in data units.
+    #[wasm_bindgen(getter)]
+    pub fn sigma(&self) -> f64 {
+        self.inner.surface().smoothness().sigma
+    }
+
+    /// Sets sigma (> 0); on error the field keeps its old sigma.
+    #[wasm_bindgen(setter)]
+    pub fn set_sigma(&mut self, sigma: f64) -> Result<(), JsError> {
+        let s = Smoothness {
+            sigma,
+            ..self.inner.surface().smoothness()
+        };
+        self.inner.set_smoothness(s).map_err(js_error)
+    }
+
+    /// Elongation along each line (>= 0).
+    #[wasm_bindgen(getter)]
+    pub fn stretch(&self) -> f64 {
+        self.inner.surface().smoothness().stretch
+    }
+
+    /// Sets stretch (>= 0); on error the field keeps its old stretch.
+    #[wasm_bindgen(setter)]
+    pub fn set_stretch(&mut self, stretch: f64) -> Result<(), JsError> {
+        let s = Smoothness {
+            stretch,
+            ..self.inner.surface().smoothness()
+        };
+        self.inner.set_smoothness(s).map_err(js_error)
+    }
+
+    /// The number of lines, N.
+    #[wasm_bindgen(getter, js_name = lineCount)]
+    pub fn line_count(&self) -> usize {
+        self.inner.surface().lines().len()
+    }
+
+    /// Heights at the points (x[k], y[k]).
+    #[wasm_bindgen(js_name = evaluateAt)]
+    pub fn evaluate_at(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "Coordinates")] x: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Coordinates")] y: JsValue,
+    ) -> Result<Float32Array, JsError> {
+        let (x, y) = (numbers("x", &x)?, numbers("y", &y)?);
+        Ok(f32_array(
+            &self.inner.evaluate_at(&x, &y).map_err(js_error)?,
+        ))
+    }
+
+    /// Heights on an nx x ny grid over [xmin, xmax] x [ymin, ymax], ends included; y outer:
+    /// sample (i, j) is at index j * nx + i. Resolutions from 2 to 4096.
+    #[wasm_bindgen(js_name = evaluateGrid)]
+    pub fn evaluate_grid(
+        &self,
+        xmin: f64,
+        xmax: f64,
+        ymin: f64,
+        ymax: f64,
+        nx: f64,
+        ny: f64,
+    ) -> Result<Float32Array, JsError> {
+        let domain = PlanarDomain::new(xmin, xmax, ymin, ymax).map_err(js_error)?;
+        let nx = grid::resolution("nx", nx, false).map_err(js_error)?;
+        let ny = grid::resolution("ny", ny, false).map_err(js_error)?;
+        Ok(f32_array(
+            &self.inner.evaluate_grid(domain, nx, ny).map_err(js_error)?,
+        ))
+    }
+}

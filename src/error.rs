@@ -1,0 +1,154 @@
+//! The one error type of the crate: every invalid input, named and explained.
+
+use core::fmt;
+
+/// Why an input was refused. The message names the argument and the problem.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Error {
+    /// A flat coordinate array whose length is not a whole number of points.
+    NotMultiple {
+        /// The argument, for example `"p0"`.
+        argument: &'static str,
+        /// Its length in numbers.
+        len: usize,
+        /// Numbers per point (3 for positions, 2 for parameters).
+        stride: usize,
+    },
+    /// Two arrays that must describe the same lines have different lengths.
+    LengthMismatch {
+        /// The argument that is off.
+        argument: &'static str,
+        /// Its length in numbers.
+        len: usize,
+        /// The length it must have.
+        expected: usize,
+        /// The argument that set the expectation.
+        reference: &'static str,
+    },
+    /// One of `uv0`, `uv1` was given without the other.
+    MissingPair {
+        /// The argument that is present.
+        present: &'static str,
+        /// The argument that is missing.
+        missing: &'static str,
+    },
+    /// No lines at all (N = 0).
+    NoLines,
+    /// A coordinate that is NaN or infinite.
+    NotFinite {
+        /// The argument, for example `"uv1"`.
+        argument: &'static str,
+        /// Index of the offending number in the flat array.
+        index: usize,
+        /// The value itself.
+        value: f64,
+    },
+    /// A scalar parameter outside its range.
+    InvalidParameter {
+        /// The parameter, for example `"sigma"`.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must be, for example `"a finite number > 0"`.
+        requirement: &'static str,
+    },
+    /// A topology name that is not `plane`, `cylinder` or `torus`.
+    UnknownTopology(String),
+    /// A grid resolution outside the supported range or not an integer.
+    Resolution {
+        /// The argument, for example `"nu"`.
+        argument: &'static str,
+        /// The value given.
+        value: f64,
+        /// The smallest allowed value.
+        min: usize,
+        /// The largest allowed value.
+        max: usize,
+    },
+    /// Two arrays of sample coordinates with different lengths.
+    SampleMismatch {
+        /// Length of the first coordinate array.
+        first: usize,
+        /// Length of the second coordinate array.
+        second: usize,
+    },
+    /// A domain whose extent along an axis is zero, negative or not finite.
+    DegenerateDomain {
+        /// `"x"` or `"y"`.
+        axis: &'static str,
+        /// Lower bound.
+        min: f64,
+        /// Upper bound.
+        max: f64,
+    },
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::NotMultiple { argument, len, stride } => write!(
+                f,
+                "{argument}: length {len} is not a multiple of {stride} ({stride} numbers per endpoint)"
+            ),
+            Error::LengthMismatch { argument, len, expected, reference } => write!(
+                f,
+                "{argument}: length {len} does not match {reference} (expected {expected} numbers, one endpoint per line)"
+            ),
+            Error::MissingPair { present, missing } => write!(
+                f,
+                "{missing}: missing while {present} is given (give both parameter arrays, or neither for the planar parametrization)"
+            ),
+            Error::NoLines => write!(f, "p0: no lines given (N = 0); at least one line is needed"),
+            Error::NotFinite { argument, index, value } => {
+                write!(f, "{argument}[{index}]: coordinate is {value}, must be a finite number")
+            }
+            Error::InvalidParameter { name, value, requirement } => {
+                write!(f, "{name}: must be {requirement}, got {value}")
+            }
+            Error::UnknownTopology(name) => write!(
+                f,
+                "topology: unknown topology {name:?}; expected \"plane\", \"cylinder\" or \"torus\""
+            ),
+            Error::Resolution { argument, value, min, max } => write!(
+                f,
+                "{argument}: resolution must be an integer from {min} to {max}, got {value}"
+            ),
+            Error::SampleMismatch { first, second } => write!(
+                f,
+                "sample coordinates: the two arrays have different lengths ({first} and {second})"
+            ),
+            Error::DegenerateDomain { axis, min, max } => write!(
+                f,
+                "bounds: the domain in {axis} runs from {min} to {max}; it needs a finite, positive extent"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+/// Checks that a parameter is a finite number greater than zero (`sigma`).
+pub(crate) fn check_positive(name: &'static str, value: f64) -> Result<f64, Error> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            requirement: "a finite number > 0",
+        })
+    }
+}
+
+/// Checks that a parameter is a finite number at least zero (`stretch`).
+pub(crate) fn check_non_negative(name: &'static str, value: f64) -> Result<f64, Error> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            requirement: "a finite number >= 0",
+        })
+    }
+}

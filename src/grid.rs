@@ -1,0 +1,71 @@
+//! Regular grids of parameter samples and their triangles, with periodic axes wrapped.
+
+use crate::{Error, Topology};
+
+/// The largest resolution per axis that grids accept.
+pub const MAX_RESOLUTION: usize = 4096;
+
+/// A triangulated grid of surface samples, in flat arrays.
+///
+/// Layout: sample `(i, j)` (u index `i`, v index `j`) is vertex `j * nu + i` (row-major, v
+/// outer). `positions` and `normals` hold `x, y, z` per vertex; `indices` holds three vertex
+/// indices per triangle, two triangles per quad, counter-clockwise seen from the side the
+/// normal points to. On a periodic axis the last column (row) connects back to the first, with
+/// no duplicated seam vertices.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    /// `3 * nu * nv` coordinates.
+    pub positions: Vec<f32>,
+    /// `3 * nu * nv` unit normal components; `(0, 0, 0)` where the normal is undefined
+    /// (see [`Sample::normal`](crate::Sample::normal)).
+    pub normals: Vec<f32>,
+    /// Triangle vertex indices, 3 per triangle.
+    pub indices: Vec<u32>,
+    /// Samples along u.
+    pub nu: usize,
+    /// Samples along v.
+    pub nv: usize,
+}
+
+/// Checks a resolution: an integer from 2 (3 on a periodic axis, where 2 samples would make
+/// each quad twice) to [`MAX_RESOLUTION`].
+pub fn resolution(argument: &'static str, value: f64, periodic: bool) -> Result<usize, Error> {
+    let min = if periodic { 3 } else { 2 };
+    if value.fract() == 0.0 && value >= min as f64 && value <= MAX_RESOLUTION as f64 {
+        Ok(value as usize)
+    } else {
+        Err(Error::Resolution {
+            argument,
+            value,
+            min,
+            max: MAX_RESOLUTION,
+        })
+    }
+}
+
+/// The sample coordinates along one axis of the unit domain: `i / (n - 1)` on an open axis
+/// (both ends included), `i / n` on a periodic one.
+pub fn axis(n: usize, periodic: bool) -> impl Iterator<Item = f64> + Clone {
+    let steps = if periodic { n } else { n - 1 } as f64;
+    (0..n).map(move |i| i as f64 / steps)
+}
+
+/// Triangle indices of an `nu x nv` grid on `topology`, as documented on [`Mesh`].
+pub fn triangles(nu: usize, nv: usize, topology: Topology) -> Vec<u32> {
+    let quads_u = if topology.periodic_u() { nu } else { nu - 1 };
+    let quads_v = if topology.periodic_v() { nv } else { nv - 1 };
+    let index = |i: usize, j: usize| ((j % nv) * nu + (i % nu)) as u32;
+    let mut indices = Vec::with_capacity(quads_u * quads_v * 6);
+    for j in 0..quads_v {
+        for i in 0..quads_u {
+            let (a, b, c, d) = (
+                index(i, j),
+                index(i + 1, j),
+                index(i + 1, j + 1),
+                index(i, j + 1),
+            );
+            indices.extend_from_slice(&[a, b, c, a, c, d]);
+        }
+    }
+    indices
+}

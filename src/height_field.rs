@@ -1,0 +1,83 @@
+//! The single-valued surface z = f(x, y) of the paper's eq. (11).
+
+use crate::grid;
+use crate::surface::check_samples;
+use crate::{Error, LineArrays, LineSet, PlanarDomain, Smoothness, Surface, Topology};
+use glam::DVec2;
+
+/// A height field over 3-D lines: `f(x, y) = sum K_i z_i / sum K_i` with `q = (x, y)` in data
+/// units and sigma in data units. It has flat spots along the lines at small sigma, as the
+/// paper's Fig. 2b shows; the parametric [`Surface`] avoids them.
+#[derive(Clone, Debug)]
+pub struct HeightField {
+    surface: Surface,
+}
+
+impl HeightField {
+    /// A height field over the segments whose endpoints are `p0[i], p1[i]` (flat `x, y, z`
+    /// arrays, as in the JS API).
+    pub fn from_arrays(p0: &[f64], p1: &[f64], smoothness: Smoothness) -> Result<Self, Error> {
+        // The identity domain: the parameters are x and y themselves.
+        let identity = PlanarDomain {
+            x_min: 0.0,
+            x_max: 1.0,
+            y_min: 0.0,
+            y_max: 1.0,
+        };
+        let arrays = LineArrays {
+            p0,
+            p1,
+            uv0: None,
+            uv1: None,
+        };
+        let lines = LineSet::from_arrays(&arrays, Topology::Plane, Some(identity))?;
+        Ok(HeightField {
+            surface: Surface::new(lines, smoothness)?,
+        })
+    }
+
+    /// The underlying surface in `(x, y)`; its z component is the height.
+    pub fn surface(&self) -> &Surface {
+        &self.surface
+    }
+
+    /// Changes sigma and stretch (see [`Surface::set_smoothness`]).
+    pub fn set_smoothness(&mut self, smoothness: Smoothness) -> Result<(), Error> {
+        self.surface.set_smoothness(smoothness)
+    }
+
+    /// The height at `(x, y)`.
+    pub fn height(&self, x: f64, y: f64) -> f64 {
+        self.surface.evaluate(DVec2::new(x, y)).position.z
+    }
+
+    /// Heights at the points `(x[k], y[k])`.
+    pub fn evaluate_at(&self, x: &[f64], y: &[f64]) -> Result<Vec<f32>, Error> {
+        check_samples(x, y, ("x", "y"))?;
+        Ok(x.iter()
+            .zip(y)
+            .map(|(&x, &y)| self.height(x, y) as f32)
+            .collect())
+    }
+
+    /// Heights on an `nx x ny` grid from `x_min` to `x_max` and `y_min` to `y_max`, both ends
+    /// included; y outer, x inner: sample `(i, j)` is at index `j * nx + i`.
+    pub fn evaluate_grid(
+        &self,
+        domain: PlanarDomain,
+        nx: usize,
+        ny: usize,
+    ) -> Result<Vec<f32>, Error> {
+        let domain = PlanarDomain::new(domain.x_min, domain.x_max, domain.y_min, domain.y_max)?;
+        let nx = grid::resolution("nx", nx as f64, false)?;
+        let ny = grid::resolution("ny", ny as f64, false)?;
+        let mut out = Vec::with_capacity(nx * ny);
+        for t in grid::axis(ny, false) {
+            let y = domain.y_min + t * (domain.y_max - domain.y_min);
+            for s in grid::axis(nx, false) {
+                out.push(self.height(domain.x_min + s * (domain.x_max - domain.x_min), y) as f32);
+            }
+        }
+        Ok(out)
+    }
+}

@@ -1,0 +1,47 @@
+//! Smooth surfaces fitted to scattered 3-D line segments: Goshtasby's rational-Gaussian
+//! weighted mean over lines.
+//!
+//! Each line gets a Gaussian stretched along it; the surface is the weighted mean of the
+//! lines' linear values, and one smoothness parameter sigma moves it from following the lines
+//! closely (sharp edges) to a smooth global shape. `../shared/SPEC.md` of the project is the
+//! exact contract; [`reference`] implements it in float64 and [`Surface`] is what the package
+//! runs.
+//!
+//! ```
+//! use raglines::{LineArrays, LineSet, Smoothness, Surface, Topology};
+//! // Two lines; u, v come from x, y through the lines' bounding box (the paper's eqs. 20-25).
+//! let p0 = [0.0, 0.0, 0.0, 0.0, 1.0, 1.0];
+//! let p1 = [1.0, 0.0, 0.0, 1.0, 1.0, 1.0];
+//! let arrays = LineArrays { p0: &p0, p1: &p1, uv0: None, uv1: None };
+//! let lines = LineSet::from_arrays(&arrays, Topology::Plane, None).unwrap();
+//! let surface = Surface::new(lines, Smoothness::new(0.05).unwrap()).unwrap();
+//! let mesh = surface.evaluate_grid(32, 32).unwrap();
+//! assert_eq!(mesh.indices.len(), 31 * 31 * 6);
+//! ```
+#![warn(missing_docs)]
+
+mod error;
+pub mod grid;
+mod height_field;
+pub mod images;
+pub mod kernel;
+mod lines;
+mod parametrize;
+pub mod reference;
+mod sample;
+mod smoothness;
+mod surface;
+mod topology;
+
+#[cfg(target_arch = "wasm32")]
+pub mod bindings;
+
+pub use error::Error;
+pub use grid::Mesh;
+pub use height_field::HeightField;
+pub use lines::{Line, LineArrays, LineGeometry, LineSet};
+pub use parametrize::PlanarDomain;
+pub use sample::Sample;
+pub use smoothness::{Smoothness, DEFAULT_STRETCH};
+pub use surface::Surface;
+pub use topology::Topology;

@@ -1,0 +1,131 @@
+//! The parametric surface F(u, v) over a line set: the crate's main entry point.
+
+use crate::grid::{self, Mesh};
+use crate::kernel::Prepared;
+use crate::{Error, LineSet, Sample, Smoothness};
+use glam::DVec2;
+
+/// A surface fitted to a line set at a smoothness, ready to evaluate.
+///
+/// ```
+/// use raglines::{Line, LineSet, Smoothness, Surface, Topology};
+/// use glam::{DVec2, DVec3};
+/// let line = Line {
+///     p0: DVec3::new(0.0, 0.0, 0.0), p1: DVec3::new(1.0, 0.0, 2.0),
+///     uv0: DVec2::new(0.0, 0.5), uv1: DVec2::new(1.0, 0.5),
+/// };
+/// let lines = LineSet::new(vec![line], Topology::Plane).unwrap();
+/// let surface = Surface::new(lines, Smoothness::new(0.1).unwrap()).unwrap();
+/// // A single line gives its own linear extension everywhere.
+/// let p = surface.evaluate(DVec2::new(0.25, 0.9)).position;
+/// assert!((p - DVec3::new(0.25, 0.0, 0.5)).length() < 1e-12);
+/// let mesh = surface.evaluate_grid(16, 16).unwrap();
+/// assert_eq!(mesh.positions.len(), 3 * 16 * 16);
+/// ```
+#[derive(Clone, Debug)]
+pub struct Surface {
+    lines: LineSet,
+    smoothness: Smoothness,
+    prepared: Prepared,
+}
+
+impl Surface {
+    /// Prepares the surface; fails only if `smoothness` is invalid.
+    pub fn new(lines: LineSet, smoothness: Smoothness) -> Result<Self, Error> {
+        let smoothness = smoothness.validated()?;
+        let prepared = Prepared::new(&lines, smoothness);
+        Ok(Surface {
+            lines,
+            smoothness,
+            prepared,
+        })
+    }
+
+    /// The lines.
+    pub fn lines(&self) -> &LineSet {
+        &self.lines
+    }
+
+    /// The current smoothness.
+    pub fn smoothness(&self) -> Smoothness {
+        self.smoothness
+    }
+
+    /// Changes sigma and stretch. O(N); the lines are neither copied nor re-validated.
+    /// On error nothing changes.
+    pub fn set_smoothness(&mut self, smoothness: Smoothness) -> Result<(), Error> {
+        self.smoothness = smoothness.validated()?;
+        self.prepared = Prepared::new(&self.lines, self.smoothness);
+        Ok(())
+    }
+
+    /// The surface and its analytic derivatives at parameter point `q`.
+    pub fn evaluate(&self, q: DVec2) -> Sample {
+        self.prepared.evaluate(q)
+    }
+
+    /// Positions at the parameter points `(u[k], v[k])`: `x, y, z` per point.
+    pub fn evaluate_at(&self, u: &[f64], v: &[f64]) -> Result<Vec<f32>, Error> {
+        check_samples(u, v, ("u", "v"))?;
+        let mut out = Vec::with_capacity(3 * u.len());
+        for (&u, &v) in u.iter().zip(v) {
+            out.extend_from_slice(
+                &self
+                    .evaluate(DVec2::new(u, v))
+                    .position
+                    .as_vec3()
+                    .to_array(),
+            );
+        }
+        Ok(out)
+    }
+
+    /// The surface on an `nu x nv` grid over the unit parameter square, with analytic normals
+    /// and triangles (layout on [`Mesh`]). Resolutions run from 2 (3 on periodic axes) to
+    /// [`grid::MAX_RESOLUTION`].
+    pub fn evaluate_grid(&self, nu: usize, nv: usize) -> Result<Mesh, Error> {
+        let topology = self.lines.topology();
+        let nu = grid::resolution("nu", nu as f64, topology.periodic_u())?;
+        let nv = grid::resolution("nv", nv as f64, topology.periodic_v())?;
+        let mut positions = Vec::with_capacity(3 * nu * nv);
+        let mut normals = Vec::with_capacity(3 * nu * nv);
+        for v in grid::axis(nv, topology.periodic_v()) {
+            for u in grid::axis(nu, topology.periodic_u()) {
+                let sample = self.evaluate(DVec2::new(u, v));
+                positions.extend_from_slice(&sample.position.as_vec3().to_array());
+                normals.extend_from_slice(&sample.normal().as_vec3().to_array());
+            }
+        }
+        Ok(Mesh {
+            positions,
+            normals,
+            indices: grid::triangles(nu, nv, topology),
+            nu,
+            nv,
+        })
+    }
+}
+
+/// Checks two coordinate arrays of sample points: equal lengths, finite values.
+pub(crate) fn check_samples(
+    first: &[f64],
+    second: &[f64],
+    names: (&'static str, &'static str),
+) -> Result<(), Error> {
+    if first.len() != second.len() {
+        return Err(Error::SampleMismatch {
+            first: first.len(),
+            second: second.len(),
+        });
+    }
+    for (argument, values) in [(names.0, first), (names.1, second)] {
+        if let Some(index) = values.iter().position(|x| !x.is_finite()) {
+            return Err(Error::NotFinite {
+                argument,
+                index,
+                value: values[index],
+            });
+        }
+    }
+    Ok(())
+}
