@@ -16,12 +16,15 @@ pub struct Sample {
 impl Sample {
     /// The unit normal `normalize(dF/du x dF/dv)`.
     ///
-    /// Degenerate case: where the cross product is exactly zero or not finite (a point where
-    /// the surface folds, or a flat spot of a height field), the normal is `(0, 0, 0)`.
+    /// Degenerate case: where the cross product vanishes, the normal is `(0, 0, 0)`. It
+    /// vanishes where the surface is locally ruled or flat in one direction, as it is along a
+    /// line at small sigma (the paper's flat spots); "vanishes" means below `1e-10` of
+    /// `|dF/du|^2 + |dF/dv|^2`, where its direction is rounding noise.
     pub fn normal(&self) -> DVec3 {
         let n = self.du.cross(self.dv);
         let len = n.length();
-        if len > 0.0 && len.is_finite() {
+        let scale = self.du.length_squared() + self.dv.length_squared();
+        if len > 1e-10 * scale && len.is_finite() {
             n / len
         } else {
             DVec3::ZERO

@@ -1,0 +1,231 @@
+//! Helpers shared by the test files, native and wasm alike: the paper's fixtures, random line
+//! sets, sample points, and approximate comparisons that print the difference.
+#![allow(dead_code)]
+
+use glam::{DVec2, DVec3};
+use raglines::{Line, LineArrays, LineSet, Topology};
+use serde_json::Value;
+
+/// Declares test functions that run natively (`cargo test`) and in the browser
+/// (`wasm-bindgen-test`): the same bodies on both targets.
+#[macro_export]
+macro_rules! tests {
+    ($($(#[$meta:meta])* fn $name:ident() $body:block)*) => {
+        $(
+            $(#[$meta])*
+            #[cfg_attr(not(target_arch = "wasm32"), test)]
+            #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+            fn $name() $body
+        )*
+    };
+}
+
+/// A small deterministic generator (SplitMix64): the tests need no `rand`.
+pub struct Rng(u64);
+
+impl Rng {
+    pub fn new(seed: u64) -> Self {
+        Rng(seed)
+    }
+
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1).
+    pub fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Uniform in [lo, hi).
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+
+    pub fn vec2(&mut self, lo: f64, hi: f64) -> DVec2 {
+        DVec2::new(self.range(lo, hi), self.range(lo, hi))
+    }
+
+    pub fn vec3(&mut self, lo: f64, hi: f64) -> DVec3 {
+        DVec3::new(self.range(lo, hi), self.range(lo, hi), self.range(lo, hi))
+    }
+}
+
+/// One of the paper's data sets, as transcribed in `tests/fixtures/`.
+pub struct Fixture {
+    pub name: &'static str,
+    pub lines: LineSet,
+    /// The sigmas of the figures, parametric (uv units).
+    pub sigmas: Vec<f64>,
+    /// The sigmas of the single-valued figures (data units), if any.
+    pub height_field_sigmas: Vec<f64>,
+    /// The raw JSON, for checks of the transcription.
+    pub json: Value,
+}
+
+pub const FIXTURES: [&str; 4] = ["table1", "table2", "table3", "table4"];
+
+fn fixture_text(name: &str) -> &'static str {
+    match name {
+        "table1" => include_str!("../fixtures/table1.json"),
+        "table2" => include_str!("../fixtures/table2.json"),
+        "table3" => include_str!("../fixtures/table3.json"),
+        "table4" => include_str!("../fixtures/table4.json"),
+        other => panic!("no fixture {other}"),
+    }
+}
+
+fn vec3(v: &Value) -> DVec3 {
+    DVec3::new(v[0].as_f64().unwrap(), v[1].as_f64().unwrap(), v[2].as_f64().unwrap())
+}
+
+fn vec2(v: &Value) -> DVec2 {
+    DVec2::new(v[0].as_f64().unwrap(), v[1].as_f64().unwrap())
+}
+
+fn floats(v: &Value) -> Vec<f64> {
+    v.as_array().map(|a| a.iter().map(|x| x.as_f64().unwrap()).collect()).unwrap_or_default()
+}
+
+/// Flat `p0, p1` (and `uv0, uv1` when the fixture has them) arrays of a fixture's lines.
+pub fn fixture_arrays(json: &Value) -> (Vec<f64>, Vec<f64>, Option<(Vec<f64>, Vec<f64>)>) {
+    let segments: Vec<(DVec3, DVec3, Option<(DVec2, DVec2)>)> = if let Some(lines) = json["lines"].as_array() {
+        lines
+            .iter()
+            .map(|l| {
+                let uv = l.get("uv0").map(|uv0| (vec2(uv0), vec2(&l["uv1"])));
+                (vec3(&l["p0"]), vec3(&l["p1"]), uv)
+            })
+            .collect()
+    } else {
+        // Points and an edge list, numbered from 1 as in the paper.
+        let points = json["points"].as_array().unwrap();
+        json["edges"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|e| {
+                let a = &points[e[0].as_u64().unwrap() as usize - 1];
+                let b = &points[e[1].as_u64().unwrap() as usize - 1];
+                (vec3(&a["p"]), vec3(&b["p"]), Some((vec2(&a["uv"]), vec2(&b["uv"]))))
+            })
+            .collect()
+    };
+    let flat3 = |f: &dyn Fn(&(DVec3, DVec3, Option<(DVec2, DVec2)>)) -> DVec3| {
+        segments.iter().flat_map(|s| f(s).to_array()).collect::<Vec<f64>>()
+    };
+    let p0 = flat3(&|s| s.0);
+    let p1 = flat3(&|s| s.1);
+    let uv = if segments[0].2.is_some() {
+        let flat2 = |first: bool| {
+            segments
+                .iter()
+                .flat_map(|s| {
+                    let (a, b) = s.2.unwrap();
+                    if first { a.to_array() } else { b.to_array() }
+                })
+                .collect::<Vec<f64>>()
+        };
+        Some((flat2(true), flat2(false)))
+    } else {
+        None
+    };
+    (p0, p1, uv)
+}
+
+pub fn fixture(name: &'static str) -> Fixture {
+    let json: Value = serde_json::from_str(fixture_text(name)).unwrap();
+    let topology: Topology = json["topology"].as_str().unwrap().parse().unwrap();
+    let (p0, p1, uv) = fixture_arrays(&json);
+    let arrays = LineArrays {
+        p0: &p0,
+        p1: &p1,
+        uv0: uv.as_ref().map(|(a, _)| a.as_slice()),
+        uv1: uv.as_ref().map(|(_, b)| b.as_slice()),
+    };
+    let lines = LineSet::from_arrays(&arrays, topology, None).unwrap();
+    Fixture {
+        name,
+        lines,
+        sigmas: floats(&json["sigmas"]["parametric"]),
+        height_field_sigmas: floats(&json["sigmas"]["height_field"]),
+        json,
+    }
+}
+
+/// `n` random lines: parameters in the unit square with lengths up to `max_len`, 3-D
+/// endpoints in a unit box; some of them points.
+pub fn random_lines(rng: &mut Rng, n: usize, topology: Topology, max_len: f64) -> LineSet {
+    let lines = (0..n)
+        .map(|i| {
+            let uv0 = rng.vec2(0.0, 1.0);
+            let uv1 = if i % 7 == 3 {
+                uv0
+            } else {
+                let angle = rng.range(0.0, std::f64::consts::TAU);
+                uv0 + DVec2::from_angle(angle) * rng.range(0.0, max_len)
+            };
+            let p0 = rng.vec3(-1.0, 1.0);
+            Line { p0, p1: if uv0 == uv1 { p0 } else { p0 + rng.vec3(-0.5, 0.5) }, uv0, uv1 }
+        })
+        .collect();
+    LineSet::new(lines, topology).unwrap()
+}
+
+/// Parameter points to test at: a regular grid over the unit square (with both borders),
+/// random points, and points far outside the domain on every open axis.
+pub fn sample_points(rng: &mut Rng, topology: Topology, per_axis: usize, random: usize) -> Vec<DVec2> {
+    let mut points = Vec::new();
+    for j in 0..per_axis {
+        for i in 0..per_axis {
+            let t = |k: usize| k as f64 / (per_axis - 1) as f64;
+            points.push(DVec2::new(t(i), t(j)));
+        }
+    }
+    for _ in 0..random {
+        points.push(rng.vec2(0.0, 1.0));
+    }
+    let far_u = if topology.periodic_u() { 0.37 } else { 4.0 };
+    let far_v = if topology.periodic_v() { 0.81 } else { -3.0 };
+    points.extend([DVec2::new(far_u, far_v), DVec2::new(-2.5, 9.0), DVec2::new(7.25, -0.5)]);
+    points
+}
+
+/// The standard sigma sweep of SPEC.md: 1e-4 to 10 times the domain, at most 1 on a periodic axis.
+pub fn sigma_sweep(topology: Topology, scale: f64) -> Vec<f64> {
+    let max = if topology == Topology::Plane { 10.0 } else { 1.0 };
+    [1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3, 1.0, 3.0, 10.0]
+        .into_iter()
+        .filter(|&s| s <= max)
+        .map(|s| s * scale)
+        .collect()
+}
+
+/// Asserts `|actual - expected| <= tolerance`, printing both and the difference.
+#[track_caller]
+pub fn assert_close3(label: &str, actual: DVec3, expected: DVec3, tolerance: f64) {
+    let diff = (actual - expected).length();
+    assert!(
+        diff <= tolerance && actual.is_finite(),
+        "{label}: |{actual} - {expected}| = {diff:e} exceeds {tolerance:e}"
+    );
+}
+
+/// Asserts `|actual - expected| <= tolerance` for scalars.
+#[track_caller]
+pub fn assert_close(label: &str, actual: f64, expected: f64, tolerance: f64) {
+    let diff = (actual - expected).abs();
+    assert!(
+        diff <= tolerance && actual.is_finite(),
+        "{label}: |{actual} - {expected}| = {diff:e} exceeds {tolerance:e}"
+    );
+}
+
+/// The angle between two vectors, in degrees.
+pub fn angle_degrees(a: DVec3, b: DVec3) -> f64 {
+    a.angle_between(b).to_degrees()
+}

@@ -1,0 +1,346 @@
+//! Properties the surface must have whatever the data: limits, symmetries, seams, derivatives.
+
+mod common;
+
+use common::*;
+use glam::{DMat3, DVec2, DVec3};
+use raglines::images::{for_each_image, nearest_offset, Exponent};
+use raglines::reference::{self, Images};
+use raglines::{grid, HeightField, Line, LineSet, Smoothness, Surface, Topology};
+
+#[cfg(target_arch = "wasm32")]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+
+fn surface(lines: &LineSet, sigma: f64) -> Surface {
+    Surface::new(lines.clone(), Smoothness::new(sigma).unwrap()).unwrap()
+}
+
+/// The point RaG surface of the paper's eqs. (2)-(3), written out independently.
+fn point_rag(points: &[(DVec2, DVec3)], sigma: f64, q: DVec2) -> DVec3 {
+    let exponents: Vec<f64> = points.iter().map(|(c, _)| (q - *c).length_squared() / (2.0 * sigma * sigma)).collect();
+    let min = exponents.iter().cloned().fold(f64::INFINITY, f64::min);
+    let (mut num, mut den) = (DVec3::ZERO, 0.0);
+    for ((_, value), e) in points.iter().zip(exponents) {
+        let w = (min - e).exp();
+        num += *value * w;
+        den += w;
+    }
+    num / den
+}
+
+tests! {
+    fn a_single_line_gives_its_own_linear_extension_everywhere() {
+        let line = Line {
+            p0: DVec3::new(1.0, 2.0, 3.0),
+            p1: DVec3::new(2.0, 0.0, 5.0),
+            uv0: DVec2::new(0.2, 0.3),
+            uv1: DVec2::new(0.7, 0.6),
+        };
+        let lines = LineSet::new(vec![line], Topology::Plane).unwrap();
+        let dq = line.uv1 - line.uv0;
+        let mut rng = Rng::new(10);
+        for sigma in sigma_sweep(Topology::Plane, 1.0) {
+            let s = surface(&lines, sigma);
+            for q in sample_points(&mut rng, Topology::Plane, 5, 10) {
+                // The linear function of the projection of q onto the line through uv0, uv1.
+                let t = (q - line.uv0).dot(dq) / dq.length_squared();
+                let expected = line.p0 + (line.p1 - line.p0) * t;
+                let tolerance = 1e-12 * (1.0 + expected.length());
+                let label = format!("sigma={sigma} q={q}");
+                assert_close3(&label, s.evaluate(q).position, expected, tolerance);
+                let exact = reference::evaluate(&lines, s.smoothness(), q).position;
+                assert_close3(&label, exact, expected, tolerance);
+            }
+        }
+    }
+
+    fn lines_shrinking_to_points_converge_to_the_point_rag_surface() {
+        let mut rng = Rng::new(11);
+        let centres: Vec<(DVec2, DVec3)> = (0..8).map(|_| (rng.vec2(0.0, 1.0), rng.vec3(-1.0, 1.0))).collect();
+        let directions: Vec<(DVec2, DVec3)> = (0..8).map(|_| (rng.vec2(-1.0, 1.0), rng.vec3(-1.0, 1.0))).collect();
+        let queries: Vec<DVec2> = (0..40).map(|_| rng.vec2(-0.2, 1.2)).collect();
+        let sigma = 0.15;
+        let error_at = |eps: f64| {
+            let lines: Vec<Line> = centres
+                .iter()
+                .zip(&directions)
+                // The 3-D extent shrinks faster than the parameter length, so the slope of each
+                // line's linear value vanishes too: a line of fixed slope would tend to a
+                // weighted mean of linear functions, not of points.
+                .map(|((c, p), (dc, dp))| Line {
+                    p0: *p - *dp * eps * eps,
+                    p1: *p + *dp * eps * eps,
+                    uv0: *c - *dc * eps,
+                    uv1: *c + *dc * eps,
+                })
+                .collect();
+            let lines = LineSet::new(lines, Topology::Plane).unwrap();
+            let s = surface(&lines, sigma);
+            queries
+                .iter()
+                .map(|&q| (s.evaluate(q).position - point_rag(&centres, sigma, q)).length())
+                .fold(0.0, f64::max)
+        };
+        // Exactly zero length: the point RaG surface itself (W = 1, value = the point).
+        assert!(error_at(0.0) < 1e-12, "zero-length lines differ from point RaG by {:e}", error_at(0.0));
+        let errors: Vec<f64> = [1e-2, 1e-3, 1e-4, 1e-5].iter().map(|&e| error_at(e)).collect();
+        for pair in errors.windows(2) {
+            // Each tenfold shrink cuts the difference at least fivefold (it is first order).
+            assert!(pair[1] < pair[0] / 5.0, "no convergence: {errors:?}");
+        }
+        assert!(errors[3] < 3e-4, "still {:e} away at length 1e-5", errors[3]);
+    }
+
+    fn rigid_motions_of_the_data_move_the_surface_with_them() {
+        let rotation = DMat3::from_axis_angle(DVec3::new(1.0, 2.0, -0.5).normalize(), 0.7);
+        let translation = DVec3::new(3.0, -1.0, 12.0);
+        let mut rng = Rng::new(12);
+        for name in FIXTURES {
+            let f = fixture(name);
+            let moved: Vec<Line> = f
+                .lines
+                .lines()
+                .iter()
+                .map(|l| Line { p0: rotation * l.p0 + translation, p1: rotation * l.p1 + translation, ..*l })
+                .collect();
+            let moved = LineSet::new(moved, f.lines.topology()).unwrap();
+            for &sigma in &f.sigmas {
+                let (a, b) = (surface(&f.lines, sigma), surface(&moved, sigma));
+                for q in sample_points(&mut rng, f.lines.topology(), 6, 10) {
+                    let (sa, sb) = (a.evaluate(q), b.evaluate(q));
+                    let tolerance = 1e-9 * f.lines.diagonal();
+                    let label = format!("{name} sigma={sigma} q={q}");
+                    assert_close3(&label, sb.position, rotation * sa.position + translation, tolerance * 10.0);
+                    // Where the surface is locally ruled (dF/du parallel to dF/dv) the normal is
+                    // undefined; compare it elsewhere.
+                    let diag = f.lines.diagonal();
+                    if sa.du.cross(sa.dv).length() > 1e-6 * diag * diag {
+                        assert_close3(&label, sb.normal(), rotation * sa.normal(), 1e-7);
+                    }
+                }
+            }
+        }
+        // A height field moves with rotations about z and translations: f'(R q + t) = f(q) + tz.
+        let f = fixture("table1");
+        let (p0, p1, _) = fixture_arrays(&f.json);
+        let turn = DMat3::from_rotation_z(0.9);
+        let shift = DVec3::new(7.0, -4.0, 2.5);
+        let moved = |flat: &[f64]| -> Vec<f64> {
+            flat.chunks(3).flat_map(|c| (turn * DVec3::from_slice(c) + shift).to_array()).collect()
+        };
+        let smooth = Smoothness::new(5.0).unwrap();
+        let a = HeightField::from_arrays(&p0, &p1, smooth).unwrap();
+        let b = HeightField::from_arrays(&moved(&p0), &moved(&p1), smooth).unwrap();
+        for _ in 0..30 {
+            let q = rng.vec3(-60.0, 60.0);
+            let mq = turn * DVec3::new(q.x, q.y, 0.0) + shift;
+            assert_close("height field rigid", b.height(mq.x, mq.y), a.height(q.x, q.y) + shift.z, 1e-9);
+        }
+    }
+
+    fn periodic_surfaces_agree_across_the_seam() {
+        let mut rng = Rng::new(13);
+        for name in ["table2", "table3", "table4"] {
+            let f = fixture(name);
+            let topology = f.lines.topology();
+            for &sigma in f.sigmas.iter().chain(&[0.3, 1.0]) {
+                let s = surface(&f.lines, sigma);
+                let diag = f.lines.diagonal();
+                for _ in 0..20 {
+                    let q = rng.vec2(0.0, 1.0);
+                    let base = s.evaluate(q);
+                    let mut shifts = vec![DVec2::new(1.0, 0.0), DVec2::new(-3.0, 0.0)];
+                    if topology.periodic_v() {
+                        shifts.extend([DVec2::new(0.0, 1.0), DVec2::new(2.0, -1.0)]);
+                    }
+                    for shift in shifts {
+                        let moved = s.evaluate(q + shift);
+                        let label = format!("{name} sigma={sigma} q={q} shifted {shift}");
+                        assert_close3(&label, moved.position, base.position, 1e-12 * diag);
+                        assert_close3(&label, moved.du, base.du, 1e-9 * base.du.length().max(diag));
+                    }
+                }
+                // Either side of the seam the surface is continuous: the step across is the
+                // derivative times the gap.
+                let v = 0.4;
+                let h = 1e-7;
+                let (left, right) = (s.evaluate(DVec2::new(1.0 - h, v)), s.evaluate(DVec2::new(h, v)));
+                let step = (right.position - left.position).length();
+                assert!(step <= 3.0 * h * left.du.length() + 1e-12 * diag, "{name} sigma={sigma}: seam step {step:e}");
+            }
+        }
+    }
+
+    fn periodic_images_matter_at_sigma_0_3() {
+        let mut rng = Rng::new(14);
+        for name in ["table2", "table4"] {
+            let f = fixture(name);
+            let smoothness = Smoothness::new(0.3).unwrap();
+            let s = Surface::new(f.lines.clone(), smoothness).unwrap();
+            let mut largest: f64 = 0.0;
+            for q in sample_points(&mut rng, f.lines.topology(), 6, 10) {
+                let all = reference::evaluate(&f.lines, smoothness, q).position;
+                let nearest = reference::evaluate_with(&f.lines, smoothness, q, Images::NearestOnly).position;
+                largest = largest.max((all - nearest).length());
+                assert_close3(&format!("{name} at {q}"), s.evaluate(q).position, all, 1e-9 * f.lines.diagonal());
+            }
+            // Dropping the neighbouring images moves the surface by far more than the tolerance.
+            assert!(largest > 1e-2 * f.lines.diagonal(), "{name}: images changed the surface by only {largest:e}");
+        }
+    }
+
+    fn analytic_derivatives_match_finite_differences() {
+        let mut rng = Rng::new(15);
+        for name in FIXTURES {
+            let f = fixture(name);
+            for &sigma in &f.sigmas {
+                let smoothness = Smoothness::new(sigma).unwrap();
+                let s = Surface::new(f.lines.clone(), smoothness).unwrap();
+                let exact = |q: DVec2| reference::evaluate(&f.lines, smoothness, q);
+                for _ in 0..25 {
+                    let q = rng.vec2(0.0, 1.0);
+                    let h = 1e-4 * sigma;
+                    let fd_u = (exact(q + DVec2::X * h).position - exact(q - DVec2::X * h).position) / (2.0 * h);
+                    let fd_v = (exact(q + DVec2::Y * h).position - exact(q - DVec2::Y * h).position) / (2.0 * h);
+                    let sample = exact(q);
+                    let scale = 1e-5 * (fd_u.length() + fd_v.length() + f.lines.diagonal());
+                    let label = format!("{name} sigma={sigma} q={q}");
+                    assert_close3(&format!("{label} du"), sample.du, fd_u, scale);
+                    assert_close3(&format!("{label} dv"), sample.dv, fd_v, scale);
+                    let fast = s.evaluate(q);
+                    assert_close3(&format!("{label} fast du"), fast.du, sample.du, 1e-9 * scale / 1e-5);
+                    assert_close3(&format!("{label} fast dv"), fast.dv, sample.dv, 1e-9 * scale / 1e-5);
+                }
+            }
+        }
+    }
+
+    fn at_small_sigma_the_surface_passes_close_to_the_lines() {
+        // With a small stretch: sigma_along = sigma + stretch * L never falls below stretch * L,
+        // so with the default 0.5 collinear neighbours (a cube's ring of edges) blend along
+        // their common line at any sigma.
+        let smoothness = Smoothness { sigma: 1e-3, stretch: 0.02 };
+        for name in FIXTURES {
+            let f = fixture(name);
+            let s = Surface::new(f.lines.clone(), smoothness).unwrap();
+            let topology = f.lines.topology();
+            let mut checked = 0;
+            for line in f.lines.lines() {
+                for t in [0.3, 0.5, 0.7] {
+                    let dq = topology.wrap_delta(line.uv1 - line.uv0);
+                    let q = line.uv0 + dq * t;
+                    // Skip points where another line runs within 0.02 in uv: there the lines mix.
+                    let crowded = f.lines.lines().iter().filter(|o| *o != line).any(|o| {
+                        let odq = topology.wrap_delta(o.uv1 - o.uv0);
+                        let r = topology.wrap_delta(q - o.uv0);
+                        let t = if odq.length_squared() > 0.0 { (r.dot(odq) / odq.length_squared()).clamp(0.0, 1.0) } else { 0.0 };
+                        topology.wrap_delta(r - odq * t).length() < 0.02
+                    });
+                    if crowded {
+                        continue;
+                    }
+                    let on_line = line.p0 + (line.p1 - line.p0) * t;
+                    assert_close3(&format!("{name} t={t} on {line:?}"), s.evaluate(q).position, on_line, 1e-3 * f.lines.diagonal());
+                    checked += 1;
+                }
+            }
+            assert!(checked >= f.lines.len(), "{name}: only {checked} points checked");
+        }
+    }
+
+    fn image_enumeration_keeps_every_image_that_matters() {
+        // Against brute force over a wide window of shifts: every image within the slack of
+        // the nearest one is visited, and none is visited twice.
+        let mut rng = Rng::new(16);
+        for topology in [Topology::Cylinder, Topology::Torus] {
+            for _ in 0..200 {
+                let lines = random_lines(&mut rng, 1, topology, 0.7);
+                let g = lines.geometry()[0];
+                let sigma = [1e-3, 0.05, 0.3, 1.0][rng.next_u64() as usize % 4];
+                let stretch = rng.range(0.0, 3.0);
+                let smoothness = Smoothness::new(sigma).unwrap().with_stretch(stretch).unwrap();
+                let form = Exponent::new(&g, smoothness);
+                let q = rng.vec2(-2.0, 3.0);
+                let r0 = nearest_offset(topology, q, g.mid);
+                let slack = 40.0;
+                let mut visited = Vec::new();
+                for_each_image(topology, &form, r0, slack, |r| {
+                    let k = (r - r0).round();
+                    assert!((r - r0 - k).length() < 1e-9, "shift {} is not whole", r - r0);
+                    visited.push((k.x as i64, k.y as i64));
+                });
+                visited.sort();
+                let budget = form.at(r0) + slack;
+                let kv_range = if topology.periodic_v() { -60..=60 } else { 0..=0 };
+                for ku in -60..=60 {
+                    for kv in kv_range.clone() {
+                        let k = DVec2::new(ku as f64, kv as f64);
+                        let count = visited.iter().filter(|s| **s == (ku, kv)).count();
+                        if form.at(r0 + k) <= budget {
+                            assert_eq!(count, 1, "{topology:?} sigma={sigma} image {k} (E={} <= {budget}) visited {count} times", form.at(r0 + k));
+                        } else {
+                            assert!(count <= 1, "image {k} visited {count} times");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    fn grids_follow_the_documented_layout_and_winding() {
+        for name in FIXTURES {
+            let f = fixture(name);
+            let topology = f.lines.topology();
+            let s = surface(&f.lines, f.sigmas[0]);
+            let (nu, nv) = (24, 18);
+            let mesh = s.evaluate_grid(nu, nv).unwrap();
+            assert_eq!((mesh.nu, mesh.nv), (nu, nv));
+            assert_eq!(mesh.positions.len(), 3 * nu * nv);
+            assert_eq!(mesh.normals.len(), 3 * nu * nv);
+            let quads_u = if topology.periodic_u() { nu } else { nu - 1 };
+            let quads_v = if topology.periodic_v() { nv } else { nv - 1 };
+            assert_eq!(mesh.indices.len(), 6 * quads_u * quads_v, "{name}");
+            assert!(mesh.indices.iter().all(|&i| (i as usize) < nu * nv));
+            // Vertex (i, j) is the sample at (axis_u[i], axis_v[j]).
+            let us: Vec<f64> = grid::axis(nu, topology.periodic_u()).collect();
+            let vs: Vec<f64> = grid::axis(nv, topology.periodic_v()).collect();
+            for (i, j) in [(0, 0), (5, 3), (nu - 1, nv - 1)] {
+                let p = s.evaluate(DVec2::new(us[i], vs[j])).position.as_vec3();
+                let k = 3 * (j * nu + i);
+                assert_eq!(&mesh.positions[k..k + 3], &p.to_array(), "{name} vertex ({i}, {j})");
+            }
+            if !topology.periodic_u() {
+                assert_eq!(us[nu - 1], 1.0);
+            } else {
+                assert_eq!(us[nu - 1], (nu - 1) as f64 / nu as f64, "no duplicated seam vertex");
+            }
+            // Counter-clockwise seen from the normal's side: each triangle's geometric normal
+            // agrees with the analytic normals at its corners (where they are defined).
+            let vertex = |i: u32| glam::Vec3::from_slice(&mesh.positions[3 * i as usize..]);
+            let normal = |i: u32| glam::Vec3::from_slice(&mesh.normals[3 * i as usize..]);
+            let (mut agree, mut total) = (0, 0);
+            for t in mesh.indices.chunks(3) {
+                let geometric = (vertex(t[1]) - vertex(t[0])).cross(vertex(t[2]) - vertex(t[0]));
+                let analytic = normal(t[0]) + normal(t[1]) + normal(t[2]);
+                if geometric.length() > 1e-9 && analytic.length() > 0.5 {
+                    total += 1;
+                    agree += (geometric.dot(analytic) > 0.0) as usize;
+                }
+            }
+            assert!(total > mesh.indices.len() / 6 && agree as f64 >= 0.98 * total as f64, "{name}: {agree} of {total} triangles wound with their normal");
+        }
+    }
+
+    fn changing_sigma_is_the_same_as_building_anew() {
+        let f = fixture("table4");
+        let mut s = surface(&f.lines, 0.1);
+        s.set_smoothness(Smoothness::new(0.05).unwrap().with_stretch(1.5).unwrap()).unwrap();
+        let fresh = Surface::new(f.lines.clone(), Smoothness { sigma: 0.05, stretch: 1.5 }).unwrap();
+        let q = DVec2::new(0.3, 0.6);
+        assert_eq!(s.evaluate(q), fresh.evaluate(q));
+        // A refused change leaves the surface as it was.
+        assert!(s.set_smoothness(Smoothness { sigma: -1.0, stretch: 0.5 }).is_err());
+        assert_eq!(s.smoothness(), Smoothness { sigma: 0.05, stretch: 1.5 });
+        assert_eq!(s.evaluate(q), fresh.evaluate(q));
+    }
+}
