@@ -3,7 +3,7 @@
 
 use crate::{grid, Error, HeightField, LineArrays, LineSet, PlanarDomain, Smoothness, Surface};
 use js_sys::{Array, Float32Array, Float64Array, Object, Reflect, Uint32Array};
-use serde::Deserialize;
+use serde::de::DeserializeOwned;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
@@ -114,7 +114,6 @@ fn lines_object(lines: &JsValue) -> Result<(), JsError> {
     }
 }
 
-#[derive(Deserialize)]
 struct Options {
     topology: Option<String>,
     sigma: Option<f64>,
@@ -122,18 +121,26 @@ struct Options {
     bounds: Option<[f64; 4]>,
 }
 
+/// Reads one option, naming it in the error: `options.sigma: invalid type: string "0.1", ...`.
+fn option<T: DeserializeOwned>(object: &JsValue, key: &str) -> Result<Option<T>, JsError> {
+    let value = Reflect::get(object, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED);
+    if value.is_undefined() {
+        return Ok(None);
+    }
+    serde_wasm_bindgen::from_value(value).map(Some).map_err(|e| {
+        let text = e.to_string();
+        JsError::new(&format!("options.{key}: {}", text.trim_start_matches("Error: ")))
+    })
+}
+
 /// Reads an options object, refusing keys outside `known` (a misspelt `sigam` would otherwise
 /// be ignored silently).
 fn options(value: JsValue, known: &[&str]) -> Result<Options, JsError> {
     if value.is_undefined() || value.is_null() {
-        return Err(JsError::new(
-            "options.sigma: missing; sigma is required (a number > 0)",
-        ));
+        return Err(JsError::new("options.sigma: missing; sigma is required (a number > 0)"));
     }
     if !value.is_object() {
-        return Err(JsError::new(
-            "options: expected an object such as { sigma: 0.05 }",
-        ));
+        return Err(JsError::new("options: expected an object such as { sigma: 0.05 }"));
     }
     for key in Object::keys(value.unchecked_ref::<Object>()).iter() {
         let key = key.as_string().unwrap_or_default();
@@ -144,7 +151,12 @@ fn options(value: JsValue, known: &[&str]) -> Result<Options, JsError> {
             )));
         }
     }
-    serde_wasm_bindgen::from_value(value).map_err(|e| JsError::new(&format!("options: {e}")))
+    Ok(Options {
+        topology: option(&value, "topology")?,
+        sigma: option(&value, "sigma")?,
+        stretch: option(&value, "stretch")?,
+        bounds: option(&value, "bounds")?,
+    })
 }
 
 fn smoothness(options: &Options) -> Result<Smoothness, JsError> {

@@ -1,0 +1,77 @@
+//! Bad input gets a typed error whose message names the argument and the problem.
+
+mod common;
+
+use raglines::{Error, HeightField, LineArrays, LineSet, PlanarDomain, Smoothness, Surface, Topology};
+
+#[cfg(target_arch = "wasm32")]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+
+fn build(p0: &[f64], p1: &[f64], uv: Option<(&[f64], &[f64])>) -> Result<LineSet, Error> {
+    let arrays = LineArrays { p0, p1, uv0: uv.map(|u| u.0), uv1: uv.map(|u| u.1) };
+    LineSet::from_arrays(&arrays, Topology::Plane, None)
+}
+
+#[track_caller]
+fn assert_message(result: Result<impl std::fmt::Debug, Error>, words: &[&str]) {
+    let message = result.expect_err("expected an error").to_string();
+    for word in words {
+        assert!(message.contains(word), "message {message:?} lacks {word:?}");
+    }
+}
+
+const P0: [f64; 6] = [0.0, 0.0, 0.0, 1.0, 0.0, 1.0];
+const P1: [f64; 6] = [1.0, 1.0, 0.0, 0.0, 1.0, 1.0];
+const UV: [f64; 4] = [0.0, 0.0, 1.0, 0.0];
+
+tests! {
+    fn length_problems_name_the_array() {
+        assert_message(build(&P0[..5], &P1, None), &["p0", "length 5", "multiple of 3"]);
+        assert_message(build(&P0, &P1[..3], None), &["p1", "length 3", "does not match p0", "expected 6"]);
+        assert_message(build(&P0, &P1, Some((&UV, &UV[..2]))), &["uv1", "length 2", "expected 4"]);
+        assert_message(build(&P0, &P1, Some((&UV[..3], &UV))), &["uv0", "multiple of 2"]);
+        assert_message(build(&[], &[], None), &["p0", "no lines", "N = 0"]);
+        let arrays = LineArrays { p0: &P0, p1: &P1, uv0: Some(&UV), uv1: None };
+        assert_message(LineSet::from_arrays(&arrays, Topology::Plane, None), &["uv1", "missing", "uv0"]);
+    }
+
+    fn non_finite_coordinates_are_refused_with_their_index() {
+        let mut p1 = P1;
+        p1[4] = f64::NAN;
+        assert_message(build(&P0, &p1, None), &["p1[4]", "NaN", "finite"]);
+        let mut uv = UV;
+        uv[1] = f64::INFINITY;
+        assert_message(build(&P0, &P1, Some((&UV, &uv))), &["uv1[1]", "inf"]);
+    }
+
+    fn parameters_out_of_range_are_refused() {
+        for sigma in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert_message(Smoothness::new(sigma), &["sigma", "> 0"]);
+        }
+        assert_message(Smoothness::new(0.1).unwrap().with_stretch(-0.5), &["stretch", ">= 0", "-0.5"]);
+        assert_message("sphere".parse::<Topology>(), &["topology", "\"sphere\"", "plane", "cylinder", "torus"]);
+        let lines = build(&P0, &P1, None).unwrap();
+        assert_message(Surface::new(lines, Smoothness { sigma: -2.0, stretch: 0.5 }), &["sigma", "-2"]);
+    }
+
+    fn resolutions_and_samples_are_checked() {
+        let lines = build(&P0, &P1, None).unwrap();
+        let s = Surface::new(lines, Smoothness::new(0.1).unwrap()).unwrap();
+        assert_message(s.evaluate_grid(1, 10), &["nu", "from 2 to 4096", "got 1"]);
+        assert_message(s.evaluate_grid(10, 5000), &["nv", "got 5000"]);
+        assert_message(s.evaluate_at(&[0.5, 0.5], &[0.5]), &["different lengths", "2 and 1"]);
+        assert_message(s.evaluate_at(&[0.5], &[f64::NAN]), &["v[0]", "NaN"]);
+        assert_message(raglines::grid::resolution("nu", 2.5, false), &["nu", "integer", "2.5"]);
+        assert_message(raglines::grid::resolution("nu", 2.0, true), &["from 3"]);
+    }
+
+    fn degenerate_domains_are_refused() {
+        // All lines in the plane x = 1: no extent in x for the planar parametrization.
+        let p0 = [1.0, 0.0, 0.0];
+        let p1 = [1.0, 2.0, 0.0];
+        assert_message(build(&p0, &p1, None), &["bounds", "in x", "from 1 to 1"]);
+        assert_message(PlanarDomain::new(0.0, 1.0, 3.0, 2.0), &["in y", "from 3 to 2"]);
+        let field = HeightField::from_arrays(&P0, &P1, Smoothness::new(1.0).unwrap()).unwrap();
+        assert_message(field.evaluate_grid(PlanarDomain { x_min: 0.0, x_max: f64::NAN, y_min: 0.0, y_max: 1.0 }, 4, 4), &["bounds", "NaN"]);
+    }
+}
