@@ -127,20 +127,29 @@ fn option<T: DeserializeOwned>(object: &JsValue, key: &str) -> Result<Option<T>,
     if value.is_undefined() {
         return Ok(None);
     }
-    serde_wasm_bindgen::from_value(value).map(Some).map_err(|e| {
-        let text = e.to_string();
-        JsError::new(&format!("options.{key}: {}", text.trim_start_matches("Error: ")))
-    })
+    serde_wasm_bindgen::from_value(value)
+        .map(Some)
+        .map_err(|e| {
+            let text = e.to_string();
+            JsError::new(&format!(
+                "options.{key}: {}",
+                text.trim_start_matches("Error: ")
+            ))
+        })
 }
 
 /// Reads an options object, refusing keys outside `known` (a misspelt `sigam` would otherwise
 /// be ignored silently).
 fn options(value: JsValue, known: &[&str]) -> Result<Options, JsError> {
     if value.is_undefined() || value.is_null() {
-        return Err(JsError::new("options.sigma: missing; sigma is required (a number > 0)"));
+        return Err(JsError::new(
+            "options.sigma: missing; sigma is required (a number > 0)",
+        ));
     }
     if !value.is_object() {
-        return Err(JsError::new("options: expected an object such as { sigma: 0.05 }"));
+        return Err(JsError::new(
+            "options: expected an object such as { sigma: 0.05 }",
+        ));
     }
     for key in Object::keys(value.unchecked_ref::<Object>()).iter() {
         let key = key.as_string().unwrap_or_default();

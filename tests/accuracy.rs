@@ -25,8 +25,17 @@ fn check_positions(label: &str, lines: &LineSet, sigma: f64, points: &[DVec2]) {
     let tolerance = POSITION_TOLERANCE * lines.diagonal();
     for (k, q) in points.iter().enumerate() {
         let exact = reference::evaluate(lines, smoothness, *q).position;
-        let got = DVec3::new(fast[3 * k] as f64, fast[3 * k + 1] as f64, fast[3 * k + 2] as f64);
-        assert_close3(&format!("{label} sigma={sigma:e} at {q}"), got, exact, tolerance);
+        let got = DVec3::new(
+            fast[3 * k] as f64,
+            fast[3 * k + 1] as f64,
+            fast[3 * k + 2] as f64,
+        );
+        assert_close3(
+            &format!("{label} sigma={sigma:e} at {q}"),
+            got,
+            exact,
+            tolerance,
+        );
     }
 }
 
@@ -36,7 +45,12 @@ fn sweep_random(topology: Topology, seed: u64) {
         let lines = random_lines(&mut rng, n, topology, max_len);
         let points = sample_points(&mut rng, topology, 7, 20);
         for sigma in sigma_sweep(topology, 1.0) {
-            check_positions(&format!("{} random N={n}", topology.name()), &lines, sigma, &points);
+            check_positions(
+                &format!("{} random N={n}", topology.name()),
+                &lines,
+                sigma,
+                &points,
+            );
         }
     }
 }

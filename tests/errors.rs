@@ -2,13 +2,20 @@
 
 mod common;
 
-use raglines::{Error, HeightField, LineArrays, LineSet, PlanarDomain, Smoothness, Surface, Topology};
+use raglines::{
+    Error, HeightField, LineArrays, LineSet, PlanarDomain, Smoothness, Surface, Topology,
+};
 
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 fn build(p0: &[f64], p1: &[f64], uv: Option<(&[f64], &[f64])>) -> Result<LineSet, Error> {
-    let arrays = LineArrays { p0, p1, uv0: uv.map(|u| u.0), uv1: uv.map(|u| u.1) };
+    let arrays = LineArrays {
+        p0,
+        p1,
+        uv0: uv.map(|u| u.0),
+        uv1: uv.map(|u| u.1),
+    };
     LineSet::from_arrays(&arrays, Topology::Plane, None)
 }
 

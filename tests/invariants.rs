@@ -17,7 +17,10 @@ fn surface(lines: &LineSet, sigma: f64) -> Surface {
 
 /// The point RaG surface of the paper's eqs. (2)-(3), written out independently.
 fn point_rag(points: &[(DVec2, DVec3)], sigma: f64, q: DVec2) -> DVec3 {
-    let exponents: Vec<f64> = points.iter().map(|(c, _)| (q - *c).length_squared() / (2.0 * sigma * sigma)).collect();
+    let exponents: Vec<f64> = points
+        .iter()
+        .map(|(c, _)| (q - *c).length_squared() / (2.0 * sigma * sigma))
+        .collect();
     let min = exponents.iter().cloned().fold(f64::INFINITY, f64::min);
     let (mut num, mut den) = (DVec3::ZERO, 0.0);
     for ((_, value), e) in points.iter().zip(exponents) {

@@ -27,7 +27,11 @@ fn f32s(values: &[f64]) -> JsValue {
 }
 
 fn plain(values: &[f64]) -> JsValue {
-    values.iter().map(|&x| JsValue::from_f64(x)).collect::<Array>().into()
+    values
+        .iter()
+        .map(|&x| JsValue::from_f64(x))
+        .collect::<Array>()
+        .into()
 }
 
 fn get(o: &JsValue, key: &str) -> JsValue {
@@ -38,7 +42,10 @@ fn get(o: &JsValue, key: &str) -> JsValue {
 #[track_caller]
 fn message<T>(result: Result<T, JsError>) -> String {
     let value = JsValue::from(result.err().expect("expected an error"));
-    assert!(value.is_instance_of::<js_sys::Error>(), "not an Error: {value:?}");
+    assert!(
+        value.is_instance_of::<js_sys::Error>(),
+        "not an Error: {value:?}"
+    );
     String::from(value.unchecked_into::<js_sys::Error>().message())
 }
 
@@ -58,7 +65,12 @@ fn table4() -> [Vec<f64>; 4] {
 }
 
 fn lines_js(a: &[Vec<f64>; 4], convert: fn(&[f64]) -> JsValue) -> JsValue {
-    object(&[("p0", convert(&a[0])), ("p1", convert(&a[1])), ("uv0", convert(&a[2])), ("uv1", convert(&a[3]))])
+    object(&[
+        ("p0", convert(&a[0])),
+        ("p1", convert(&a[1])),
+        ("uv0", convert(&a[2])),
+        ("uv1", convert(&a[3])),
+    ])
 }
 
 fn torus_options(sigma: f64) -> JsValue {
@@ -70,24 +82,66 @@ fn typed_and_plain_arrays_give_the_native_results() {
     let a = table4();
     let typed = JsSurface::new(lines_js(&a, f32s), torus_options(0.1)).unwrap();
     let plain_surface = JsSurface::new(lines_js(&a, plain), torus_options(0.1)).unwrap();
-    let float64 = JsSurface::new(lines_js(&a, |v| Float64Array::from(v).into()), torus_options(0.1)).unwrap();
-    assert_eq!((typed.line_count(), typed.topology()), (16, "torus".to_string()));
-    let arrays = LineArrays { p0: &a[0], p1: &a[1], uv0: Some(&a[2]), uv1: Some(&a[3]) };
-    let native = Surface::new(LineSet::from_arrays(&arrays, Topology::Torus, None).unwrap(), Smoothness::new(0.1).unwrap()).unwrap();
+    let float64 = JsSurface::new(
+        lines_js(&a, |v| Float64Array::from(v).into()),
+        torus_options(0.1),
+    )
+    .unwrap();
+    assert_eq!(
+        (typed.line_count(), typed.topology()),
+        (16, "torus".to_string())
+    );
+    let arrays = LineArrays {
+        p0: &a[0],
+        p1: &a[1],
+        uv0: Some(&a[2]),
+        uv1: Some(&a[3]),
+    };
+    let native = Surface::new(
+        LineSet::from_arrays(&arrays, Topology::Torus, None).unwrap(),
+        Smoothness::new(0.1).unwrap(),
+    )
+    .unwrap();
     let u = [0.1, 0.5, 0.93, 1.7];
     let v = [0.0, 0.25, 0.6, -0.2];
     let expected = native.evaluate_at(&u, &v).unwrap();
     for s in [&typed, &plain_surface, &float64] {
-        assert_eq!(s.evaluate_at(f32s(&u), plain(&v)).unwrap().to_vec(), native.evaluate_at(&u.map(|x| x as f32 as f64), &v).unwrap());
-        assert_eq!(s.evaluate_at(Float64Array::from(&u[..]).into(), plain(&v)).unwrap().to_vec(), expected);
+        assert_eq!(
+            s.evaluate_at(f32s(&u), plain(&v)).unwrap().to_vec(),
+            native.evaluate_at(&u.map(|x| x as f32 as f64), &v).unwrap()
+        );
+        assert_eq!(
+            s.evaluate_at(Float64Array::from(&u[..]).into(), plain(&v))
+                .unwrap()
+                .to_vec(),
+            expected
+        );
     }
     // The grid object: typed arrays of the documented sizes, equal to the native mesh.
     let mesh = typed.evaluate_grid(12.0, 8.0).unwrap();
     let native_mesh = native.evaluate_grid(12, 8).unwrap();
-    assert_eq!(get(&mesh, "positions").unchecked_into::<Float32Array>().to_vec(), native_mesh.positions);
-    assert_eq!(get(&mesh, "normals").unchecked_into::<Float32Array>().to_vec(), native_mesh.normals);
-    assert_eq!(get(&mesh, "indices").unchecked_into::<Uint32Array>().to_vec(), native_mesh.indices);
-    assert_eq!((get(&mesh, "nu").as_f64(), get(&mesh, "nv").as_f64()), (Some(12.0), Some(8.0)));
+    assert_eq!(
+        get(&mesh, "positions")
+            .unchecked_into::<Float32Array>()
+            .to_vec(),
+        native_mesh.positions
+    );
+    assert_eq!(
+        get(&mesh, "normals")
+            .unchecked_into::<Float32Array>()
+            .to_vec(),
+        native_mesh.normals
+    );
+    assert_eq!(
+        get(&mesh, "indices")
+            .unchecked_into::<Uint32Array>()
+            .to_vec(),
+        native_mesh.indices
+    );
+    assert_eq!(
+        (get(&mesh, "nu").as_f64(), get(&mesh, "nv").as_f64()),
+        (Some(12.0), Some(8.0))
+    );
 }
 
 #[wasm_bindgen_test::wasm_bindgen_test]
@@ -99,7 +153,15 @@ fn sigma_and_stretch_setters_change_the_surface_cheaply() {
     s.set_sigma(0.05).unwrap();
     s.set_stretch(1.0).unwrap();
     assert_eq!((s.sigma(), s.stretch()), (0.05, 1.0));
-    let fresh = JsSurface::new(lines_js(&a, f32s), object(&[("topology", "torus".into()), ("sigma", 0.05.into()), ("stretch", 1.0.into())])).unwrap();
+    let fresh = JsSurface::new(
+        lines_js(&a, f32s),
+        object(&[
+            ("topology", "torus".into()),
+            ("sigma", 0.05.into()),
+            ("stretch", 1.0.into()),
+        ]),
+    )
+    .unwrap();
     let after = s.evaluate_at(q.0.clone(), q.1.clone()).unwrap().to_vec();
     assert_ne!(before, after);
     assert_eq!(after, fresh.evaluate_at(q.0, q.1).unwrap().to_vec());
@@ -119,38 +181,122 @@ fn every_bad_input_throws_an_error_naming_the_argument_and_the_instance_keeps_wo
         l
     };
     // Lengths, N = 0, NaN and infinity.
-    assert_error(JsSurface::new(with("p1", f32s(&a[1][..45])), torus_options(0.1)), &["p1", "does not match p0"]);
-    assert_error(JsSurface::new(with("uv0", f32s(&a[2][..31])), torus_options(0.1)), &["uv0", "multiple of 2"]);
-    assert_error(JsSurface::new(object(&[("p0", plain(&[])), ("p1", plain(&[]))]), object(&[("sigma", 1.0.into())])), &["N = 0"]);
+    assert_error(
+        JsSurface::new(with("p1", f32s(&a[1][..45])), torus_options(0.1)),
+        &["p1", "does not match p0"],
+    );
+    assert_error(
+        JsSurface::new(with("uv0", f32s(&a[2][..31])), torus_options(0.1)),
+        &["uv0", "multiple of 2"],
+    );
+    assert_error(
+        JsSurface::new(
+            object(&[("p0", plain(&[])), ("p1", plain(&[]))]),
+            object(&[("sigma", 1.0.into())]),
+        ),
+        &["N = 0"],
+    );
     let mut nan = a[0].clone();
     nan[7] = f64::NAN;
-    assert_error(JsSurface::new(with("p0", f32s(&nan)), torus_options(0.1)), &["p0[7]", "NaN"]);
+    assert_error(
+        JsSurface::new(with("p0", f32s(&nan)), torus_options(0.1)),
+        &["p0[7]", "NaN"],
+    );
     let mut inf = a[3].clone();
     inf[2] = f64::INFINITY;
-    assert_error(JsSurface::new(with("uv1", plain(&inf)), torus_options(0.1)), &["uv1[2]", "inf"]);
+    assert_error(
+        JsSurface::new(with("uv1", plain(&inf)), torus_options(0.1)),
+        &["uv1[2]", "inf"],
+    );
     // Wrong types and missing pieces.
-    assert_error(JsSurface::new(with("p0", "1,2,3".into()), torus_options(0.1)), &["p0", "Float32Array"]);
-    assert_error(JsSurface::new(with("p0", plain(&[]).unchecked_into::<Array>().concat(&Array::of1(&"x".into())).into()), torus_options(0.1)), &["p0[0]", "not a number"]);
-    assert_error(JsSurface::new(object(&[("p0", f32s(&a[0]))]), torus_options(0.1)), &["p1", "missing"]);
-    assert_error(JsSurface::new(JsValue::from(3), torus_options(0.1)), &["lines", "object"]);
-    assert_error(JsSurface::new(with("uv1", JsValue::UNDEFINED), torus_options(0.1)), &["uv1", "missing", "uv0"]);
+    assert_error(
+        JsSurface::new(with("p0", "1,2,3".into()), torus_options(0.1)),
+        &["p0", "Float32Array"],
+    );
+    assert_error(
+        JsSurface::new(
+            with(
+                "p0",
+                plain(&[])
+                    .unchecked_into::<Array>()
+                    .concat(&Array::of1(&"x".into()))
+                    .into(),
+            ),
+            torus_options(0.1),
+        ),
+        &["p0[0]", "not a number"],
+    );
+    assert_error(
+        JsSurface::new(object(&[("p0", f32s(&a[0]))]), torus_options(0.1)),
+        &["p1", "missing"],
+    );
+    assert_error(
+        JsSurface::new(JsValue::from(3), torus_options(0.1)),
+        &["lines", "object"],
+    );
+    assert_error(
+        JsSurface::new(with("uv1", JsValue::UNDEFINED), torus_options(0.1)),
+        &["uv1", "missing", "uv0"],
+    );
     // Options.
-    assert_error(JsSurface::new(good(), object(&[("sigma", 0.0.into())])), &["sigma", "> 0", "got 0"]);
-    assert_error(JsSurface::new(good(), object(&[("sigma", (-1.0).into())])), &["sigma", "got -1"]);
-    assert_error(JsSurface::new(good(), object(&[("sigma", f64::NAN.into())])), &["sigma", "NaN"]);
-    assert_error(JsSurface::new(good(), JsValue::UNDEFINED), &["sigma", "required"]);
-    assert_error(JsSurface::new(good(), object(&[("sigma", "0.1".into())])), &["options", "sigma"]);
-    assert_error(JsSurface::new(good(), object(&[("sigam", 0.1.into())])), &["options.sigam", "unknown option"]);
-    assert_error(JsSurface::new(good(), object(&[("sigma", 0.1.into()), ("topology", "sphere".into())])), &["topology", "sphere"]);
-    assert_error(JsSurface::new(good(), object(&[("sigma", 0.1.into()), ("stretch", (-2.0).into())])), &["stretch", ">= 0"]);
+    assert_error(
+        JsSurface::new(good(), object(&[("sigma", 0.0.into())])),
+        &["sigma", "> 0", "got 0"],
+    );
+    assert_error(
+        JsSurface::new(good(), object(&[("sigma", (-1.0).into())])),
+        &["sigma", "got -1"],
+    );
+    assert_error(
+        JsSurface::new(good(), object(&[("sigma", f64::NAN.into())])),
+        &["sigma", "NaN"],
+    );
+    assert_error(
+        JsSurface::new(good(), JsValue::UNDEFINED),
+        &["sigma", "required"],
+    );
+    assert_error(
+        JsSurface::new(good(), object(&[("sigma", "0.1".into())])),
+        &["options", "sigma"],
+    );
+    assert_error(
+        JsSurface::new(good(), object(&[("sigam", 0.1.into())])),
+        &["options.sigam", "unknown option"],
+    );
+    assert_error(
+        JsSurface::new(
+            good(),
+            object(&[("sigma", 0.1.into()), ("topology", "sphere".into())]),
+        ),
+        &["topology", "sphere"],
+    );
+    assert_error(
+        JsSurface::new(
+            good(),
+            object(&[("sigma", 0.1.into()), ("stretch", (-2.0).into())]),
+        ),
+        &["stretch", ">= 0"],
+    );
     // Resolutions and sample arrays.
-    assert_error(s.evaluate_grid(1.0, 10.0), &["nu", "from 3 to 4096", "got 1"]);
+    assert_error(
+        s.evaluate_grid(1.0, 10.0),
+        &["nu", "from 3 to 4096", "got 1"],
+    );
     assert_error(s.evaluate_grid(10.0, 4097.0), &["nv", "got 4097"]);
     assert_error(s.evaluate_grid(10.5, 10.0), &["nu", "integer", "10.5"]);
     assert_error(s.evaluate_grid(f64::NAN, 10.0), &["nu", "NaN"]);
-    assert_error(s.evaluate_at(f32s(&[0.1, 0.2]), f32s(&[0.3])), &["different lengths"]);
-    assert_error(s.evaluate_at(f32s(&[0.1]), f32s(&[f64::NAN])), &["v[0]", "NaN"]);
-    assert_error(s.evaluate_at(JsValue::NULL, f32s(&[0.1])), &["u", "Float32Array"]);
+    assert_error(
+        s.evaluate_at(f32s(&[0.1, 0.2]), f32s(&[0.3])),
+        &["different lengths"],
+    );
+    assert_error(
+        s.evaluate_at(f32s(&[0.1]), f32s(&[f64::NAN])),
+        &["v[0]", "NaN"],
+    );
+    assert_error(
+        s.evaluate_at(JsValue::NULL, f32s(&[0.1])),
+        &["u", "Float32Array"],
+    );
     // Setters refuse bad values and keep the old ones.
     assert_error(s.set_sigma(-0.5), &["sigma", "got -0.5"]);
     assert_error(s.set_stretch(f64::INFINITY), &["stretch", "inf"]);
@@ -170,16 +316,42 @@ fn the_height_field_api_matches_the_core() {
     assert_eq!(h.line_count(), 7);
     let x = [0.0, 20.0, -49.0, 300.0];
     let y = [5.0, -30.0, 0.0, 300.0];
-    assert_eq!(h.evaluate_at(plain(&x), plain(&y)).unwrap().to_vec(), native.evaluate_at(&x, &y).unwrap());
-    let grid = h.evaluate_grid(-50.0, 50.0, -50.0, 50.0, 9.0, 5.0).unwrap().to_vec();
+    assert_eq!(
+        h.evaluate_at(plain(&x), plain(&y)).unwrap().to_vec(),
+        native.evaluate_at(&x, &y).unwrap()
+    );
+    let grid = h
+        .evaluate_grid(-50.0, 50.0, -50.0, 50.0, 9.0, 5.0)
+        .unwrap()
+        .to_vec();
     assert_eq!(grid.len(), 45);
-    assert_close("grid (4, 2) is the centre", grid[2 * 9 + 4] as f64, native.height(0.0, 0.0), 1e-4);
-    assert_error(h.evaluate_grid(0.0, 0.0, -50.0, 50.0, 9.0, 5.0), &["bounds", "in x"]);
-    assert_error(h.evaluate_grid(-50.0, 50.0, -50.0, 50.0, 9.0, 1.0), &["ny", "from 2"]);
-    assert_error(JsHeightField::new(lines.clone(), object(&[("sigma", 5.0.into()), ("topology", "plane".into())])), &["options.topology", "unknown option"]);
+    assert_close(
+        "grid (4, 2) is the centre",
+        grid[2 * 9 + 4] as f64,
+        native.height(0.0, 0.0),
+        1e-4,
+    );
+    assert_error(
+        h.evaluate_grid(0.0, 0.0, -50.0, 50.0, 9.0, 5.0),
+        &["bounds", "in x"],
+    );
+    assert_error(
+        h.evaluate_grid(-50.0, 50.0, -50.0, 50.0, 9.0, 1.0),
+        &["ny", "from 2"],
+    );
+    assert_error(
+        JsHeightField::new(
+            lines.clone(),
+            object(&[("sigma", 5.0.into()), ("topology", "plane".into())]),
+        ),
+        &["options.topology", "unknown option"],
+    );
     assert_error(h.set_sigma(0.0), &["sigma"]);
     h.set_sigma(10.0).unwrap();
     let smoother = HeightField::from_arrays(&p0, &p1, Smoothness::new(10.0).unwrap()).unwrap();
-    assert_eq!(h.evaluate_at(plain(&x), plain(&y)).unwrap().to_vec(), smoother.evaluate_at(&x, &y).unwrap());
+    assert_eq!(
+        h.evaluate_at(plain(&x), plain(&y)).unwrap().to_vec(),
+        smoother.evaluate_at(&x, &y).unwrap()
+    );
     let _ = DVec2::ZERO;
 }

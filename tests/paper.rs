@@ -11,7 +11,10 @@ use raglines::{HeightField, Smoothness, Surface, Topology};
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 fn surfaces(f: &Fixture) -> Vec<Surface> {
-    f.sigmas.iter().map(|&s| Surface::new(f.lines.clone(), Smoothness::new(s).unwrap()).unwrap()).collect()
+    f.sigmas
+        .iter()
+        .map(|&s| Surface::new(f.lines.clone(), Smoothness::new(s).unwrap()).unwrap())
+        .collect()
 }
 
 tests! {

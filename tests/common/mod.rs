@@ -80,7 +80,11 @@ fn fixture_text(name: &str) -> &'static str {
 }
 
 fn vec3(v: &Value) -> DVec3 {
-    DVec3::new(v[0].as_f64().unwrap(), v[1].as_f64().unwrap(), v[2].as_f64().unwrap())
+    DVec3::new(
+        v[0].as_f64().unwrap(),
+        v[1].as_f64().unwrap(),
+        v[2].as_f64().unwrap(),
+    )
 }
 
 fn vec2(v: &Value) -> DVec2 {
@@ -88,35 +92,45 @@ fn vec2(v: &Value) -> DVec2 {
 }
 
 fn floats(v: &Value) -> Vec<f64> {
-    v.as_array().map(|a| a.iter().map(|x| x.as_f64().unwrap()).collect()).unwrap_or_default()
+    v.as_array()
+        .map(|a| a.iter().map(|x| x.as_f64().unwrap()).collect())
+        .unwrap_or_default()
 }
 
 /// Flat `p0, p1` (and `uv0, uv1` when the fixture has them) arrays of a fixture's lines.
 pub fn fixture_arrays(json: &Value) -> (Vec<f64>, Vec<f64>, Option<(Vec<f64>, Vec<f64>)>) {
-    let segments: Vec<(DVec3, DVec3, Option<(DVec2, DVec2)>)> = if let Some(lines) = json["lines"].as_array() {
-        lines
-            .iter()
-            .map(|l| {
-                let uv = l.get("uv0").map(|uv0| (vec2(uv0), vec2(&l["uv1"])));
-                (vec3(&l["p0"]), vec3(&l["p1"]), uv)
-            })
-            .collect()
-    } else {
-        // Points and an edge list, numbered from 1 as in the paper.
-        let points = json["points"].as_array().unwrap();
-        json["edges"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|e| {
-                let a = &points[e[0].as_u64().unwrap() as usize - 1];
-                let b = &points[e[1].as_u64().unwrap() as usize - 1];
-                (vec3(&a["p"]), vec3(&b["p"]), Some((vec2(&a["uv"]), vec2(&b["uv"]))))
-            })
-            .collect()
-    };
+    let segments: Vec<(DVec3, DVec3, Option<(DVec2, DVec2)>)> =
+        if let Some(lines) = json["lines"].as_array() {
+            lines
+                .iter()
+                .map(|l| {
+                    let uv = l.get("uv0").map(|uv0| (vec2(uv0), vec2(&l["uv1"])));
+                    (vec3(&l["p0"]), vec3(&l["p1"]), uv)
+                })
+                .collect()
+        } else {
+            // Points and an edge list, numbered from 1 as in the paper.
+            let points = json["points"].as_array().unwrap();
+            json["edges"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|e| {
+                    let a = &points[e[0].as_u64().unwrap() as usize - 1];
+                    let b = &points[e[1].as_u64().unwrap() as usize - 1];
+                    (
+                        vec3(&a["p"]),
+                        vec3(&b["p"]),
+                        Some((vec2(&a["uv"]), vec2(&b["uv"]))),
+                    )
+                })
+                .collect()
+        };
     let flat3 = |f: &dyn Fn(&(DVec3, DVec3, Option<(DVec2, DVec2)>)) -> DVec3| {
-        segments.iter().flat_map(|s| f(s).to_array()).collect::<Vec<f64>>()
+        segments
+            .iter()
+            .flat_map(|s| f(s).to_array())
+            .collect::<Vec<f64>>()
     };
     let p0 = flat3(&|s| s.0);
     let p1 = flat3(&|s| s.1);
@@ -126,7 +140,11 @@ pub fn fixture_arrays(json: &Value) -> (Vec<f64>, Vec<f64>, Option<(Vec<f64>, Ve
                 .iter()
                 .flat_map(|s| {
                     let (a, b) = s.2.unwrap();
-                    if first { a.to_array() } else { b.to_array() }
+                    if first {
+                        a.to_array()
+                    } else {
+                        b.to_array()
+                    }
                 })
                 .collect::<Vec<f64>>()
         };
@@ -170,7 +188,16 @@ pub fn random_lines(rng: &mut Rng, n: usize, topology: Topology, max_len: f64) -
                 uv0 + DVec2::from_angle(angle) * rng.range(0.0, max_len)
             };
             let p0 = rng.vec3(-1.0, 1.0);
-            Line { p0, p1: if uv0 == uv1 { p0 } else { p0 + rng.vec3(-0.5, 0.5) }, uv0, uv1 }
+            Line {
+                p0,
+                p1: if uv0 == uv1 {
+                    p0
+                } else {
+                    p0 + rng.vec3(-0.5, 0.5)
+                },
+                uv0,
+                uv1,
+            }
         })
         .collect();
     LineSet::new(lines, topology).unwrap()
@@ -178,7 +205,12 @@ pub fn random_lines(rng: &mut Rng, n: usize, topology: Topology, max_len: f64) -
 
 /// Parameter points to test at: a regular grid over the unit square (with both borders),
 /// random points, and points far outside the domain on every open axis.
-pub fn sample_points(rng: &mut Rng, topology: Topology, per_axis: usize, random: usize) -> Vec<DVec2> {
+pub fn sample_points(
+    rng: &mut Rng,
+    topology: Topology,
+    per_axis: usize,
+    random: usize,
+) -> Vec<DVec2> {
     let mut points = Vec::new();
     for j in 0..per_axis {
         for i in 0..per_axis {
@@ -191,13 +223,21 @@ pub fn sample_points(rng: &mut Rng, topology: Topology, per_axis: usize, random:
     }
     let far_u = if topology.periodic_u() { 0.37 } else { 4.0 };
     let far_v = if topology.periodic_v() { 0.81 } else { -3.0 };
-    points.extend([DVec2::new(far_u, far_v), DVec2::new(-2.5, 9.0), DVec2::new(7.25, -0.5)]);
+    points.extend([
+        DVec2::new(far_u, far_v),
+        DVec2::new(-2.5, 9.0),
+        DVec2::new(7.25, -0.5),
+    ]);
     points
 }
 
 /// The standard sigma sweep of SPEC.md: 1e-4 to 10 times the domain, at most 1 on a periodic axis.
 pub fn sigma_sweep(topology: Topology, scale: f64) -> Vec<f64> {
-    let max = if topology == Topology::Plane { 10.0 } else { 1.0 };
+    let max = if topology == Topology::Plane {
+        10.0
+    } else {
+        1.0
+    };
     [1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3, 1.0, 3.0, 10.0]
         .into_iter()
         .filter(|&s| s <= max)

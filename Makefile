@@ -1,0 +1,71 @@
+# raglines: `make demo` builds the package and serves the page; `make test` runs every check.
+# Both install what they need (idempotent, quick when already there).
+
+SHELL := /bin/bash
+export PATH := $(HOME)/.cargo/bin:$(PATH)
+
+TARGET := wasm32-unknown-unknown
+# The CLI must match the wasm-bindgen crate pinned in Cargo.toml exactly.
+WASM_BINDGEN_VERSION := $(shell sed -n 's/^wasm-bindgen = "=\([0-9.]*\)".*/\1/p' Cargo.toml)
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+PORT ?= 8000
+
+export CHROMIUM ?= /usr/bin/chromium
+export CHROMEDRIVER ?= /usr/bin/chromedriver
+export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER := wasm-bindgen-test-runner
+export WASM_BINDGEN_TEST_TIMEOUT ?= 600
+
+.PHONY: test demo pkg tools browser js-deps lint native-test wasm-test js-test clean
+
+test: lint native-test wasm-test js-test
+
+demo: pkg
+	node www/serve.mjs $(PORT)
+
+tools:
+	@rustup target list --installed | grep -qx $(TARGET) || rustup target add $(TARGET)
+	@rustup component list --installed | grep -q '^clippy' || rustup component add clippy
+	@rustup component list --installed | grep -q '^rustfmt' || rustup component add rustfmt
+	@[ "$$(wasm-bindgen --version 2>/dev/null)" = "wasm-bindgen $(WASM_BINDGEN_VERSION)" ] || \
+	  cargo install wasm-bindgen-cli --locked --version $(WASM_BINDGEN_VERSION)
+
+browser:
+	@[ -x "$(CHROMIUM)" ] && [ -x "$(CHROMEDRIVER)" ] || { \
+	  $(SUDO) apt-get update && \
+	  $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y chromium chromium-driver; }
+
+js-deps: tests/js/node_modules/.installed
+
+tests/js/node_modules/.installed: tests/js/package.json tests/js/package-lock.json
+	cd tests/js && npm ci --no-audit --no-fund
+	touch $@
+
+lint: tools
+	cargo fmt --check
+	cargo clippy --all-targets -- -D warnings
+	cargo clippy --target $(TARGET) --all-targets -- -D warnings
+
+native-test:
+	cargo test
+
+wasm-test: tools browser
+	cargo test --target $(TARGET)
+
+# The npm package: wasm-bindgen's web target, package.json from pkg.json + Cargo.toml's version.
+MAKE_PACKAGE_JSON := const fs = require("fs"); \
+  const version = /^version = "(.*)"/m.exec(fs.readFileSync("Cargo.toml", "utf8"))[1]; \
+  const { name, ...rest } = JSON.parse(fs.readFileSync("pkg.json", "utf8")); \
+  fs.writeFileSync("pkg/package.json", JSON.stringify({ name, version, ...rest }, null, 2) + "\n");
+pkg: tools
+	cargo build --release --target $(TARGET) --lib
+	rm -rf pkg
+	wasm-bindgen --target web --out-dir pkg --out-name raglines target/$(TARGET)/release/raglines.wasm
+	node -e '$(MAKE_PACKAGE_JSON)'
+	cp README.md pkg/README.md
+
+js-test: pkg js-deps browser
+	node --test tests/js/
+
+clean:
+	cargo clean
+	rm -rf pkg tests/js/node_modules

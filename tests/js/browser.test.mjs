@@ -1,0 +1,97 @@
+// The installed package in headless Chromium, loaded the way the README says: an import map
+// and `await init()`, running the README's browser example as written.
+import assert from "node:assert/strict";
+import { writeFileSync } from "node:fs";
+import { join } from "node:path";
+import { after, before, test } from "node:test";
+import { demoMounts, serve } from "../../www/serve.mjs";
+import { installPackage, launchChromium, readmeBlocks, referencePlane, table1, top } from "./helpers.mjs";
+
+let browser, server, url;
+
+before(async () => {
+  const { app } = installPackage();
+  const example = readmeBlocks("js").find((b) => b.includes("await init()"));
+  assert.ok(example, "README has a browser example");
+  writeFileSync(
+    join(app, "index.html"),
+    `<!doctype html><meta charset="utf-8"><title>raglines package test</title><link rel="icon" href="data:,">
+<script type="importmap">{ "imports": { "raglines": "./node_modules/raglines/raglines.js" } }</script>
+<script type="module">
+${example}
+window.done = true;
+</script>`,
+  );
+  ({ server, url } = await serve({ "/": app }));
+  browser = await launchChromium();
+});
+
+after(async () => {
+  await browser?.close();
+  server?.close();
+});
+
+test("the README's browser example runs in Chromium and gives the reference numbers", async () => {
+  const page = await browser.newPage();
+  const logs = [], errors = [];
+  page.on("console", (m) => (m.type() === "error" ? errors : logs).push(m.text()));
+  page.on("pageerror", (e) => errors.push(String(e)));
+  await page.goto(url);
+  await page.waitForFunction(() => window.done === true, null, { timeout: 30000 });
+  assert.deepEqual(errors, []);
+  assert.equal(logs[0], "4096 vertices, 7938 triangles");
+  const centre = JSON.parse(logs[1].replace("centre: ", ""));
+  const want = referencePlane(table1(), 0.02, 0.5, 0.5, 0.5);
+  const t = table1();
+  for (let c = 0; c < 3; c++) assert.ok(Math.abs(centre[c] - want[c]) <= 1e-5 * t.diagonal, `${centre} vs ${want}`);
+  await page.close();
+});
+
+test("in the page, errors are Errors and the instance keeps working", async () => {
+  const page = await browser.newPage();
+  await page.goto(url);
+  await page.waitForFunction(() => window.done === true);
+  const result = await page.evaluate(async () => {
+    const { Surface } = await import("raglines");
+    const s = new Surface({ p0: [0, 0, 0], p1: [1, 0, 1] }, { sigma: 0.1, bounds: [0, 1, -1, 1] });
+    const first = Array.from(s.evaluateAt([0.25], [0.5]));
+    let message = null, isError = false;
+    try { s.evaluateAt([0.1, 0.2], [0.3]); } catch (e) { message = e.message; isError = e instanceof Error; }
+    const again = Array.from(s.evaluateAt([0.25], [0.5]));
+    return { first, again, message, isError };
+  });
+  assert.equal(result.isError, true);
+  assert.match(result.message, /different lengths/);
+  assert.deepEqual(result.again, result.first);
+  // One line: its linear extension, x = 0.25, z = 0.25.
+  assert.ok(Math.abs(result.first[0] - 0.25) < 1e-6 && Math.abs(result.first[2] - 0.25) < 1e-6, String(result.first));
+  await page.close();
+});
+
+test("the demo page shows Table 1's surface with no console error", async () => {
+  const demo = await serve(demoMounts);
+  const page = await browser.newPage();
+  const errors = [];
+  page.on("console", (m) => m.type() === "error" && errors.push(m.text()));
+  page.on("pageerror", (e) => errors.push(String(e)));
+  try {
+    await page.goto(demo.url);
+    await page.waitForFunction(() => document.body.dataset.ready, null, { timeout: 30000 });
+    assert.equal(await page.evaluate(() => document.body.dataset.ready), "true", await page.textContent("#error"));
+    assert.deepEqual(errors, []);
+    assert.match(await page.textContent("#status"), /^7 lines, 192 x 192 grid/);
+    // The picture is not blank: the ridges are bright, the frame dark.
+    const spread = await page.evaluate(() => {
+      const c = document.getElementById("map");
+      const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+      let lo = 255, hi = 0;
+      for (let k = 0; k < d.length; k += 4) { lo = Math.min(lo, d[k]); hi = Math.max(hi, d[k]); }
+      return hi - lo;
+    });
+    assert.ok(spread > 150, `image spread only ${spread}`);
+    await page.screenshot({ path: join(top, "target", "demo-table1.png") });
+  } finally {
+    await page.close();
+    demo.server.close();
+  }
+});

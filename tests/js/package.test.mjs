@@ -1,0 +1,92 @@
+// The built npm package, installed from its tarball into an empty folder, used from Node.
+import assert from "node:assert/strict";
+import { execFileSync } from "node:child_process";
+import { readFileSync, writeFileSync } from "node:fs";
+import { join } from "node:path";
+import { test } from "node:test";
+import { installPackage, readmeBlocks, referencePlane, table1, top } from "./helpers.mjs";
+
+const { app, files } = installPackage();
+const run = (code) => {
+  const file = join(app, `script-${Math.random().toString(36).slice(2)}.mjs`);
+  writeFileSync(file, code);
+  return execFileSync("node", [file], { cwd: app, encoding: "utf8" });
+};
+const init = `import { readFileSync } from "node:fs";
+import { initSync, Surface, HeightField } from "raglines";
+initSync({ module: readFileSync(new URL(import.meta.resolve("raglines/raglines_bg.wasm"))) });
+`;
+
+test("the package manifest is complete and matches Cargo.toml", () => {
+  const manifest = JSON.parse(readFileSync(join(app, "node_modules", "raglines", "package.json"), "utf8"));
+  const version = /^version = "(.*)"/m.exec(readFileSync(join(top, "Cargo.toml"), "utf8"))[1];
+  assert.equal(manifest.name, "raglines");
+  assert.equal(manifest.version, version);
+  assert.equal(manifest.type, "module");
+  assert.equal(manifest.exports["."].types, "./raglines.d.ts");
+  assert.equal(manifest.sideEffects, false);
+  assert.deepEqual([...files].sort(), [...manifest.files, "package.json"].sort());
+  const types = readFileSync(join(app, "node_modules", "raglines", "raglines.d.ts"), "utf8");
+  for (const piece of ["export class Surface", "export class HeightField", "evaluateGrid(nu: number, nv: number): Mesh", "export interface SurfaceOptions", "lineCount", "free(): void"]) {
+    assert.ok(types.includes(piece), `raglines.d.ts lacks ${piece}`);
+  }
+});
+
+test("Table 1 evaluates in Node to the float64 reference", () => {
+  const t = table1();
+  const out = run(`${init}
+const t = ${JSON.stringify(t)};
+const s = new Surface({ p0: new Float32Array(t.p0), p1: t.p1 }, { sigma: 0.05 });
+const mesh = s.evaluateGrid(9, 7);
+const at = s.evaluateAt([0.5, 0.1, 0.77], [0.5, 0.9, 0.3]);
+s.sigma = 0.02;
+const sharper = s.evaluateAt([0.5], [0.5]);
+console.log(JSON.stringify({ n: s.lineCount, positions: [...mesh.positions], normals: mesh.normals.length, indices: mesh.indices.length, nu: mesh.nu, nv: mesh.nv, at: [...at], sharper: [...sharper] }));
+s.free();`);
+  const r = JSON.parse(out);
+  assert.equal(r.n, 7);
+  assert.deepEqual([r.nu, r.nv, r.normals, r.indices], [9, 7, 3 * 63, 6 * 8 * 6]);
+  const tol = 1e-5 * t.diagonal;
+  const check = (got, u, v, sigma) => {
+    const want = referencePlane(t, sigma, 0.5, u, v);
+    for (let c = 0; c < 3; c++) assert.ok(Math.abs(got[c] - want[c]) <= tol, `(${u}, ${v}) sigma ${sigma}: ${got} vs ${want}`);
+  };
+  for (let j = 0; j < 7; j++) for (let i = 0; i < 9; i++) check(r.positions.slice(3 * (j * 9 + i)), i / 8, j / 6, 0.05);
+  [[0.5, 0.5], [0.1, 0.9], [0.77, 0.3]].forEach(([u, v], k) => check(r.at.slice(3 * k), u, v, 0.05));
+  check(r.sharper, 0.5, 0.5, 0.02);
+});
+
+test("bad input throws an Error naming the argument, and the module keeps working", () => {
+  const out = run(`${init}
+const p0 = [0, 0, 0, 1, 0, 1], p1 = [1, 1, 0, 0, 1, 1];
+const messages = [];
+const attempt = (f) => { try { f(); messages.push(null); } catch (e) { messages.push([e instanceof Error, e.message]); } };
+attempt(() => new Surface({ p0, p1: [1, 2, 3] }, { sigma: 0.1 }));
+attempt(() => new Surface({ p0: [], p1: [] }, { sigma: 0.1 }));
+attempt(() => new Surface({ p0: [0, NaN, 0, 1, 0, 1], p1 }, { sigma: 0.1 }));
+attempt(() => new Surface({ p0, p1 }, { sigma: 0 }));
+attempt(() => new Surface({ p0, p1 }, { sigma: 0.1, topology: "sphere" }));
+const s = new Surface({ p0, p1 }, { sigma: 0.1 });
+const before = [...s.evaluateAt([0.3], [0.6])];
+attempt(() => s.evaluateGrid(1, 10));
+attempt(() => s.evaluateGrid(10, 99999));
+attempt(() => { s.sigma = -1; });
+attempt(() => new HeightField({ p0, p1 }, {}));
+console.log(JSON.stringify({ messages, same: JSON.stringify(before) === JSON.stringify([...s.evaluateAt([0.3], [0.6])]), sigma: s.sigma }));`);
+  const r = JSON.parse(out);
+  const expected = [["p1", "does not match p0"], ["N = 0"], ["p0[1]", "NaN"], ["sigma", "> 0"], ["topology", "sphere"], ["nu", "from 2 to 4096"], ["nv", "99999"], ["sigma", "-1"], ["options.sigma", "required"]];
+  assert.equal(r.messages.length, expected.length);
+  r.messages.forEach((m, k) => {
+    assert.ok(m, `case ${k} did not throw`);
+    assert.equal(m[0], true, `case ${k} threw a non-Error`);
+    for (const word of expected[k]) assert.ok(m[1].includes(word), `case ${k}: ${m[1]} lacks ${word}`);
+  });
+  assert.equal(r.same, true);
+  assert.equal(r.sigma, 0.1);
+});
+
+test("the README's Node example works as written", () => {
+  const node = readmeBlocks("js").find((b) => b.includes("initSync"));
+  assert.ok(node, "README has a Node example");
+  assert.match(run(node), /Float32Array\(1\) \[ 2\.5 \]/);
+});
