@@ -120,7 +120,7 @@ tests! {
 
     fn height_field_matches_reference_over_sigma_sweep() {
         let f = fixture("table1");
-        let (p0, p1, _) = fixture_arrays(&f.json);
+        let FlatLines { p0, p1, .. } = fixture_arrays(&f.json);
         // The height field's domain is the xy bounding box, 100 wide: sigma 0.01 to 1000.
         let mut rng = Rng::new(5);
         let points: Vec<DVec2> = (0..60).map(|_| rng.vec2(-60.0, 60.0)).chain([DVec2::new(400.0, -300.0)]).collect();

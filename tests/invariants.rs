@@ -125,7 +125,7 @@ tests! {
         }
         // A height field moves with rotations about z and translations: f'(R q + t) = f(q) + tz.
         let f = fixture("table1");
-        let (p0, p1, _) = fixture_arrays(&f.json);
+        let FlatLines { p0, p1, .. } = fixture_arrays(&f.json);
         let turn = DMat3::from_rotation_z(0.9);
         let shift = DVec3::new(7.0, -4.0, 2.5);
         let moved = |flat: &[f64]| -> Vec<f64> {

@@ -59,7 +59,7 @@ fn assert_error<T>(result: Result<T, JsError>, words: &[&str]) {
 
 /// Table 4 (torus) as flat arrays, rounded to f32 so typed and plain inputs carry equal values.
 fn table4() -> [Vec<f64>; 4] {
-    let (p0, p1, uv) = fixture_arrays(&fixture("table4").json);
+    let FlatLines { p0, p1, uv } = fixture_arrays(&fixture("table4").json);
     let (uv0, uv1) = uv.unwrap();
     [p0, p1, uv0, uv1].map(|a| a.iter().map(|&x| x as f32 as f64).collect())
 }
@@ -309,7 +309,7 @@ fn every_bad_input_throws_an_error_naming_the_argument_and_the_instance_keeps_wo
 #[wasm_bindgen_test::wasm_bindgen_test]
 fn the_height_field_api_matches_the_core() {
     let f = fixture("table1");
-    let (p0, p1, _) = fixture_arrays(&f.json);
+    let FlatLines { p0, p1, .. } = fixture_arrays(&f.json);
     let lines = object(&[("p0", plain(&p0)), ("p1", f32s(&p1))]);
     let mut h = JsHeightField::new(lines.clone(), object(&[("sigma", 5.0.into())])).unwrap();
     let native = HeightField::from_arrays(&p0, &p1, Smoothness::new(5.0).unwrap()).unwrap();

@@ -54,7 +54,7 @@ tests! {
                 assert_close3(&format!("sigma={} q={q}", s.smoothness().sigma), b, a * mirror, 1e-9 * f.lines.diagonal());
             }
         }
-        let (p0, p1, _) = fixture_arrays(&f.json);
+        let FlatLines { p0, p1, .. } = fixture_arrays(&f.json);
         let field = HeightField::from_arrays(&p0, &p1, Smoothness::new(f.height_field_sigmas[0]).unwrap()).unwrap();
         for _ in 0..40 {
             let q = rng.vec2(-50.0, 50.0);

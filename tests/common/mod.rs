@@ -97,73 +97,59 @@ fn floats(v: &Value) -> Vec<f64> {
         .unwrap_or_default()
 }
 
-/// Flat `p0, p1` (and `uv0, uv1` when the fixture has them) arrays of a fixture's lines.
-pub fn fixture_arrays(json: &Value) -> (Vec<f64>, Vec<f64>, Option<(Vec<f64>, Vec<f64>)>) {
-    let segments: Vec<(DVec3, DVec3, Option<(DVec2, DVec2)>)> =
-        if let Some(lines) = json["lines"].as_array() {
-            lines
-                .iter()
-                .map(|l| {
-                    let uv = l.get("uv0").map(|uv0| (vec2(uv0), vec2(&l["uv1"])));
-                    (vec3(&l["p0"]), vec3(&l["p1"]), uv)
-                })
-                .collect()
-        } else {
-            // Points and an edge list, numbered from 1 as in the paper.
-            let points = json["points"].as_array().unwrap();
-            json["edges"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(|e| {
-                    let a = &points[e[0].as_u64().unwrap() as usize - 1];
-                    let b = &points[e[1].as_u64().unwrap() as usize - 1];
-                    (
-                        vec3(&a["p"]),
-                        vec3(&b["p"]),
-                        Some((vec2(&a["uv"]), vec2(&b["uv"]))),
-                    )
-                })
-                .collect()
-        };
-    let flat3 = |f: &dyn Fn(&(DVec3, DVec3, Option<(DVec2, DVec2)>)) -> DVec3| {
-        segments
-            .iter()
-            .flat_map(|s| f(s).to_array())
-            .collect::<Vec<f64>>()
+/// A fixture's lines as the flat arrays of the JS API.
+pub struct FlatLines {
+    pub p0: Vec<f64>,
+    pub p1: Vec<f64>,
+    /// `uv0, uv1`, when the fixture gives parameters.
+    pub uv: Option<(Vec<f64>, Vec<f64>)>,
+}
+
+/// Flat arrays of a fixture's lines: from its `lines`, or from its `points` and `edges`
+/// (numbered from 1, as in the paper's Table 4).
+pub fn fixture_arrays(json: &Value) -> FlatLines {
+    let mut flat = FlatLines {
+        p0: Vec::new(),
+        p1: Vec::new(),
+        uv: None,
     };
-    let p0 = flat3(&|s| s.0);
-    let p1 = flat3(&|s| s.1);
-    let uv = if segments[0].2.is_some() {
-        let flat2 = |first: bool| {
-            segments
-                .iter()
-                .flat_map(|s| {
-                    let (a, b) = s.2.unwrap();
-                    if first {
-                        a.to_array()
-                    } else {
-                        b.to_array()
-                    }
-                })
-                .collect::<Vec<f64>>()
-        };
-        Some((flat2(true), flat2(false)))
+    let mut uv0 = Vec::new();
+    let mut uv1 = Vec::new();
+    let mut push = |p0: &Value, p1: &Value, uv: Option<(&Value, &Value)>| {
+        flat.p0.extend(vec3(p0).to_array());
+        flat.p1.extend(vec3(p1).to_array());
+        if let Some((a, b)) = uv {
+            uv0.extend(vec2(a).to_array());
+            uv1.extend(vec2(b).to_array());
+        }
+    };
+    if let Some(lines) = json["lines"].as_array() {
+        for l in lines {
+            push(&l["p0"], &l["p1"], l.get("uv0").map(|uv0| (uv0, &l["uv1"])));
+        }
     } else {
-        None
-    };
-    (p0, p1, uv)
+        let points = json["points"].as_array().unwrap();
+        for e in json["edges"].as_array().unwrap() {
+            let a = &points[e[0].as_u64().unwrap() as usize - 1];
+            let b = &points[e[1].as_u64().unwrap() as usize - 1];
+            push(&a["p"], &b["p"], Some((&a["uv"], &b["uv"])));
+        }
+    }
+    if !uv0.is_empty() {
+        flat.uv = Some((uv0, uv1));
+    }
+    flat
 }
 
 pub fn fixture(name: &'static str) -> Fixture {
     let json: Value = serde_json::from_str(fixture_text(name)).unwrap();
     let topology: Topology = json["topology"].as_str().unwrap().parse().unwrap();
-    let (p0, p1, uv) = fixture_arrays(&json);
+    let flat = fixture_arrays(&json);
     let arrays = LineArrays {
-        p0: &p0,
-        p1: &p1,
-        uv0: uv.as_ref().map(|(a, _)| a.as_slice()),
-        uv1: uv.as_ref().map(|(_, b)| b.as_slice()),
+        p0: &flat.p0,
+        p1: &flat.p1,
+        uv0: flat.uv.as_ref().map(|(a, _)| a.as_slice()),
+        uv1: flat.uv.as_ref().map(|(_, b)| b.as_slice()),
     };
     let lines = LineSet::from_arrays(&arrays, topology, None).unwrap();
     Fixture {
