@@ -61,7 +61,7 @@ pkg: tools
 	rm -rf pkg
 	wasm-bindgen --target web --out-dir pkg --out-name raglines target/$(TARGET)/release/raglines.wasm
 	node -e '$(MAKE_PACKAGE_JSON)'
-	cp README.md pkg/README.md
+	cp src/js/workers.js src/js/workers.d.ts src/js/worker.js README.md pkg/
 
 js-test: pkg js-deps browser
 	node --test tests/js/

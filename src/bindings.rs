@@ -1,7 +1,10 @@
 //! The JavaScript API of SPEC.md: thin wasm-bindgen newtypes over the core, converting
 //! typed arrays and options objects in, and the core's [`Error`] into a JS `Error` out.
 
-use crate::{grid, Error, HeightField, LineArrays, LineSet, PlanarDomain, Smoothness, Surface};
+use crate::{
+    grid, Error, HeightField, LineArrays, LineSet, PlanarDomain, Smoothness, Surface, Topology,
+};
+use core::ops::Range;
 use js_sys::{Array, Float32Array, Float64Array, Object, Reflect, Uint32Array};
 use serde::de::DeserializeOwned;
 use wasm_bindgen::prelude::*;
@@ -48,6 +51,14 @@ export interface Mesh {
   positions: Float32Array;
   normals: Float32Array;
   indices: Uint32Array;
+  nu: number;
+  nv: number;
+}
+
+/** Some rows of a Mesh: positions and normals of rows rowStart..rowEnd, no indices. */
+export interface GridRows {
+  positions: Float32Array;
+  normals: Float32Array;
   nu: number;
   nv: number;
 }
@@ -286,21 +297,80 @@ impl JsSurface {
     /// triangles. Each resolution is an integer from 2 (3 on a periodic axis) to 4096.
     #[wasm_bindgen(js_name = evaluateGrid, unchecked_return_type = "Mesh")]
     pub fn evaluate_grid(&self, nu: f64, nv: f64) -> Result<JsValue, JsError> {
-        let topology = self.inner.lines().topology();
-        let nu = grid::resolution("nu", nu, topology.periodic_u()).map_err(js_error)?;
-        let nv = grid::resolution("nv", nv, topology.periodic_v()).map_err(js_error)?;
+        let (nu, nv) = self.resolutions(nu, nv)?;
         let mesh = self.inner.evaluate_grid(nu, nv).map_err(js_error)?;
-        let object = Object::new();
-        let set =
-            |key: &str, value: JsValue| Reflect::set(&object, &JsValue::from_str(key), &value);
-        set("positions", f32_array(&mesh.positions).into())
-            .and(set("normals", f32_array(&mesh.normals).into()))
-            .and(set("indices", Uint32Array::from(&mesh.indices[..]).into()))
-            .and(set("nu", JsValue::from(mesh.nu as u32)))
-            .and(set("nv", JsValue::from(mesh.nv as u32)))
-            .map_err(|_| JsError::new("evaluateGrid: could not build the mesh object"))?;
-        Ok(object.into())
+        mesh_object(&mesh.positions, &mesh.normals, Some(&mesh.indices), nu, nv)
     }
+
+    /// Rows rowStart..rowEnd (v indices) of evaluateGrid(nu, nv), without indices: the piece
+    /// one worker computes. Row j starts at vertex (j - rowStart) * nu of the result.
+    #[wasm_bindgen(js_name = evaluateGridRows, unchecked_return_type = "GridRows")]
+    pub fn evaluate_grid_rows(
+        &self,
+        nu: f64,
+        nv: f64,
+        row_start: f64,
+        row_end: f64,
+    ) -> Result<JsValue, JsError> {
+        let (nu, nv) = self.resolutions(nu, nv)?;
+        let rows = row_range(row_start, row_end)?;
+        let part = self.inner.evaluate_rows(nu, nv, rows).map_err(js_error)?;
+        mesh_object(&part.positions, &part.normals, None, nu, nv)
+    }
+}
+
+impl JsSurface {
+    fn resolutions(&self, nu: f64, nv: f64) -> Result<(usize, usize), JsError> {
+        let topology = self.inner.lines().topology();
+        Ok((
+            grid::resolution("nu", nu, topology.periodic_u()).map_err(js_error)?,
+            grid::resolution("nv", nv, topology.periodic_v()).map_err(js_error)?,
+        ))
+    }
+}
+
+/// Reads a row range from JS numbers: whole numbers, start <= end (the grid checks the end).
+fn row_range(start: f64, end: f64) -> Result<Range<usize>, JsError> {
+    let whole = |x: f64| x.fract() == 0.0 && x >= 0.0 && x <= u32::MAX as f64;
+    if whole(start) && whole(end) && start <= end {
+        Ok(start as usize..end as usize)
+    } else {
+        Err(JsError::new(&format!(
+            "rows: {start}..{end} is not a range of whole row numbers"
+        )))
+    }
+}
+
+/// A `Mesh` (or, without indices, `GridRows`) object of typed arrays.
+fn mesh_object(
+    positions: &[f32],
+    normals: &[f32],
+    indices: Option<&[u32]>,
+    nu: usize,
+    nv: usize,
+) -> Result<JsValue, JsError> {
+    let object = Object::new();
+    let set = |key: &str, value: JsValue| Reflect::set(&object, &JsValue::from_str(key), &value);
+    set("positions", f32_array(positions).into())
+        .and(set("normals", f32_array(normals).into()))
+        .and(match indices {
+            Some(indices) => set("indices", Uint32Array::from(indices).into()),
+            None => Ok(true),
+        })
+        .and(set("nu", JsValue::from(nu as u32)))
+        .and(set("nv", JsValue::from(nv as u32)))
+        .map_err(|_| JsError::new("could not build the mesh object"))?;
+    Ok(object.into())
+}
+
+/// The triangle indices of an nu x nv grid on a topology, as in `evaluateGrid`'s mesh: for
+/// assembling a grid whose rows were evaluated elsewhere.
+#[wasm_bindgen(js_name = gridIndices)]
+pub fn grid_indices(nu: f64, nv: f64, topology: &str) -> Result<Uint32Array, JsError> {
+    let topology: Topology = topology.parse().map_err(js_error)?;
+    let nu = grid::resolution("nu", nu, topology.periodic_u()).map_err(js_error)?;
+    let nv = grid::resolution("nv", nv, topology.periodic_v()).map_err(js_error)?;
+    Ok(Uint32Array::from(&grid::triangles(nu, nv, topology)[..]))
 }
 
 /// A single-valued height field z = f(x, y) over 3-D lines. Free it with `.free()` when done.
@@ -389,11 +459,65 @@ impl JsHeightField {
         nx: f64,
         ny: f64,
     ) -> Result<Float32Array, JsError> {
-        let domain = PlanarDomain::new(xmin, xmax, ymin, ymax).map_err(js_error)?;
-        let nx = grid::resolution("nx", nx, false).map_err(js_error)?;
-        let ny = grid::resolution("ny", ny, false).map_err(js_error)?;
+        let (domain, nx, ny) = height_grid(xmin, xmax, ymin, ymax, nx, ny)?;
         Ok(f32_array(
             &self.inner.evaluate_grid(domain, nx, ny).map_err(js_error)?,
         ))
     }
+
+    /// The same grid as a Mesh for drawing: positions (x, y, f(x, y)), analytic normals
+    /// (pointing up) and triangles.
+    #[wasm_bindgen(js_name = evaluateMesh, unchecked_return_type = "Mesh")]
+    #[allow(clippy::too_many_arguments)]
+    pub fn evaluate_mesh(
+        &self,
+        xmin: f64,
+        xmax: f64,
+        ymin: f64,
+        ymax: f64,
+        nx: f64,
+        ny: f64,
+    ) -> Result<JsValue, JsError> {
+        let (domain, nx, ny) = height_grid(xmin, xmax, ymin, ymax, nx, ny)?;
+        let mesh = self.inner.evaluate_mesh(domain, nx, ny).map_err(js_error)?;
+        mesh_object(&mesh.positions, &mesh.normals, Some(&mesh.indices), nx, ny)
+    }
+
+    /// Rows rowStart..rowEnd (y indices) of evaluateMesh, without indices.
+    #[wasm_bindgen(js_name = evaluateMeshRows, unchecked_return_type = "GridRows")]
+    #[allow(clippy::too_many_arguments)]
+    pub fn evaluate_mesh_rows(
+        &self,
+        xmin: f64,
+        xmax: f64,
+        ymin: f64,
+        ymax: f64,
+        nx: f64,
+        ny: f64,
+        row_start: f64,
+        row_end: f64,
+    ) -> Result<JsValue, JsError> {
+        let (domain, nx, ny) = height_grid(xmin, xmax, ymin, ymax, nx, ny)?;
+        let rows = row_range(row_start, row_end)?;
+        let part = self
+            .inner
+            .evaluate_mesh_rows(domain, nx, ny, rows)
+            .map_err(js_error)?;
+        mesh_object(&part.positions, &part.normals, None, nx, ny)
+    }
+}
+
+/// Reads a height field's grid arguments.
+fn height_grid(
+    xmin: f64,
+    xmax: f64,
+    ymin: f64,
+    ymax: f64,
+    nx: f64,
+    ny: f64,
+) -> Result<(PlanarDomain, usize, usize), JsError> {
+    let domain = PlanarDomain::new(xmin, xmax, ymin, ymax).map_err(js_error)?;
+    let nx = grid::resolution("nx", nx, false).map_err(js_error)?;
+    let ny = grid::resolution("ny", ny, false).map_err(js_error)?;
+    Ok((domain, nx, ny))
 }

@@ -65,6 +65,15 @@ pub enum Error {
         /// The largest allowed value.
         max: usize,
     },
+    /// A range of grid rows that does not lie within the grid.
+    Rows {
+        /// First row asked for.
+        start: usize,
+        /// One past the last row asked for.
+        end: usize,
+        /// Rows in the grid.
+        rows: usize,
+    },
     /// Two arrays of sample coordinates with different lengths.
     SampleMismatch {
         /// Length of the first coordinate array.
@@ -112,6 +121,10 @@ impl fmt::Display for Error {
             Error::Resolution { argument, value, min, max } => write!(
                 f,
                 "{argument}: resolution must be an integer from {min} to {max}, got {value}"
+            ),
+            Error::Rows { start, end, rows } => write!(
+                f,
+                "rows: {start}..{end} is not a range of rows within a grid of {rows} rows"
             ),
             Error::SampleMismatch { first, second } => write!(
                 f,

@@ -1,6 +1,8 @@
 //! Regular grids of parameter samples and their triangles, with periodic axes wrapped.
 
 use crate::{Error, Topology};
+use core::ops::Range;
+use glam::DVec3;
 
 /// The largest resolution per axis that grids accept.
 pub const MAX_RESOLUTION: usize = 4096;
@@ -25,6 +27,43 @@ pub struct Mesh {
     pub nu: usize,
     /// Samples along v.
     pub nv: usize,
+}
+
+/// Positions and normals of some rows of a grid, laid out as in [`Mesh`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GridRows {
+    /// `x, y, z` per vertex.
+    pub positions: Vec<f32>,
+    /// Unit normal per vertex, `(0, 0, 0)` where undefined.
+    pub normals: Vec<f32>,
+}
+
+impl GridRows {
+    pub(crate) fn with_capacity(vertices: usize) -> Self {
+        GridRows {
+            positions: Vec::with_capacity(3 * vertices),
+            normals: Vec::with_capacity(3 * vertices),
+        }
+    }
+
+    pub(crate) fn push(&mut self, position: DVec3, normal: DVec3) {
+        self.positions
+            .extend_from_slice(&position.as_vec3().to_array());
+        self.normals.extend_from_slice(&normal.as_vec3().to_array());
+    }
+}
+
+/// Checks a range of rows of a grid with `n` rows: `start <= end <= n`.
+pub fn check_rows(rows: &Range<usize>, n: usize) -> Result<(), Error> {
+    if rows.start <= rows.end && rows.end <= n {
+        Ok(())
+    } else {
+        Err(Error::Rows {
+            start: rows.start,
+            end: rows.end,
+            rows: n,
+        })
+    }
 }
 
 /// Checks a resolution: an integer from 2 (3 on a periodic axis, where 2 samples would make

@@ -1,9 +1,12 @@
 //! The single-valued surface z = f(x, y) of the paper's eq. (11).
 
-use crate::grid;
+use crate::grid::{self, GridRows};
 use crate::surface::check_samples;
-use crate::{Error, LineArrays, LineSet, PlanarDomain, Smoothness, Surface, Topology};
-use glam::DVec2;
+use crate::{
+    Error, LineArrays, LineSet, Mesh, PlanarDomain, Sample, Smoothness, Surface, Topology,
+};
+use core::ops::Range;
+use glam::{DVec2, DVec3};
 
 /// A height field over 3-D lines: `f(x, y) = sum K_i z_i / sum K_i` with `q = (x, y)` in data
 /// units and sigma in data units. It has flat spots along the lines at small sigma, as the
@@ -68,16 +71,64 @@ impl HeightField {
         nx: usize,
         ny: usize,
     ) -> Result<Vec<f32>, Error> {
+        let mut out = Vec::with_capacity(nx * ny);
+        self.for_each_sample(domain, nx, ny, 0..ny, |_, _, sample| {
+            out.push(sample.position.z as f32)
+        })?;
+        Ok(out)
+    }
+
+    /// The height field as a triangle mesh over the grid of [`HeightField::evaluate_grid`]:
+    /// positions `(x, y, f(x, y))`, analytic normals `normalize(-df/dx, -df/dy, 1)` (always
+    /// defined, pointing up), and the triangles of the plane (layout on [`Mesh`]).
+    pub fn evaluate_mesh(&self, domain: PlanarDomain, nx: usize, ny: usize) -> Result<Mesh, Error> {
+        let rows = self.evaluate_mesh_rows(domain, nx, ny, 0..ny)?;
+        Ok(Mesh {
+            positions: rows.positions,
+            normals: rows.normals,
+            indices: grid::triangles(nx, ny, Topology::Plane),
+            nu: nx,
+            nv: ny,
+        })
+    }
+
+    /// Rows `rows` (y indices) of [`HeightField::evaluate_mesh`], for splitting across workers.
+    pub fn evaluate_mesh_rows(
+        &self,
+        domain: PlanarDomain,
+        nx: usize,
+        ny: usize,
+        rows: Range<usize>,
+    ) -> Result<GridRows, Error> {
+        let mut out = GridRows::with_capacity(nx * rows.len());
+        self.for_each_sample(domain, nx, ny, rows, |x, y, s| {
+            let normal = DVec3::new(-s.du.z, -s.dv.z, 1.0).normalize();
+            out.push(DVec3::new(x, y, s.position.z), normal);
+        })?;
+        Ok(out)
+    }
+
+    /// Validates a grid and visits the samples of some of its rows, row by row.
+    fn for_each_sample(
+        &self,
+        domain: PlanarDomain,
+        nx: usize,
+        ny: usize,
+        rows: Range<usize>,
+        mut visit: impl FnMut(f64, f64, Sample),
+    ) -> Result<(), Error> {
         let domain = PlanarDomain::new(domain.x_min, domain.x_max, domain.y_min, domain.y_max)?;
         let nx = grid::resolution("nx", nx as f64, false)?;
         let ny = grid::resolution("ny", ny as f64, false)?;
-        let mut out = Vec::with_capacity(nx * ny);
-        for t in grid::axis(ny, false) {
+        grid::check_rows(&rows, ny)?;
+        let ys: Vec<f64> = grid::axis(ny, false).collect();
+        for &t in &ys[rows] {
             let y = domain.y_min + t * (domain.y_max - domain.y_min);
             for s in grid::axis(nx, false) {
-                out.push(self.height(domain.x_min + s * (domain.x_max - domain.x_min), y) as f32);
+                let x = domain.x_min + s * (domain.x_max - domain.x_min);
+                visit(x, y, self.surface.evaluate(DVec2::new(x, y)));
             }
         }
-        Ok(out)
+        Ok(())
     }
 }

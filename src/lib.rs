@@ -37,7 +37,7 @@ mod topology;
 pub mod bindings;
 
 pub use error::Error;
-pub use grid::Mesh;
+pub use grid::{GridRows, Mesh};
 pub use height_field::HeightField;
 pub use lines::{Line, LineArrays, LineGeometry, LineSet};
 pub use parametrize::PlanarDomain;

@@ -1,8 +1,9 @@
 //! The parametric surface F(u, v) over a line set: the crate's main entry point.
 
-use crate::grid::{self, Mesh};
+use crate::grid::{self, GridRows, Mesh};
 use crate::kernel::Prepared;
 use crate::{Error, LineSet, Sample, Smoothness};
+use core::ops::Range;
 use glam::DVec2;
 
 /// A surface fitted to a line set at a smoothness, ready to evaluate.
@@ -84,25 +85,40 @@ impl Surface {
     /// and triangles (layout on [`Mesh`]). Resolutions run from 2 (3 on periodic axes) to
     /// [`grid::MAX_RESOLUTION`].
     pub fn evaluate_grid(&self, nu: usize, nv: usize) -> Result<Mesh, Error> {
+        let rows = self.evaluate_rows(nu, nv, 0..nv)?;
         let topology = self.lines.topology();
-        let nu = grid::resolution("nu", nu as f64, topology.periodic_u())?;
-        let nv = grid::resolution("nv", nv as f64, topology.periodic_v())?;
-        let mut positions = Vec::with_capacity(3 * nu * nv);
-        let mut normals = Vec::with_capacity(3 * nu * nv);
-        for v in grid::axis(nv, topology.periodic_v()) {
-            for u in grid::axis(nu, topology.periodic_u()) {
-                let sample = self.evaluate(DVec2::new(u, v));
-                positions.extend_from_slice(&sample.position.as_vec3().to_array());
-                normals.extend_from_slice(&sample.normal().as_vec3().to_array());
-            }
-        }
         Ok(Mesh {
-            positions,
-            normals,
+            positions: rows.positions,
+            normals: rows.normals,
             indices: grid::triangles(nu, nv, topology),
             nu,
             nv,
         })
+    }
+
+    /// Rows `rows` (v indices) of the `nu x nv` grid of [`Surface::evaluate_grid`]: the piece a
+    /// worker computes when a grid is split by rows. Row `j` starts at vertex
+    /// `(j - rows.start) * nu` of the result.
+    pub fn evaluate_rows(
+        &self,
+        nu: usize,
+        nv: usize,
+        rows: Range<usize>,
+    ) -> Result<GridRows, Error> {
+        let topology = self.lines.topology();
+        let nu = grid::resolution("nu", nu as f64, topology.periodic_u())?;
+        let nv = grid::resolution("nv", nv as f64, topology.periodic_v())?;
+        grid::check_rows(&rows, nv)?;
+        let us: Vec<f64> = grid::axis(nu, topology.periodic_u()).collect();
+        let vs: Vec<f64> = grid::axis(nv, topology.periodic_v()).collect();
+        let mut out = GridRows::with_capacity(nu * rows.len());
+        for &v in &vs[rows] {
+            for &u in &us {
+                let sample = self.evaluate(DVec2::new(u, v));
+                out.push(sample.position, sample.normal());
+            }
+        }
+        Ok(out)
     }
 }
 

@@ -347,3 +347,45 @@ tests! {
         assert_eq!(s.evaluate(q), fresh.evaluate(q));
     }
 }
+
+tests! {
+    fn grids_split_by_rows_join_into_the_whole_grid() {
+        let f = fixture("table4");
+        let s = surface(&f.lines, 0.07);
+        let whole = s.evaluate_grid(13, 10).unwrap();
+        let mut positions = Vec::new();
+        let mut normals = Vec::new();
+        for rows in [0..3, 3..3, 3..7, 7..10] {
+            let part = s.evaluate_rows(13, 10, rows).unwrap();
+            positions.extend(part.positions);
+            normals.extend(part.normals);
+        }
+        assert_eq!((positions, normals), (whole.positions, whole.normals));
+        assert!(s.evaluate_rows(13, 10, 4..11).is_err());
+    }
+
+    fn height_field_meshes_carry_heights_and_upward_analytic_normals() {
+        let f = fixture("table1");
+        let FlatLines { p0, p1, .. } = fixture_arrays(&f.json);
+        let field = HeightField::from_arrays(&p0, &p1, Smoothness::new(5.0).unwrap()).unwrap();
+        let domain = raglines::PlanarDomain::new(-50.0, 50.0, -40.0, 40.0).unwrap();
+        let mesh = field.evaluate_mesh(domain, 11, 9).unwrap();
+        let heights = field.evaluate_grid(domain, 11, 9).unwrap();
+        assert_eq!(mesh.indices, grid::triangles(11, 9, Topology::Plane));
+        for j in 0..9 {
+            for i in 0..11 {
+                let k = j * 11 + i;
+                let (x, y) = (-50.0 + 10.0 * i as f64, -40.0 + 10.0 * j as f64);
+                let p = &mesh.positions[3 * k..3 * k + 3];
+                assert_eq!(p, &[x as f32, y as f32, heights[k]]);
+                // Normal from central differences of the height: (-fx, -fy, 1), normalized.
+                let h = 1e-4;
+                let fx = (field.height(x + h, y) - field.height(x - h, y)) / (2.0 * h);
+                let fy = (field.height(x, y + h) - field.height(x, y - h)) / (2.0 * h);
+                let expected = DVec3::new(-fx, -fy, 1.0).normalize();
+                let n = DVec3::new(mesh.normals[3 * k] as f64, mesh.normals[3 * k + 1] as f64, mesh.normals[3 * k + 2] as f64);
+                assert!(angle_degrees(n, expected) < 0.01, "({x}, {y}): {n} vs {expected}");
+            }
+        }
+    }
+}

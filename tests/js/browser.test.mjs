@@ -5,7 +5,7 @@ import { writeFileSync } from "node:fs";
 import { join } from "node:path";
 import { after, before, test } from "node:test";
 import { demoMounts, serve } from "../../www/serve.mjs";
-import { installPackage, launchChromium, readmeBlocks, referencePlane, table1, top } from "./helpers.mjs";
+import { fixture, installPackage, launchChromium, readmeBlocks, referencePlane, table1, top } from "./helpers.mjs";
 
 let browser, server, url;
 
@@ -16,7 +16,7 @@ before(async () => {
   writeFileSync(
     join(app, "index.html"),
     `<!doctype html><meta charset="utf-8"><title>raglines package test</title><link rel="icon" href="data:,">
-<script type="importmap">{ "imports": { "raglines": "./node_modules/raglines/raglines.js" } }</script>
+<script type="importmap">{ "imports": { "raglines": "./node_modules/raglines/raglines.js", "raglines/": "./node_modules/raglines/" } }</script>
 <script type="module">
 ${example}
 window.done = true;
@@ -94,4 +94,55 @@ test("the demo page shows Table 1's surface with no console error", async () => 
     await page.close();
     demo.server.close();
   }
+});
+
+test("SurfaceWorkers split a grid across workers and give the single-threaded mesh", async () => {
+  const page = await browser.newPage();
+  const errors = [];
+  page.on("pageerror", (e) => errors.push(String(e)));
+  await page.goto(url);
+  await page.waitForFunction(() => window.done === true);
+  const t4 = fixture("table4");
+  const points = t4.points;
+  const lines = {
+    p0: t4.edges.flatMap(([a]) => points[a - 1].p), p1: t4.edges.flatMap(([, b]) => points[b - 1].p),
+    uv0: t4.edges.flatMap(([a]) => points[a - 1].uv), uv1: t4.edges.flatMap(([, b]) => points[b - 1].uv),
+  };
+  const r = await page.evaluate(async (lines) => {
+    const { Surface, HeightField } = await import("raglines");
+    const { SurfaceWorkers } = await import("raglines/workers.js");
+    const same = (a, b) => a.length === b.length && a.every((x, i) => Object.is(x, b[i]));
+    const sameMesh = (a, b) => ["positions", "normals", "indices"].every((k) => same(a[k], b[k])) && a.nu === b.nu && a.nv === b.nv;
+    const pool = await SurfaceWorkers.create({ workers: 2 });
+    const options = { topology: "torus", sigma: 0.1 };
+    const count = await pool.setSurface(lines, options);
+    const local = new Surface(lines, options);
+    const first = sameMesh(await pool.evaluateGrid(33, 20), local.evaluateGrid(33, 20));
+    await pool.setSmoothness({ sigma: 0.04, stretch: 1 });
+    local.sigma = 0.04; local.stretch = 1;
+    const second = sameMesh(await pool.evaluateGrid(17, 9), local.evaluateGrid(17, 9));
+    const failures = [];
+    for (const attempt of [() => pool.setSmoothness({ sigma: -1 }), () => pool.evaluateGrid(2, 9), () => pool.setSurface({ p0: [1], p1: [] }, { sigma: 1 })]) {
+      try { await attempt(); failures.push(null); } catch (e) { failures.push([e instanceof Error, e.message]); }
+    }
+    // After the errors the pool still holds the last good surface and smoothness.
+    const after = sameMesh(await pool.evaluateGrid(17, 9), local.evaluateGrid(17, 9));
+    const p0 = [-50, -50, 0, 50, -50, 0, 0, 0, 30], p1 = [50, -50, 0, 50, 50, 0, 10, 10, 30];
+    await pool.setHeightField({ p0, p1 }, { sigma: 5 });
+    const field = new HeightField({ p0, p1 }, { sigma: 5 });
+    const height = sameMesh(await pool.evaluateMesh(-50, 50, -50, 50, 21, 13), field.evaluateMesh(-50, 50, -50, 50, 21, 13));
+    pool.terminate();
+    return { count, first, second, failures, after, height, size: pool.size };
+  }, lines);
+  assert.deepEqual(errors, []);
+  assert.equal(r.count, 16);
+  assert.ok(r.first && r.second, "pooled grids equal the single-threaded ones");
+  assert.ok(r.after, "the pool keeps its last good state after errors");
+  assert.ok(r.height, "pooled height-field mesh equals the single-threaded one");
+  const words = [["sigma", "-1"], ["nu", "from 3"], ["p0", "multiple of 3"]];
+  r.failures.forEach((f, k) => {
+    assert.ok(f && f[0], `failure ${k} rejects with an Error`);
+    for (const w of words[k]) assert.ok(f[1].includes(w), `${f[1]} lacks ${w}`);
+  });
+  await page.close();
 });

@@ -1,0 +1,57 @@
+// One evaluation worker of SurfaceWorkers (workers.js): holds a Surface or HeightField built
+// from the lines sent once, and evaluates rows of grids on request. Messages are handled in
+// order, one at a time.
+import init, { gridIndices, HeightField, Surface } from "./raglines.js";
+
+let model = null;
+let queue = Promise.resolve();
+
+const handlers = {
+  async init({ module }) {
+    await init({ module_or_path: module });
+    return {};
+  },
+  lines({ kind, lines, options }) {
+    const next = kind === "heightField" ? new HeightField(lines, options) : new Surface(lines, options);
+    model?.free();
+    model = next;
+    return { lineCount: model.lineCount };
+  },
+  smoothness({ sigma, stretch }) {
+    // Validate both before changing either, so an error leaves the model as it was.
+    const old = { sigma: model.sigma, stretch: model.stretch };
+    try {
+      if (sigma !== undefined) model.sigma = sigma;
+      if (stretch !== undefined) model.stretch = stretch;
+    } catch (error) {
+      model.sigma = old.sigma;
+      model.stretch = old.stretch;
+      throw error;
+    }
+    return {};
+  },
+  rows({ grid, start, end }) {
+    const part = grid.bounds
+      ? model.evaluateMeshRows(...grid.bounds, grid.nu, grid.nv, start, end)
+      : model.evaluateGridRows(grid.nu, grid.nv, start, end);
+    return { positions: part.positions, normals: part.normals };
+  },
+  indices({ nu, nv, topology }) {
+    return { indices: gridIndices(nu, nv, topology) };
+  },
+};
+
+self.onmessage = ({ data }) => {
+  queue = queue.then(async () => {
+    try {
+      if (!model && data.type !== "init" && data.type !== "lines" && data.type !== "indices") {
+        throw new Error("no lines yet: call setSurface or setHeightField first");
+      }
+      const result = await handlers[data.type](data);
+      const transfer = Object.values(result).filter((v) => ArrayBuffer.isView(v)).map((v) => v.buffer);
+      self.postMessage({ id: data.id, result }, transfer);
+    } catch (error) {
+      self.postMessage({ id: data.id, error: String(error?.message ?? error) });
+    }
+  });
+};

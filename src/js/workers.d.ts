@@ -1,0 +1,22 @@
+import type { LineArrays, SurfaceOptions, HeightFieldOptions, Mesh } from "./raglines.js";
+
+/** Evaluates raglines grids across Web Workers, split by rows. */
+export class SurfaceWorkers {
+  /** Starts `workers` module workers (default: one per core, at most 8) and loads the wasm in
+   * each; `wasm` is where raglines_bg.wasm is (default: beside this file) or a compiled module. */
+  static create(options?: { workers?: number; wasm?: URL | string | WebAssembly.Module }): Promise<SurfaceWorkers>;
+  /** Number of workers. */
+  readonly size: number;
+  /** Sends a parametric surface's lines to every worker; resolves to the line count. */
+  setSurface(lines: LineArrays, options: SurfaceOptions): Promise<number>;
+  /** Sends a height field's lines to every worker; resolves to the line count. */
+  setHeightField(lines: { p0: LineArrays["p0"]; p1: LineArrays["p1"] }, options: HeightFieldOptions): Promise<number>;
+  /** Changes sigma and/or stretch everywhere; the lines are not sent again. */
+  setSmoothness(smoothness: { sigma?: number; stretch?: number }): Promise<void>;
+  /** The surface's grid, equal to Surface.evaluateGrid(nu, nv). */
+  evaluateGrid(nu: number, nv: number): Promise<Mesh>;
+  /** The height field's mesh, equal to HeightField.evaluateMesh(...). */
+  evaluateMesh(xmin: number, xmax: number, ymin: number, ymax: number, nx: number, ny: number): Promise<Mesh>;
+  /** Stops the workers; pending promises reject. */
+  terminate(): void;
+}

@@ -1,0 +1,138 @@
+// SurfaceWorkers: evaluate raglines grids across Web Workers, split by rows.
+//
+//   import init, { SurfaceWorkers } from "raglines/workers.js";
+//   const pool = await SurfaceWorkers.create({ workers: 2 });
+//   await pool.setSurface({ p0, p1, uv0, uv1 }, { topology: "torus", sigma: 0.05 });
+//   const mesh = await pool.evaluateGrid(256, 256);   // same Mesh as Surface.evaluateGrid
+//   await pool.setSmoothness({ sigma: 0.02 });          // the lines are not sent again
+//   pool.terminate();
+//
+// The wasm module is compiled once and shared; each worker gets the lines once per set call;
+// each worker's rows come back as transferred buffers (not copied) and are laid into one mesh.
+// Every method returns a promise; one that fails rejects with an Error naming the problem and
+// leaves the pool working, with the last good state.
+
+/** A sensible default: one worker per core, at most 8. */
+function defaultWorkers() {
+  const cores = globalThis.navigator?.hardwareConcurrency ?? 2;
+  return Math.max(1, Math.min(8, cores));
+}
+
+export class SurfaceWorkers {
+  #workers = [];
+  #pending = new Map();
+  #nextId = 0;
+  #topology = "plane";
+  #indices = new Map();
+
+  /**
+   * Starts `workers` module workers and loads the wasm in each.
+   * @param {{ workers?: number, wasm?: URL | string | WebAssembly.Module }} [options]
+   *   `wasm`: where raglines_bg.wasm is (default: beside this file), or a compiled module.
+   */
+  static async create({ workers = defaultWorkers(), wasm } = {}) {
+    if (!Number.isInteger(workers) || workers < 1 || workers > 64) {
+      throw new Error(`workers: must be an integer from 1 to 64, got ${workers}`);
+    }
+    const module = wasm instanceof WebAssembly.Module
+      ? wasm
+      : await WebAssembly.compileStreaming(fetch(wasm ?? new URL("./raglines_bg.wasm", import.meta.url)));
+    const pool = new SurfaceWorkers();
+    for (let k = 0; k < workers; k++) {
+      const worker = new Worker(new URL("./worker.js", import.meta.url), { type: "module" });
+      worker.onmessage = ({ data }) => pool.#settle(data);
+      worker.onerror = (event) => pool.#fail(new Error(`worker ${k}: ${event.message ?? "failed to start"}`));
+      pool.#workers.push(worker);
+    }
+    await pool.#all(() => ({ type: "init", module }));
+    return pool;
+  }
+
+  /** Number of workers. */
+  get size() {
+    return this.#workers.length;
+  }
+
+  /** Sends the lines of a parametric Surface (same arguments as `new Surface`) to every worker. */
+  async setSurface(lines, options) {
+    const [first] = await this.#all(() => ({ type: "lines", kind: "surface", lines, options }));
+    this.#topology = options?.topology ?? "plane";
+    return first.lineCount;
+  }
+
+  /** Sends the lines of a HeightField (same arguments as `new HeightField`) to every worker. */
+  async setHeightField(lines, options) {
+    const [first] = await this.#all(() => ({ type: "lines", kind: "heightField", lines, options }));
+    this.#topology = "plane";
+    return first.lineCount;
+  }
+
+  /** Changes sigma and/or stretch in every worker; cheap, the lines stay where they are. */
+  async setSmoothness({ sigma, stretch } = {}) {
+    await this.#all(() => ({ type: "smoothness", sigma, stretch }));
+  }
+
+  /** The Surface's grid, as `Surface.evaluateGrid(nu, nv)` returns it. */
+  evaluateGrid(nu, nv) {
+    return this.#grid({ nu, nv });
+  }
+
+  /** The HeightField's mesh, as `HeightField.evaluateMesh(...)` returns it. */
+  evaluateMesh(xmin, xmax, ymin, ymax, nx, ny) {
+    return this.#grid({ nu: nx, nv: ny, bounds: [xmin, xmax, ymin, ymax] });
+  }
+
+  /** Stops the workers; pending promises reject. */
+  terminate() {
+    for (const w of this.#workers) w.terminate();
+    this.#workers = [];
+    this.#fail(new Error("SurfaceWorkers: terminated"));
+  }
+
+  async #grid(grid) {
+    const { nu, nv } = grid;
+    const n = this.#workers.length;
+    // Contiguous bands of rows, one per worker; every worker validates the grid, so a bad
+    // resolution rejects even when its band is empty.
+    const rows = Number.isInteger(nv) && nv > 0 ? nv : 0;
+    const bands = this.#workers.map((_, k) => [k, Math.floor((k * rows) / n), Math.floor(((k + 1) * rows) / n)]);
+    const key = `${nu}x${nv}:${this.#topology}`;
+    const indices = this.#indices.get(key) ?? this.#call(0, { type: "indices", nu, nv, topology: this.#topology })
+      .then((r) => r.indices);
+    this.#indices.set(key, indices);
+    indices.catch(() => this.#indices.delete(key));
+    const parts = await Promise.all(bands.map(([k, start, end]) => this.#call(k, { type: "rows", grid, start, end })));
+    const positions = new Float32Array(3 * nu * nv), normals = new Float32Array(3 * nu * nv);
+    parts.forEach((part, b) => {
+      positions.set(part.positions, 3 * nu * bands[b][1]);
+      normals.set(part.normals, 3 * nu * bands[b][1]);
+    });
+    return { positions, normals, indices: await indices, nu, nv };
+  }
+
+  #call(k, message) {
+    if (!this.#workers[k]) return Promise.reject(new Error("SurfaceWorkers: terminated"));
+    const id = this.#nextId++;
+    return new Promise((resolve, reject) => {
+      this.#pending.set(id, { resolve, reject });
+      this.#workers[k].postMessage({ ...message, id });
+    });
+  }
+
+  #all(message) {
+    return Promise.all(this.#workers.map((_, k) => this.#call(k, message())));
+  }
+
+  #settle({ id, result, error }) {
+    const pending = this.#pending.get(id);
+    if (!pending) return;
+    this.#pending.delete(id);
+    if (error) pending.reject(new Error(error));
+    else pending.resolve(result);
+  }
+
+  #fail(error) {
+    for (const { reject } of this.#pending.values()) reject(error);
+    this.#pending.clear();
+  }
+}
