@@ -39,17 +39,17 @@ pub struct GridRows {
 }
 
 impl GridRows {
-    pub(crate) fn with_capacity(vertices: usize) -> Self {
+    pub(crate) fn zeroed(vertices: usize) -> Self {
         GridRows {
-            positions: Vec::with_capacity(3 * vertices),
-            normals: Vec::with_capacity(3 * vertices),
+            positions: vec![0.0; 3 * vertices],
+            normals: vec![0.0; 3 * vertices],
         }
     }
 
-    pub(crate) fn push(&mut self, position: DVec3, normal: DVec3) {
-        self.positions
-            .extend_from_slice(&position.as_vec3().to_array());
-        self.normals.extend_from_slice(&normal.as_vec3().to_array());
+    pub(crate) fn set(&mut self, vertex: usize, position: DVec3, normal: DVec3) {
+        let k = 3 * vertex;
+        self.positions[k..k + 3].copy_from_slice(&position.as_vec3().to_array());
+        self.normals[k..k + 3].copy_from_slice(&normal.as_vec3().to_array());
     }
 }
 

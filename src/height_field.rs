@@ -2,6 +2,7 @@
 
 use crate::grid::{self, GridRows};
 use crate::surface::check_samples;
+use crate::tiles;
 use crate::{
     Error, LineArrays, LineSet, Mesh, PlanarDomain, Sample, Smoothness, Surface, Topology,
 };
@@ -71,9 +72,9 @@ impl HeightField {
         nx: usize,
         ny: usize,
     ) -> Result<Vec<f32>, Error> {
-        let mut out = Vec::with_capacity(nx * ny);
-        self.for_each_sample(domain, nx, ny, 0..ny, |_, _, sample| {
-            out.push(sample.position.z as f32)
+        let mut out = vec![0.0; nx * ny];
+        self.for_each_sample(domain, nx, ny, 0..ny, |k, _, _, sample| {
+            out[k] = sample.position.z as f32
         })?;
         Ok(out)
     }
@@ -100,35 +101,48 @@ impl HeightField {
         ny: usize,
         rows: Range<usize>,
     ) -> Result<GridRows, Error> {
-        let mut out = GridRows::with_capacity(nx * rows.len());
-        self.for_each_sample(domain, nx, ny, rows, |x, y, s| {
+        let mut out = GridRows::zeroed(nx * rows.len());
+        self.for_each_sample(domain, nx, ny, rows, |k, x, y, s| {
             let normal = DVec3::new(-s.du.z, -s.dv.z, 1.0).normalize();
-            out.push(DVec3::new(x, y, s.position.z), normal);
+            out.set(k, DVec3::new(x, y, s.position.z), normal);
         })?;
         Ok(out)
     }
 
-    /// Validates a grid and visits the samples of some of its rows, row by row.
+    /// Validates a grid and visits the samples of some of its rows: `visit(k, x, y, sample)`
+    /// with `k` the sample's index among those rows (`(j - rows.start) * nx + i`).
     fn for_each_sample(
         &self,
         domain: PlanarDomain,
         nx: usize,
         ny: usize,
         rows: Range<usize>,
-        mut visit: impl FnMut(f64, f64, Sample),
+        mut visit: impl FnMut(usize, f64, f64, Sample),
     ) -> Result<(), Error> {
         let domain = PlanarDomain::new(domain.x_min, domain.x_max, domain.y_min, domain.y_max)?;
         let nx = grid::resolution("nx", nx as f64, false)?;
         let ny = grid::resolution("ny", ny as f64, false)?;
         grid::check_rows(&rows, ny)?;
-        let ys: Vec<f64> = grid::axis(ny, false).collect();
-        for &t in &ys[rows] {
-            let y = domain.y_min + t * (domain.y_max - domain.y_min);
-            for s in grid::axis(nx, false) {
-                let x = domain.x_min + s * (domain.x_max - domain.x_min);
-                visit(x, y, self.surface.evaluate(DVec2::new(x, y)));
-            }
-        }
+        let xs: Vec<f64> = grid::axis(nx, false)
+            .map(|s| domain.x_min + s * (domain.x_max - domain.x_min))
+            .collect();
+        let ys: Vec<f64> = grid::axis(ny, false)
+            .map(|t| domain.y_min + t * (domain.y_max - domain.y_min))
+            .collect();
+        let tolerance = self.surface.tolerance();
+        let band = &ys[rows];
+        tiles::for_each_sample(
+            self.surface.prepared(),
+            &xs,
+            band,
+            tolerance,
+            |i, j, sample| visit(j * nx + i, xs[i], band[j], sample),
+        );
         Ok(())
+    }
+
+    /// The culling tolerance of grids (see [`Surface::set_tolerance`]).
+    pub fn set_tolerance(&mut self, tolerance: f64) -> Result<(), Error> {
+        self.surface.set_tolerance(tolerance)
     }
 }

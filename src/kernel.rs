@@ -10,6 +10,7 @@
 //! two of them compete; SPEC.md's 1e-5 position tolerance rules that out. Results are stored
 //! as float32.
 
+use crate::culling::CullLine;
 use crate::images::{for_each_image, nearest_offset, Exponent};
 use crate::{LineSet, Sample, Smoothness, Topology};
 use glam::{DVec2, DVec3};
@@ -35,11 +36,31 @@ struct PreparedLine {
 pub struct Prepared {
     topology: Topology,
     lines: Vec<PreparedLine>,
+    cull: Vec<CullLine>,
+    max_sigma_along: f64,
 }
 
 impl Prepared {
     /// Prepares the lines for evaluation at `smoothness`.
     pub fn new(lines: &LineSet, smoothness: Smoothness) -> Self {
+        let cull = lines
+            .geometry()
+            .iter()
+            .map(|g| {
+                CullLine::new(
+                    g.mid,
+                    g.dir,
+                    g.sigma_along(smoothness),
+                    smoothness.sigma,
+                    g.weight.ln(),
+                )
+            })
+            .collect();
+        let max_sigma_along = lines
+            .geometry()
+            .iter()
+            .map(|g| g.sigma_along(smoothness))
+            .fold(0.0, f64::max);
         let lines_prepared = lines
             .geometry()
             .iter()
@@ -55,23 +76,65 @@ impl Prepared {
         Prepared {
             topology: lines.topology(),
             lines: lines_prepared,
+            cull,
+            max_sigma_along,
         }
     }
 
-    /// The surface and its analytic derivatives at parameter point `q`.
+    /// The topology of the lines.
+    pub fn topology(&self) -> Topology {
+        self.topology
+    }
+
+    /// The number of lines.
+    pub fn len(&self) -> usize {
+        self.lines.len()
+    }
+
+    /// Always false: there is at least one line.
+    pub fn is_empty(&self) -> bool {
+        self.lines.is_empty()
+    }
+
+    /// The lines' data for [`crate::culling`].
+    pub fn cull_lines(&self) -> &[CullLine] {
+        &self.cull
+    }
+
+    /// The largest `sigma_along` of all lines.
+    pub fn max_sigma_along(&self) -> f64 {
+        self.max_sigma_along
+    }
+
+    /// The surface and its analytic derivatives at parameter point `q`: the exact global sum
+    /// over every line.
     pub fn evaluate(&self, q: DVec2) -> Sample {
         let mut sums = Sums::default();
         for line in &self.lines {
-            let r0 = nearest_offset(self.topology, q, line.mid);
-            if self.topology == Topology::Plane {
-                sums.add(line, r0);
-            } else {
-                for_each_image(self.topology, &line.form, r0, KERNEL_SLACK, |r| {
-                    sums.add(line, r)
-                });
-            }
+            self.add_line(&mut sums, line, q);
         }
         sums.finish()
+    }
+
+    /// [`Prepared::evaluate`] over the lines `subset` only (indices into the line set), as
+    /// culling leaves them.
+    pub fn evaluate_subset(&self, q: DVec2, subset: &[u32]) -> Sample {
+        let mut sums = Sums::default();
+        for &i in subset {
+            self.add_line(&mut sums, &self.lines[i as usize], q);
+        }
+        sums.finish()
+    }
+
+    fn add_line(&self, sums: &mut Sums, line: &PreparedLine, q: DVec2) {
+        let r0 = nearest_offset(self.topology, q, line.mid);
+        if self.topology == Topology::Plane {
+            sums.add(line, r0);
+        } else {
+            for_each_image(self.topology, &line.form, r0, KERNEL_SLACK, |r| {
+                sums.add(line, r)
+            });
+        }
     }
 }
 

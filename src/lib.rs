@@ -20,6 +20,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod culling;
 mod error;
 pub mod grid;
 mod height_field;
@@ -31,6 +32,7 @@ pub mod reference;
 mod sample;
 mod smoothness;
 mod surface;
+pub mod tiles;
 mod topology;
 
 #[cfg(target_arch = "wasm32")]
@@ -43,5 +45,5 @@ pub use lines::{Line, LineArrays, LineGeometry, LineSet};
 pub use parametrize::PlanarDomain;
 pub use sample::Sample;
 pub use smoothness::{Smoothness, DEFAULT_STRETCH};
-pub use surface::Surface;
+pub use surface::{Surface, DEFAULT_TOLERANCE};
 pub use topology::Topology;

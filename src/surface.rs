@@ -2,6 +2,7 @@
 
 use crate::grid::{self, GridRows, Mesh};
 use crate::kernel::Prepared;
+use crate::tiles;
 use crate::{Error, LineSet, Sample, Smoothness};
 use core::ops::Range;
 use glam::DVec2;
@@ -27,8 +28,13 @@ use glam::DVec2;
 pub struct Surface {
     lines: LineSet,
     smoothness: Smoothness,
+    tolerance: f64,
     prepared: Prepared,
 }
+
+/// The relative weight grid evaluation may drop by culling, unless told otherwise: far below
+/// what SPEC.md's 1e-5 position tolerance can see.
+pub const DEFAULT_TOLERANCE: f64 = 1e-9;
 
 impl Surface {
     /// Prepares the surface; fails only if `smoothness` is invalid.
@@ -38,8 +44,34 @@ impl Surface {
         Ok(Surface {
             lines,
             smoothness,
+            tolerance: DEFAULT_TOLERANCE,
             prepared,
         })
+    }
+
+    /// The relative weight that grid evaluation may drop by culling lines that cannot matter
+    /// on a tile (default [`DEFAULT_TOLERANCE`]); 0 sums every line at every sample.
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
+    }
+
+    /// Sets the culling tolerance: a finite number from 0 to below 1. On error nothing changes.
+    pub fn set_tolerance(&mut self, tolerance: f64) -> Result<(), Error> {
+        if tolerance.is_finite() && (0.0..1.0).contains(&tolerance) {
+            self.tolerance = tolerance;
+            Ok(())
+        } else {
+            Err(Error::InvalidParameter {
+                name: "tolerance",
+                value: tolerance,
+                requirement: "a finite number from 0 to below 1",
+            })
+        }
+    }
+
+    /// The prepared kernel data (for the height field's grids).
+    pub(crate) fn prepared(&self) -> &Prepared {
+        &self.prepared
     }
 
     /// The lines.
@@ -111,13 +143,14 @@ impl Surface {
         grid::check_rows(&rows, nv)?;
         let us: Vec<f64> = grid::axis(nu, topology.periodic_u()).collect();
         let vs: Vec<f64> = grid::axis(nv, topology.periodic_v()).collect();
-        let mut out = GridRows::with_capacity(nu * rows.len());
-        for &v in &vs[rows] {
-            for &u in &us {
-                let sample = self.evaluate(DVec2::new(u, v));
-                out.push(sample.position, sample.normal());
-            }
-        }
+        let mut out = GridRows::zeroed(nu * rows.len());
+        tiles::for_each_sample(
+            &self.prepared,
+            &us,
+            &vs[rows],
+            self.tolerance,
+            |i, j, sample| out.set(j * nu + i, sample.position, sample.normal()),
+        );
         Ok(out)
     }
 }

@@ -1,0 +1,144 @@
+//! Which lines can matter on a rectangle of samples: bounds of each line's exponent over the
+//! rectangle, and a cutoff relative to the best line there (never a fixed radius).
+//!
+//! For a line with exponent `E(q) - ln W` (the shift of [`crate::kernel`]), [`Rect::bounds`]
+//! gives a lower bound over the rectangle (over every periodic image) and an upper bound (for
+//! its nearest image). With `U` the smallest upper bound of all lines, every sample of the
+//! rectangle has a sum of weights of at least `exp(-U)`. A line whose lower bound exceeds
+//! `U + ln(K / eps)` weighs less than `eps / K` of that at every sample; dropping `K` such
+//! lines loses less than `eps` of the total weight, relative, everywhere in the rectangle.
+
+use crate::Topology;
+use glam::DVec2;
+
+/// The per-line data the bounds need (a view of the kernel's prepared line).
+#[derive(Clone, Copy, Debug)]
+pub struct CullLine {
+    /// Parameter midpoint.
+    pub mid: DVec2,
+    /// Unit direction.
+    pub dir: DVec2,
+    /// `1 / (2 sigma_along^2)`.
+    pub along: f64,
+    /// `1 / (2 sigma^2)`.
+    pub across: f64,
+    /// `ln W`.
+    pub ln_weight: f64,
+}
+
+impl CullLine {
+    /// The data of one line at one smoothness.
+    pub fn new(mid: DVec2, dir: DVec2, sigma_along: f64, sigma: f64, ln_weight: f64) -> Self {
+        CullLine {
+            mid,
+            dir,
+            along: 0.5 / (sigma_along * sigma_along),
+            across: 0.5 / (sigma * sigma),
+            ln_weight,
+        }
+    }
+}
+
+/// An axis-aligned rectangle of parameter space holding samples.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rect {
+    /// Centre.
+    pub center: DVec2,
+    /// Half the width and height (>= 0).
+    pub half: DVec2,
+}
+
+/// Squared distance from 0 to the interval `[c - h, c + h]`.
+fn gap2(c: f64, h: f64) -> f64 {
+    let d = (c.abs() - h).max(0.0);
+    d * d
+}
+
+impl Rect {
+    /// The smallest rectangle holding the points `lo` and `hi` (corners).
+    pub fn spanning(lo: DVec2, hi: DVec2) -> Self {
+        Rect {
+            center: (lo + hi) * 0.5,
+            half: (hi - lo).abs() * 0.5,
+        }
+    }
+
+    /// `(lower, upper)` bounds of a line's shifted exponent `E - ln W` over the rectangle.
+    ///
+    /// The lower bound holds for every periodic image: the images next to the nearest one (3
+    /// or 9 of them) get the exact bound of the rectangle turned into the line's frame, and all
+    /// farther images, at least one period minus the half-size away along a periodic axis, get
+    /// a round-Gaussian bound. The upper bound is that of the nearest image.
+    pub fn bounds(&self, topology: Topology, line: &CullLine) -> (f64, f64) {
+        let r = topology.wrap_delta(self.center - line.mid);
+        let d = line.dir;
+        // The rectangle seen in the line's frame: half-extents along and across the line.
+        let ha = self.half.x * d.x.abs() + self.half.y * d.y.abs();
+        let hb = self.half.x * d.y.abs() + self.half.y * d.x.abs();
+        let frame = |x: DVec2| (x.dot(d), x.x * d.y - x.y * d.x);
+        let (a0, b0) = frame(r);
+        let upper = (a0.abs() + ha).powi(2) * line.along + (b0.abs() + hb).powi(2) * line.across;
+        let near = |k: DVec2| {
+            let (a, b) = frame(r + k);
+            gap2(a, ha) * line.along + gap2(b, hb) * line.across
+        };
+        let mut lower = near(DVec2::ZERO);
+        let (pu, pv) = (topology.periodic_u(), topology.periodic_v());
+        if pu || pv {
+            for ku in if pu { -1..=1 } else { 0..=0 } {
+                for kv in if pv { -1..=1 } else { 0..=0 } {
+                    lower = lower.min(near(DVec2::new(ku as f64, kv as f64)));
+                }
+            }
+            // Every farther image is at least 1.5 periods from the centre along some periodic
+            // axis, so at least 1.5 - half away, and E >= distance^2 / (2 sigma_along^2).
+            let reach = |periodic: bool, half: f64| {
+                if periodic {
+                    (1.5 - half).max(0.0)
+                } else {
+                    f64::INFINITY
+                }
+            };
+            let far = reach(pu, self.half.x).min(reach(pv, self.half.y));
+            lower = lower.min(far * far * line.along.min(line.across));
+        }
+        (lower - line.ln_weight, upper - line.ln_weight)
+    }
+}
+
+/// The cutoff above the best upper bound: `ln(K / eps)`, plus, on periodic axes, room for the
+/// sum over a dropped line's images. Images a period apart with Gaussians of deviation at most
+/// `max_sigma_along` sum to at most `3 + 2.5 max_sigma_along` times the largest, per axis.
+pub fn slack(lines: usize, tolerance: f64, topology: Topology, max_sigma_along: f64) -> f64 {
+    let axes = topology.periodic_u() as u8 + topology.periodic_v() as u8;
+    (lines.max(1) as f64 / tolerance).ln() + f64::from(axes) * (3.0 + 2.5 * max_sigma_along).ln()
+}
+
+/// Keeps the lines of `candidates` that can matter on `rect` (see the module docs), writing
+/// them to `kept` (cleared first). `bounds` is scratch space, reused between calls.
+pub fn cull(
+    topology: Topology,
+    lines: &[CullLine],
+    candidates: &[u32],
+    rect: &Rect,
+    slack: f64,
+    bounds: &mut Vec<f64>,
+    kept: &mut Vec<u32>,
+) {
+    bounds.clear();
+    let mut best_upper = f64::INFINITY;
+    for &i in candidates {
+        let (lower, upper) = rect.bounds(topology, &lines[i as usize]);
+        bounds.push(lower);
+        best_upper = best_upper.min(upper);
+    }
+    let cutoff = best_upper + slack;
+    kept.clear();
+    kept.extend(
+        candidates
+            .iter()
+            .zip(bounds.iter())
+            .filter(|(_, &lower)| lower <= cutoff)
+            .map(|(&i, _)| i),
+    );
+}

@@ -1,0 +1,126 @@
+//! Culling keeps SPEC.md's accuracy: its bounds hold, and culled grids match the reference
+//! for every tolerance over the sigma sweep, far field included.
+
+mod common;
+
+use common::*;
+use glam::{DVec2, DVec3};
+use raglines::culling::{CullLine, Rect};
+use raglines::images::{nearest_offset, Exponent};
+use raglines::kernel::Prepared;
+use raglines::{grid, reference, tiles, LineSet, Smoothness, Surface, Topology};
+
+#[cfg(target_arch = "wasm32")]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+
+/// Compares a culled grid with the reference at every sample.
+fn check_grid(label: &str, lines: &LineSet, sigma: f64, tolerance: f64, nu: usize, nv: usize) {
+    let smoothness = Smoothness::new(sigma).unwrap();
+    let mut surface = Surface::new(lines.clone(), smoothness).unwrap();
+    surface.set_tolerance(tolerance).unwrap();
+    let mesh = surface.evaluate_grid(nu, nv).unwrap();
+    let topology = lines.topology();
+    let diag = lines.diagonal();
+    let us: Vec<f64> = grid::axis(nu, topology.periodic_u()).collect();
+    let vs: Vec<f64> = grid::axis(nv, topology.periodic_v()).collect();
+    for (j, &v) in vs.iter().enumerate() {
+        for (i, &u) in us.iter().enumerate() {
+            let k = 3 * (j * nu + i);
+            let at = |a: &[f32]| DVec3::new(a[k] as f64, a[k + 1] as f64, a[k + 2] as f64);
+            let exact = reference::evaluate(lines, smoothness, DVec2::new(u, v));
+            let label = format!("{label} sigma={sigma:e} tolerance={tolerance:e} ({i}, {j})");
+            assert_close3(&label, at(&mesh.positions), exact.position, 1e-5 * diag);
+            if exact.du.cross(exact.dv).length() > 1e-6 * diag * diag {
+                let angle = angle_degrees(at(&mesh.normals), exact.normal());
+                assert!(angle <= 0.1, "{label}: normal off by {angle} degrees");
+            }
+        }
+    }
+}
+
+tests! {
+    fn the_bounds_hold_at_every_point_of_the_rectangle_and_every_image() {
+        let mut rng = Rng::new(30);
+        for topology in [Topology::Plane, Topology::Cylinder, Topology::Torus] {
+            for _ in 0..300 {
+                let lines = random_lines(&mut rng, 1, topology, 0.6);
+                let g = lines.geometry()[0];
+                let sigma = [1e-3, 0.02, 0.1, 0.5, 1.0][rng.next_u64() as usize % 5];
+                let smoothness = Smoothness::new(sigma).unwrap().with_stretch(rng.range(0.0, 2.0)).unwrap();
+                let sa = g.sigma_along(smoothness);
+                let cull = CullLine::new(g.mid, g.dir, sa, sigma, g.weight.ln());
+                let form = Exponent::new(&g, smoothness);
+                let lo = rng.vec2(0.0, 0.9);
+                let rect = Rect::spanning(lo, lo + rng.vec2(0.0, 0.1));
+                let (lower, upper) = rect.bounds(topology, &cull);
+                let r_center = nearest_offset(topology, rect.center, g.mid);
+                for _ in 0..20 {
+                    let q = rect.center + (rng.vec2(-1.0, 1.0) * rect.half);
+                    // The nearest image of the centre stays below the upper bound.
+                    let e0 = form.at(r_center + (q - rect.center)) - g.weight.ln();
+                    assert!(e0 <= upper * (1.0 + 1e-12) + 1e-9, "{topology:?}: E={e0} above upper {upper}");
+                    // No image goes below the lower bound.
+                    let span = if topology == Topology::Plane { 0 } else { 6 };
+                    let v_span = if topology.periodic_v() { span } else { 0 };
+                    for ku in -span..=span {
+                        for kv in -v_span..=v_span {
+                            let r = nearest_offset(topology, q, g.mid) + DVec2::new(ku as f64, kv as f64);
+                            let e = form.at(r) - g.weight.ln();
+                            assert!(e >= lower - 1e-9 * lower.abs().max(1.0), "{topology:?} sigma={sigma}: image ({ku}, {kv}) E={e} below lower {lower}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    fn culled_grids_match_the_reference_over_the_sigma_sweep() {
+        let mut rng = Rng::new(31);
+        for topology in [Topology::Plane, Topology::Cylinder, Topology::Torus] {
+            let lines = random_lines(&mut rng, 60, topology, 0.15);
+            for sigma in sigma_sweep(topology, 1.0) {
+                for tolerance in [raglines::DEFAULT_TOLERANCE, 1e-6] {
+                    // 21 x 19 with tiles of 8: partial tiles on both axes.
+                    check_grid(topology.name(), &lines, sigma, tolerance, 21, 19);
+                }
+            }
+        }
+        for name in FIXTURES {
+            let f = fixture(name);
+            for sigma in sigma_sweep(f.lines.topology(), 1.0) {
+                check_grid(name, &f.lines, sigma, raglines::DEFAULT_TOLERANCE, 17, 13);
+            }
+        }
+    }
+
+    fn culling_skips_most_pairs_at_small_sigma_and_finds_lines_far_away() {
+        let mut rng = Rng::new(32);
+        let lines = random_lines(&mut rng, 400, Topology::Plane, 0.05);
+        let prepared = Prepared::new(&lines, Smoothness::new(0.005).unwrap());
+        let axis: Vec<f64> = grid::axis(192, false).collect();
+        let mut count = 0;
+        let pairs = tiles::for_each_sample(&prepared, &axis, &axis, 1e-9, |_, _, s| {
+            assert!(s.position.is_finite());
+            count += 1;
+        });
+        assert_eq!(count, 192 * 192);
+        let all = (192 * 192 * 400) as f64;
+        assert!((pairs as f64) < 0.05 * all, "culling kept {pairs} of {all} pairs");
+        // Tolerance 0 is the exact global sum.
+        assert_eq!(tiles::for_each_sample(&prepared, &axis, &axis, 0.0, |_, _, _| {}), all as u64);
+        // Two lines in one part of the square, samples all over it at sigma 1e-4: the tiles
+        // far away still find them. (Not much farther: there the lines' extrapolated values
+        // outgrow what float32 positions hold to 1e-5 of the data's diagonal.)
+        let line = |uv0: [f64; 2], uv1: [f64; 2], p0: [f64; 3], p1: [f64; 3]| raglines::Line {
+            uv0: DVec2::from(uv0),
+            uv1: DVec2::from(uv1),
+            p0: DVec3::from(p0),
+            p1: DVec3::from(p1),
+        };
+        let moved = vec![
+            line([0.05, 0.05], [0.15, 0.05], [0.0, 0.0, 0.0], [1.0, 0.0, 0.5]),
+            line([0.05, 0.1], [0.05, 0.2], [0.0, 1.0, 0.0], [0.0, 2.0, 1.0]),
+        ];
+        check_grid("far corner", &LineSet::new(moved, Topology::Plane).unwrap(), 1e-4, 1e-9, 9, 9);
+    }
+}
