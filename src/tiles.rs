@@ -75,13 +75,9 @@ pub fn for_each_sample(
                         &mut tile_kept,
                     );
                     pairs += ((ti1 - ti) * (tj1 - tj) * tile_kept.len()) as u64;
-                    for j in tj..tj1 {
-                        for i in ti..ti1 {
-                            visit(
-                                i,
-                                j,
-                                prepared.evaluate_subset(DVec2::new(us[i], vs[j]), &tile_kept),
-                            );
+                    for (j, &v) in vs.iter().enumerate().take(tj1).skip(tj) {
+                        for (i, &u) in us.iter().enumerate().take(ti1).skip(ti) {
+                            visit(i, j, prepared.evaluate_subset(DVec2::new(u, v), &tile_kept));
                         }
                     }
                 }
