@@ -53,6 +53,8 @@ export interface Mesh {
   indices: Uint32Array;
   nu: number;
   nv: number;
+  /** How many (sample, line) pairs the evaluation summed: the work culling left. */
+  pairs: number;
 }
 
 /** Some rows of a Mesh: positions and normals of rows rowStart..rowEnd, no indices. */
@@ -61,6 +63,7 @@ export interface GridRows {
   normals: Float32Array;
   nu: number;
   nv: number;
+  pairs: number;
 }
 "#;
 
@@ -299,7 +302,12 @@ impl JsSurface {
     pub fn evaluate_grid(&self, nu: f64, nv: f64) -> Result<JsValue, JsError> {
         let (nu, nv) = self.resolutions(nu, nv)?;
         let mesh = self.inner.evaluate_grid(nu, nv).map_err(js_error)?;
-        mesh_object(&mesh.positions, &mesh.normals, Some(&mesh.indices), nu, nv)
+        mesh_object(
+            &mesh.positions,
+            &mesh.normals,
+            Some(&mesh.indices),
+            (nu, nv, mesh.pairs),
+        )
     }
 
     /// Rows rowStart..rowEnd (v indices) of evaluateGrid(nu, nv), without indices: the piece
@@ -315,7 +323,7 @@ impl JsSurface {
         let (nu, nv) = self.resolutions(nu, nv)?;
         let rows = row_range(row_start, row_end)?;
         let part = self.inner.evaluate_rows(nu, nv, rows).map_err(js_error)?;
-        mesh_object(&part.positions, &part.normals, None, nu, nv)
+        mesh_object(&part.positions, &part.normals, None, (nu, nv, part.pairs))
     }
 }
 
@@ -346,8 +354,7 @@ fn mesh_object(
     positions: &[f32],
     normals: &[f32],
     indices: Option<&[u32]>,
-    nu: usize,
-    nv: usize,
+    (nu, nv, pairs): (usize, usize, u64),
 ) -> Result<JsValue, JsError> {
     let object = Object::new();
     let set = |key: &str, value: JsValue| Reflect::set(&object, &JsValue::from_str(key), &value);
@@ -357,10 +364,18 @@ fn mesh_object(
             Some(indices) => set("indices", Uint32Array::from(indices).into()),
             None => Ok(true),
         })
+        .and(set("pairs", JsValue::from(pairs as f64)))
         .and(set("nu", JsValue::from(nu as u32)))
         .and(set("nv", JsValue::from(nv as u32)))
         .map_err(|_| JsError::new("could not build the mesh object"))?;
     Ok(object.into())
+}
+
+/// Rows per culling tile. Grids split by rows at multiples of this give exactly the values of
+/// the whole grid (the tiles, and so the lines each one sums, are the same).
+#[wasm_bindgen(js_name = gridTileRows)]
+pub fn grid_tile_rows() -> u32 {
+    crate::tiles::TILE as u32
 }
 
 /// The triangle indices of an nu x nv grid on a topology, as in `evaluateGrid`'s mesh: for
@@ -480,7 +495,12 @@ impl JsHeightField {
     ) -> Result<JsValue, JsError> {
         let (domain, nx, ny) = height_grid(xmin, xmax, ymin, ymax, nx, ny)?;
         let mesh = self.inner.evaluate_mesh(domain, nx, ny).map_err(js_error)?;
-        mesh_object(&mesh.positions, &mesh.normals, Some(&mesh.indices), nx, ny)
+        mesh_object(
+            &mesh.positions,
+            &mesh.normals,
+            Some(&mesh.indices),
+            (nx, ny, mesh.pairs),
+        )
     }
 
     /// Rows rowStart..rowEnd (y indices) of evaluateMesh, without indices.
@@ -503,7 +523,7 @@ impl JsHeightField {
             .inner
             .evaluate_mesh_rows(domain, nx, ny, rows)
             .map_err(js_error)?;
-        mesh_object(&part.positions, &part.normals, None, nx, ny)
+        mesh_object(&part.positions, &part.normals, None, (nx, ny, part.pairs))
     }
 }
 

@@ -27,6 +27,8 @@ pub struct Mesh {
     pub nu: usize,
     /// Samples along v.
     pub nv: usize,
+    /// How many (sample, line) pairs the evaluation summed: a measure of the work culling left.
+    pub pairs: u64,
 }
 
 /// Positions and normals of some rows of a grid, laid out as in [`Mesh`].
@@ -36,6 +38,8 @@ pub struct GridRows {
     pub positions: Vec<f32>,
     /// Unit normal per vertex, `(0, 0, 0)` where undefined.
     pub normals: Vec<f32>,
+    /// How many (sample, line) pairs the evaluation summed.
+    pub pairs: u64,
 }
 
 impl GridRows {
@@ -43,6 +47,7 @@ impl GridRows {
         GridRows {
             positions: vec![0.0; 3 * vertices],
             normals: vec![0.0; 3 * vertices],
+            pairs: 0,
         }
     }
 

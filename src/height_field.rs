@@ -87,6 +87,7 @@ impl HeightField {
         Ok(Mesh {
             positions: rows.positions,
             normals: rows.normals,
+            pairs: rows.pairs,
             indices: grid::triangles(nx, ny, Topology::Plane),
             nu: nx,
             nv: ny,
@@ -102,7 +103,7 @@ impl HeightField {
         rows: Range<usize>,
     ) -> Result<GridRows, Error> {
         let mut out = GridRows::zeroed(nx * rows.len());
-        self.for_each_sample(domain, nx, ny, rows, |k, x, y, s| {
+        out.pairs = self.for_each_sample(domain, nx, ny, rows, |k, x, y, s| {
             let normal = DVec3::new(-s.du.z, -s.dv.z, 1.0).normalize();
             out.set(k, DVec3::new(x, y, s.position.z), normal);
         })?;
@@ -110,7 +111,8 @@ impl HeightField {
     }
 
     /// Validates a grid and visits the samples of some of its rows: `visit(k, x, y, sample)`
-    /// with `k` the sample's index among those rows (`(j - rows.start) * nx + i`).
+    /// with `k` the sample's index among those rows (`(j - rows.start) * nx + i`). Returns the
+    /// number of (sample, line) pairs summed.
     fn for_each_sample(
         &self,
         domain: PlanarDomain,
@@ -118,7 +120,7 @@ impl HeightField {
         ny: usize,
         rows: Range<usize>,
         mut visit: impl FnMut(usize, f64, f64, Sample),
-    ) -> Result<(), Error> {
+    ) -> Result<u64, Error> {
         let domain = PlanarDomain::new(domain.x_min, domain.x_max, domain.y_min, domain.y_max)?;
         let nx = grid::resolution("nx", nx as f64, false)?;
         let ny = grid::resolution("ny", ny as f64, false)?;
@@ -131,14 +133,13 @@ impl HeightField {
             .collect();
         let tolerance = self.surface.tolerance();
         let band = &ys[rows];
-        tiles::for_each_sample(
+        Ok(tiles::for_each_sample(
             self.surface.prepared(),
             &xs,
             band,
             tolerance,
             |i, j, sample| visit(j * nx + i, xs[i], band[j], sample),
-        );
-        Ok(())
+        ))
     }
 
     /// The culling tolerance of grids (see [`Surface::set_tolerance`]).

@@ -122,6 +122,7 @@ impl Surface {
         Ok(Mesh {
             positions: rows.positions,
             normals: rows.normals,
+            pairs: rows.pairs,
             indices: grid::triangles(nu, nv, topology),
             nu,
             nv,
@@ -130,7 +131,8 @@ impl Surface {
 
     /// Rows `rows` (v indices) of the `nu x nv` grid of [`Surface::evaluate_grid`]: the piece a
     /// worker computes when a grid is split by rows. Row `j` starts at vertex
-    /// `(j - rows.start) * nu` of the result.
+    /// `(j - rows.start) * nu` of the result. Bands that start at multiples of
+    /// [`tiles::TILE`] give exactly the values of the whole grid.
     pub fn evaluate_rows(
         &self,
         nu: usize,
@@ -144,7 +146,7 @@ impl Surface {
         let us: Vec<f64> = grid::axis(nu, topology.periodic_u()).collect();
         let vs: Vec<f64> = grid::axis(nv, topology.periodic_v()).collect();
         let mut out = GridRows::zeroed(nu * rows.len());
-        tiles::for_each_sample(
+        out.pairs = tiles::for_each_sample(
             &self.prepared,
             &us,
             &vs[rows],

@@ -1,7 +1,7 @@
 // One evaluation worker of SurfaceWorkers (workers.js): holds a Surface or HeightField built
 // from the lines sent once, and evaluates rows of grids on request. Messages are handled in
 // order, one at a time.
-import init, { gridIndices, HeightField, Surface } from "./raglines.js";
+import init, { gridIndices, gridTileRows, HeightField, Surface } from "./raglines.js";
 
 let model = null;
 let queue = Promise.resolve();
@@ -9,7 +9,7 @@ let queue = Promise.resolve();
 const handlers = {
   async init({ module }) {
     await init({ module_or_path: module });
-    return {};
+    return { tileRows: gridTileRows() };
   },
   lines({ kind, lines, options }) {
     const next = kind === "heightField" ? new HeightField(lines, options) : new Surface(lines, options);
@@ -34,7 +34,7 @@ const handlers = {
     const part = grid.bounds
       ? model.evaluateMeshRows(...grid.bounds, grid.nu, grid.nv, start, end)
       : model.evaluateGridRows(grid.nu, grid.nv, start, end);
-    return { positions: part.positions, normals: part.normals };
+    return { positions: part.positions, normals: part.normals, pairs: part.pairs };
   },
   indices({ nu, nv, topology }) {
     return { indices: gridIndices(nu, nv, topology) };

@@ -24,6 +24,7 @@ export class SurfaceWorkers {
   #nextId = 0;
   #topology = "plane";
   #indices = new Map();
+  #tileRows = 8;
 
   /**
    * Starts `workers` module workers and loads the wasm in each.
@@ -44,7 +45,8 @@ export class SurfaceWorkers {
       worker.onerror = (event) => pool.#fail(new Error(`worker ${k}: ${event.message ?? "failed to start"}`));
       pool.#workers.push(worker);
     }
-    await pool.#all(() => ({ type: "init", module }));
+    const [ready] = await pool.#all(() => ({ type: "init", module }));
+    pool.#tileRows = ready.tileRows;
     return pool;
   }
 
@@ -92,10 +94,13 @@ export class SurfaceWorkers {
   async #grid(grid) {
     const { nu, nv } = grid;
     const n = this.#workers.length;
-    // Contiguous bands of rows, one per worker; every worker validates the grid, so a bad
-    // resolution rejects even when its band is empty.
+    // Contiguous bands of rows, one per worker, cut at whole culling tiles so the result is
+    // exactly that of one Surface. Every worker validates the grid, so a bad resolution
+    // rejects even when its band is empty.
     const rows = Number.isInteger(nv) && nv > 0 ? nv : 0;
-    const bands = this.#workers.map((_, k) => [k, Math.floor((k * rows) / n), Math.floor(((k + 1) * rows) / n)]);
+    const tiles = Math.ceil(rows / this.#tileRows);
+    const cut = (k) => Math.min(rows, Math.floor((k * tiles) / n) * this.#tileRows);
+    const bands = this.#workers.map((_, k) => [k, cut(k), cut(k + 1)]);
     const key = `${nu}x${nv}:${this.#topology}`;
     const indices = this.#indices.get(key) ?? this.#call(0, { type: "indices", nu, nv, topology: this.#topology })
       .then((r) => r.indices);
@@ -107,7 +112,8 @@ export class SurfaceWorkers {
       positions.set(part.positions, 3 * nu * bands[b][1]);
       normals.set(part.normals, 3 * nu * bands[b][1]);
     });
-    return { positions, normals, indices: await indices, nu, nv };
+    const pairs = parts.reduce((sum, part) => sum + part.pairs, 0);
+    return { positions, normals, indices: await indices, nu, nv, pairs };
   }
 
   #call(k, message) {

@@ -112,7 +112,7 @@ test("SurfaceWorkers split a grid across workers and give the single-threaded me
     const { Surface, HeightField } = await import("raglines");
     const { SurfaceWorkers } = await import("raglines/workers.js");
     const same = (a, b) => a.length === b.length && a.every((x, i) => Object.is(x, b[i]));
-    const sameMesh = (a, b) => ["positions", "normals", "indices"].every((k) => same(a[k], b[k])) && a.nu === b.nu && a.nv === b.nv;
+    const sameMesh = (a, b) => ["positions", "normals", "indices"].every((k) => same(a[k], b[k])) && a.nu === b.nu && a.nv === b.nv && a.pairs === b.pairs && a.pairs > 0;
     const pool = await SurfaceWorkers.create({ workers: 2 });
     const options = { topology: "torus", sigma: 0.1 };
     const count = await pool.setSurface(lines, options);
