@@ -68,11 +68,17 @@ export function referencePlane({ p0, p1, uv0, uv1 }, sigma, stretch, u, v) {
   return sum.map((s) => s / total);
 }
 
-/** Launches Debian's Chromium headless through playwright-core (no browser download). */
-export async function launchChromium() {
+/**
+ * Launches Debian's Chromium headless through playwright-core (no browser download). With
+ * `webgl: true` it renders WebGL2 on SwiftShader (CPU) instead of disabling the GPU.
+ */
+export async function launchChromium({ webgl = false } = {}) {
   const { chromium } = await import("playwright-core");
+  const gpu = webgl
+    ? ["--enable-unsafe-swiftshader", "--use-angle=swiftshader", "--enable-webgl", "--ignore-gpu-blocklist"]
+    : ["--disable-gpu"];
   return chromium.launch({
     executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
-    args: ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update", "--no-first-run", "--disable-sync"],
+    args: ["--no-sandbox", ...gpu, "--disable-background-networking", "--disable-component-update", "--no-first-run", "--disable-sync"],
   });
 }

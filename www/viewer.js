@@ -1,0 +1,827 @@
+// The raglines viewer: state, controls, evaluation in workers (newest request wins), camera,
+// import and export. Drawing is in render.js, file formats in io.js, the figures in presets.js.
+import init, * as raglines from "/pkg/raglines.js";
+import { SurfaceWorkers } from "/pkg/workers.js";
+import { distanceToLines, fillMissingNormals, linesToJson, meshToObj, meshToStl, parseLineFile } from "./io.js";
+import { DEFAULT_PRESET, PRESETS } from "./presets.js";
+import { MAP_DISTANCE, MAP_HEIGHT, MAP_LINES, mapColour, Renderer } from "./render.js";
+
+const $ = (id) => document.getElementById(id);
+const FOVY = (32 * Math.PI) / 180;
+const RES_MIN = 16, RES_MAX = 512;
+const COARSE_BUDGET_MS = 30; // a coarse grid while a slider moves should come back this fast
+const REFINE_AFTER_MS = 180; // the hand has stopped when no input came for this long
+
+// ---- state -------------------------------------------------------------------------------
+
+const state = {
+  preset: DEFAULT_PRESET, // a preset id, or "import"
+  data: null, // LineData
+  mode: "parametric", // "parametric" | "height"
+  topology: "plane",
+  sigma: 0.05, // uv units (parametric) or data units (height)
+  stretch: 0.5,
+  resolution: 128,
+  colourBy: "material", // "material" | "height" | "distance"
+  wireframe: false,
+  lines: true,
+  through: false,
+  camera: { yaw: -58, pitch: 30, distance: 200, target: [0, 0, 0] },
+};
+
+const hook = {
+  ready: false,
+  evaluations: 0, // meshes drawn
+  requested: 0,
+  dropped: 0, // stale results not drawn
+  frames: 0,
+  vertexCount: 0,
+  lineCount: 0,
+  grid: null,
+  coarse: false,
+  lastMs: null,
+  error: null,
+  simd: false,
+  get state() {
+    const { data, camera, ...rest } = state;
+    return { ...rest, camera: { ...camera, target: [...camera.target] }, lineCount: data?.count ?? 0 };
+  },
+  /** Resolves when no evaluation is queued or running and the last mesh has been drawn. */
+  idle: () => idle(),
+  loadPreset: (id) => loadPreset(id),
+};
+window.raglinesViewer = hook;
+
+let renderer = null;
+let pool = null;
+let mesh = null; // the mesh on screen, with { topology, sigma, stretch, key }
+let lastGood = null; // what the pool holds: { key, data, preset, mode, topology, sigma, stretch }
+let poolSmoothness = null;
+let datasetCounter = 0;
+let autoFrame = false; // frame the first full mesh of a new data set (it may rise above its lines)
+
+// ---- messages ------------------------------------------------------------------------------
+
+let messageSource = null;
+function showMessage(text, source = "error") {
+  messageSource = source;
+  hook.error = text;
+  $("message-text").textContent = text;
+  $("message").hidden = false;
+}
+function clearMessage(source) {
+  if (source && messageSource !== source) return;
+  messageSource = null;
+  hook.error = null;
+  $("message").hidden = true;
+}
+
+// ---- evaluation: one job at a time, the newest request wins -----------------------------
+
+let pending = null; // { coarse } of the newest request not yet started
+let running = false;
+let idleWaiters = [];
+let refineTimer = 0;
+let costPerVertex = null; // ms per vertex of recent evaluations, for the coarse grid
+
+const surfaceKey = () => `${state.data?.id}|${state.mode}|${state.topology}`;
+
+function request({ coarse = false } = {}) {
+  hook.requested++;
+  pending = { coarse };
+  if (!running) pump();
+}
+
+function coarseResolution(full) {
+  if (costPerVertex === null) return Math.min(full, 48);
+  return Math.max(RES_MIN, Math.min(full, Math.floor(Math.sqrt(COARSE_BUDGET_MS / costPerVertex))));
+}
+
+async function pump() {
+  running = true;
+  while (pending) {
+    const { coarse } = pending;
+    pending = null;
+    const job = {
+      key: surfaceKey(), data: state.data, preset: state.preset, mode: state.mode, topology: state.topology,
+      sigma: state.sigma, stretch: state.stretch,
+    };
+    job.resolution = coarse ? coarseResolution(state.resolution) : state.resolution;
+    if (mesh && mesh.key === job.key && mesh.sigma === job.sigma && mesh.stretch === job.stretch && mesh.nu === job.resolution) continue;
+    // 1. the lines, if the data, form or topology changed
+    if (!lastGood || lastGood.key !== job.key) {
+      try {
+        const options = { sigma: job.sigma, stretch: job.stretch };
+        if (job.mode === "height") await pool.setHeightField({ p0: job.data.p0, p1: job.data.p1 }, options);
+        else await pool.setSurface(job.data.arrays(), { ...options, topology: job.topology });
+        lastGood = job;
+        poolSmoothness = { sigma: job.sigma, stretch: job.stretch };
+      } catch (error) {
+        showMessage(`Could not build the surface: ${error.message}`, "surface");
+        if (lastGood) restore(lastGood);
+        continue;
+      }
+    }
+    try {
+      // 2. the smoothness, if it changed
+      if (poolSmoothness.sigma !== job.sigma || poolSmoothness.stretch !== job.stretch) {
+        await pool.setSmoothness({ sigma: job.sigma, stretch: job.stretch });
+        poolSmoothness = { sigma: job.sigma, stretch: job.stretch };
+      }
+      // 3. the grid
+      const n = job.resolution;
+      const t0 = performance.now();
+      const result = job.mode === "height"
+        ? await pool.evaluateMesh(...job.data.bounds, n, n)
+        : await pool.evaluateGrid(n, n);
+      const ms = performance.now() - t0;
+      costPerVertex = costPerVertex === null ? ms / (n * n) : 0.5 * costPerVertex + 0.5 * (ms / (n * n));
+      if (surfaceKey() !== job.key) {
+        hook.dropped++; // a newer request changed the surface itself: this result is stale
+        continue;
+      }
+      show(result, job, ms, coarse);
+      clearMessage("surface");
+    } catch (error) {
+      showMessage(`Evaluation failed: ${error.message}`, "surface");
+    }
+  }
+  running = false;
+  settleIdle();
+}
+
+/** Puts the controls back to what the pool holds (after a failed change). */
+function restore(good) {
+  Object.assign(state, { data: good.data, preset: good.preset, mode: good.mode, topology: good.topology, sigma: good.sigma, stretch: good.stretch });
+  syncControls();
+  writeHash();
+}
+
+function show(result, job, ms, coarse) {
+  fillMissingNormals(result);
+  if (renderer.linesData !== job.data) {
+    const d = job.data, z0 = new Float32Array(d.count), z1 = new Float32Array(d.count);
+    for (let i = 0; i < d.count; i++) { z0[i] = d.p0[3 * i + 2]; z1[i] = d.p1[3 * i + 2]; }
+    renderer.setLines(d.p0, d.p1, z0, z1);
+    renderer.linesData = d;
+  }
+  mesh = Object.assign(result, { key: job.key, sigma: job.sigma, stretch: job.stretch, topology: job.mode === "height" ? "plane" : job.topology, data: job.data, coarse, distance: null });
+  const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+  for (let k = 0; k < mesh.positions.length; k++) {
+    const x = mesh.positions[k], c = k % 3;
+    if (x < lo[c]) lo[c] = x;
+    if (x > hi[c]) hi[c] = x;
+  }
+  Object.assign(mesh, { min: lo, max: hi });
+  if (autoFrame && !coarse) {
+    autoFrame = false;
+    state.camera = defaultCamera();
+    writeHash();
+  }
+  renderer.setMesh(mesh, colourValues(), mesh.topology);
+  renderer.setInward(mesh.topology !== "plane" && pointsInward(mesh));
+  hook.evaluations++;
+  hook.vertexCount = mesh.nu * mesh.nv;
+  hook.grid = [mesh.nu, mesh.nv];
+  hook.lineCount = job.data.count;
+  hook.coarse = coarse;
+  hook.lastMs = ms;
+  updateReadout();
+  invalidate();
+}
+
+/** Whether most normals point towards the mesh's centroid (so its outside is the back side). */
+function pointsInward({ positions: P, normals: N }) {
+  const n = P.length / 3, c = [0, 0, 0];
+  for (let v = 0; v < n; v++) for (let k = 0; k < 3; k++) c[k] += P[3 * v + k] / n;
+  let sum = 0;
+  for (let v = 0; v < n; v++) {
+    for (let k = 0; k < 3; k++) sum += N[3 * v + k] * (P[3 * v + k] - c[k]);
+  }
+  return sum < 0;
+}
+
+function settleIdle() {
+  if (running || pending) return;
+  const waiters = idleWaiters;
+  idleWaiters = [];
+  requestAnimationFrame(() => requestAnimationFrame(() => waiters.forEach((w) => w())));
+}
+
+function idle() {
+  return new Promise((resolve) => {
+    idleWaiters.push(resolve);
+    settleIdle();
+  });
+}
+
+/** A slider moved: a coarse grid now, the full one when the hand stops. */
+function moving() {
+  request({ coarse: true });
+  clearTimeout(refineTimer);
+  refineTimer = setTimeout(() => request(), REFINE_AFTER_MS);
+}
+function settled() {
+  clearTimeout(refineTimer);
+  request();
+}
+
+// ---- colour values -------------------------------------------------------------------------
+
+function colourValues() {
+  const n = mesh.positions.length / 3;
+  const values = new Float32Array(n);
+  if (state.colourBy === "distance") {
+    mesh.distance ??= distanceToLines(mesh.positions, mesh.data);
+    values.set(mesh.distance.distance);
+  } else {
+    for (let v = 0; v < n; v++) values[v] = mesh.positions[3 * v + 2];
+  }
+  return values;
+}
+
+function valueRange() {
+  const data = mesh?.data ?? state.data;
+  if (!data) return [0, 1];
+  const lo = data.min[2], hi = data.max[2];
+  return hi > lo ? [lo, hi] : [lo - 0.5, hi + 0.5];
+}
+
+/** The surface's height colours span the lines' values and the surface's own heights. */
+function heightRange() {
+  const [lo, hi] = valueRange();
+  return mesh?.min ? [Math.min(lo, mesh.min[2]), Math.max(hi, mesh.max[2])] : [lo, hi];
+}
+
+// ---- drawing -------------------------------------------------------------------------------
+
+let frameQueued = false;
+function invalidate() {
+  if (frameQueued) return;
+  frameQueued = true;
+  requestAnimationFrame(frame);
+}
+
+function cameraView() {
+  const c = state.camera;
+  const yaw = (c.yaw * Math.PI) / 180, pitch = (c.pitch * Math.PI) / 180;
+  const eye = [
+    c.target[0] + c.distance * Math.cos(pitch) * Math.cos(yaw),
+    c.target[1] + c.distance * Math.cos(pitch) * Math.sin(yaw),
+    c.target[2] + c.distance * Math.sin(pitch),
+  ];
+  const radius = state.data ? state.data.diagonal / 2 : 1;
+  const near = Math.max(c.distance - 3 * radius, c.distance * 0.02, 1e-6);
+  return { eye, target: c.target, up: [0, 0, 1], fovy: FOVY, near, far: c.distance + 4 * radius };
+}
+
+function frame() {
+  frameQueued = false;
+  if (!renderer) return;
+  resize();
+  renderer.draw(cameraView(), {
+    colourBy: { material: 0, height: 1, distance: 2 }[state.colourBy],
+    range: state.colourBy === "distance" ? [0, mesh?.distance?.max || 1] : heightRange(),
+    lineRange: valueRange(),
+    lineBias: 0.006 * (mesh?.data ?? state.data ?? { diagonal: 1 }).diagonal,
+    wireframe: state.wireframe,
+    lines: state.lines,
+    through: state.through,
+    dpr: window.devicePixelRatio || 1,
+  });
+  hook.frames++;
+  updateLegend();
+}
+
+let deviceSize = null; // [w, h] in device pixels from the ResizeObserver, when it knows them
+function resize() {
+  const canvas = $("view");
+  const dpr = window.devicePixelRatio || 1;
+  const [w, h] = deviceSize ?? [Math.round(canvas.clientWidth * dpr), Math.round(canvas.clientHeight * dpr)];
+  if (w > 0 && h > 0 && (canvas.width !== w || canvas.height !== h)) {
+    canvas.width = w;
+    canvas.height = h;
+  }
+}
+
+// ---- camera --------------------------------------------------------------------------------
+
+function presetOf(id) {
+  return PRESETS.find((p) => p.id === id);
+}
+
+/** The camera that frames the data from (yaw, pitch). */
+function framing(yaw, pitch, zoom = 1) {
+  // the lines' bounding box, and the surface's when it belongs to them
+  const data = state.data, both = mesh?.data === data;
+  const lo = data.min.map((x, c) => (both ? Math.min(x, mesh.min[c]) : x));
+  const hi = data.max.map((x, c) => (both ? Math.max(x, mesh.max[c]) : x));
+  const target = lo.map((x, c) => (x + hi[c]) / 2);
+  const radius = Math.hypot(...hi.map((x, c) => x - lo[c])) / 2 || 1;
+  const canvas = $("view");
+  const aspect = canvas.clientWidth / Math.max(1, canvas.clientHeight) || 1.5;
+  const half = Math.min(FOVY / 2, Math.atan(Math.tan(FOVY / 2) * aspect));
+  return { yaw, pitch, distance: (zoom * radius) / Math.sin(half), target };
+}
+
+function defaultCamera() {
+  const c = presetOf(state.preset)?.camera ?? { yaw: -58, pitch: 30, zoom: 0.95 };
+  return framing(c.yaw, c.pitch, c.zoom);
+}
+
+function setView(which) {
+  const base = defaultCamera();
+  if (which === "front") state.camera = base;
+  else if (which === "back") state.camera = { ...base, yaw: base.yaw + 180, pitch: -base.pitch };
+  else if (which === "top") state.camera = { ...base, yaw: -90, pitch: 89.9 };
+  else state.camera = base;
+  invalidate();
+  writeHash();
+}
+
+function installOrbit(canvas) {
+  const pointers = new Map();
+  let mode = null;
+  canvas.addEventListener("contextmenu", (e) => e.preventDefault());
+  canvas.addEventListener("pointerdown", (e) => {
+    canvas.setPointerCapture(e.pointerId);
+    pointers.set(e.pointerId, [e.clientX, e.clientY]);
+    autoFrame = false;
+    mode = e.button === 2 || e.button === 1 || e.shiftKey || pointers.size > 1 ? "pan" : "rotate";
+    canvas.classList.add("dragging");
+  });
+  canvas.addEventListener("pointermove", (e) => {
+    const last = pointers.get(e.pointerId);
+    if (!last) return;
+    const dx = e.clientX - last[0], dy = e.clientY - last[1];
+    pointers.set(e.pointerId, [e.clientX, e.clientY]);
+    const c = state.camera;
+    if (mode === "rotate") {
+      c.yaw -= dx * 0.35;
+      c.pitch = Math.max(-89.9, Math.min(89.9, c.pitch + dy * 0.35));
+    } else {
+      // move the target in the view plane, one pixel per pixel at the target's depth
+      const scale = (2 * c.distance * Math.tan(FOVY / 2)) / Math.max(1, canvas.clientHeight) / Math.max(1, pointers.size);
+      const yaw = (c.yaw * Math.PI) / 180, pitch = (c.pitch * Math.PI) / 180;
+      const right = [-Math.sin(yaw), Math.cos(yaw), 0];
+      const up = [-Math.sin(pitch) * Math.cos(yaw), -Math.sin(pitch) * Math.sin(yaw), Math.cos(pitch)];
+      for (let k = 0; k < 3; k++) c.target[k] += (-dx * right[k] + dy * up[k]) * scale;
+    }
+    invalidate();
+    writeHashSoon();
+  });
+  const end = (e) => {
+    pointers.delete(e.pointerId);
+    if (pointers.size === 0) {
+      mode = null;
+      canvas.classList.remove("dragging");
+    }
+  };
+  canvas.addEventListener("pointerup", end);
+  canvas.addEventListener("pointercancel", end);
+  canvas.addEventListener("wheel", (e) => {
+    e.preventDefault();
+    autoFrame = false;
+    const delta = e.deltaMode === 1 ? e.deltaY * 16 : e.deltaMode === 2 ? e.deltaY * 400 : e.deltaY;
+    state.camera.distance *= Math.exp(Math.max(-100, Math.min(100, delta)) * 0.0015);
+    invalidate();
+    writeHashSoon();
+  }, { passive: false });
+  canvas.addEventListener("dblclick", () => setView("reset"));
+}
+
+// ---- URL hash ------------------------------------------------------------------------------
+
+const fmt = (x, digits = 4) => String(Number(x.toPrecision(digits)));
+
+function writeHash() {
+  clearTimeout(hashTimer);
+  const c = state.camera;
+  const params = new URLSearchParams({
+    preset: state.preset,
+    mode: state.mode,
+    topology: state.topology,
+    sigma: fmt(state.sigma),
+    stretch: fmt(state.stretch, 3),
+    res: String(state.resolution),
+    colour: state.colourBy,
+    view: [c.yaw, c.pitch, c.distance, ...c.target].map((x) => fmt(x, 5)).join(","),
+  });
+  if (state.wireframe) params.set("wire", "1");
+  if (!state.lines) params.set("lines", "0");
+  if (state.through) params.set("through", "1");
+  const hash = "#" + params.toString().replace(/%2C/g, ",");
+  if (location.hash !== hash) {
+    writtenHash = hash;
+    history.replaceState(null, "", hash);
+  }
+}
+let hashTimer = 0, writtenHash = null;
+function writeHashSoon() {
+  clearTimeout(hashTimer);
+  hashTimer = setTimeout(writeHash, 250);
+}
+
+function readHash() {
+  const params = new URLSearchParams(location.hash.slice(1));
+  const number = (key, ok = () => true) => {
+    const x = Number(params.get(key));
+    return params.has(key) && Number.isFinite(x) && ok(x) ? x : undefined;
+  };
+  const view = params.get("view")?.split(",").map(Number);
+  return {
+    preset: params.get("preset") ?? undefined,
+    mode: ["parametric", "height"].includes(params.get("mode")) ? params.get("mode") : undefined,
+    topology: ["plane", "cylinder", "torus"].includes(params.get("topology")) ? params.get("topology") : undefined,
+    sigma: number("sigma", (x) => x > 0),
+    stretch: number("stretch", (x) => x >= 0),
+    resolution: number("res", (x) => Number.isInteger(x) && x >= RES_MIN && x <= RES_MAX),
+    colourBy: ["material", "height", "distance"].includes(params.get("colour")) ? params.get("colour") : undefined,
+    wireframe: params.has("wire") ? params.get("wire") === "1" : undefined,
+    lines: params.has("lines") ? params.get("lines") !== "0" : undefined,
+    through: params.has("through") ? params.get("through") === "1" : undefined,
+    camera: view?.length === 6 && view.every(Number.isFinite) && view[2] > 0
+      ? { yaw: view[0], pitch: Math.max(-89.9, Math.min(89.9, view[1])), distance: view[2], target: view.slice(3) }
+      : undefined,
+  };
+}
+
+async function applyHash() {
+  const h = readHash();
+  const id = presetOf(h.preset) ? h.preset : DEFAULT_PRESET;
+  if (h.preset && h.preset !== id) {
+    showMessage(h.preset === "import" ? "The link was to an imported file, which links cannot carry: showing Table 1." : `No preset "${h.preset}": showing Table 1.`, "info");
+  }
+  await loadPreset(id, h);
+}
+
+// ---- data sets -----------------------------------------------------------------------------
+
+const fixtures = new Map();
+async function fixture(file) {
+  if (!fixtures.has(file)) {
+    const response = await fetch(`/fixtures/${file}`);
+    if (!response.ok) throw new Error(`/fixtures/${file}: ${response.status} ${response.statusText}`);
+    fixtures.set(file, parseLineFile(await response.text(), file));
+  }
+  return fixtures.get(file);
+}
+
+function withId(data) {
+  const copy = Object.create(Object.getPrototypeOf(data));
+  return Object.assign(copy, data, { id: ++datasetCounter });
+}
+
+/** Shows a preset; `overrides` (from a link) replace its defaults. */
+async function loadPreset(id, overrides = {}) {
+  const preset = presetOf(id);
+  if (!preset) throw new Error(`no preset ${id}`);
+  let data;
+  try {
+    data = withId(await fixture(preset.file));
+  } catch (error) {
+    showMessage(`Could not load ${preset.file}: ${error.message}`);
+    return;
+  }
+  const mode = overrides.mode ?? preset.mode;
+  const list = data.sigmas[mode === "height" ? "height_field" : "parametric"] ?? [];
+  Object.assign(state, {
+    preset: id,
+    data,
+    mode,
+    topology: mode === "height" ? "plane" : overrides.topology ?? data.topology,
+    sigma: overrides.sigma ?? list[0] ?? (mode === "height" ? 0.05 * data.size : 0.05),
+    stretch: overrides.stretch ?? data.stretch ?? 0.5,
+    resolution: overrides.resolution ?? state.resolution,
+    lines: overrides.lines ?? true,
+  });
+  for (const key of ["colourBy", "wireframe", "through"]) if (overrides[key] !== undefined) state[key] = overrides[key];
+  state.camera = overrides.camera ?? defaultCamera();
+  autoFrame = !overrides.camera;
+  if (!overrides.preset) clearMessage();
+  syncControls();
+  writeHash();
+  request();
+  await idle();
+}
+
+async function importFile(file) {
+  let data;
+  try {
+    const text = await file.text();
+    data = withId(parseLineFile(text, file.name));
+  } catch (error) {
+    showMessage(`${error.message}. The surface was not changed.`, "import");
+    return;
+  }
+  clearMessage();
+  const camera = state.camera;
+  const hasHeight = !data.hasUV && data.topology === "plane";
+  Object.assign(state, {
+    preset: "import",
+    data,
+    mode: "parametric",
+    topology: data.topology,
+    sigma: data.sigmas.parametric?.[0] ?? 0.05,
+    stretch: data.stretch ?? state.stretch,
+  });
+  if (!hasHeight && state.mode === "height") state.mode = "parametric";
+  state.camera = framing(-58, 30, 0.95);
+  autoFrame = true;
+  syncControls();
+  writeHash();
+  request();
+  await idle();
+  if (state.data !== data) {
+    // the package refused the lines: pump() restored the previous surface and said why
+    state.camera = camera;
+    autoFrame = false;
+    invalidate();
+    writeHash();
+    showMessage(`${file.name}: ${hook.error?.replace(/^Could not build the surface: /, "") ?? "not accepted"}. The surface was not changed.`, "import");
+  }
+}
+
+// ---- controls ------------------------------------------------------------------------------
+
+function sigmaRange() {
+  // log10 of sigma: uv units from 1e-3 to 2; data units the same relative to the domain
+  const shift = state.mode === "height" ? Math.log10(state.data?.size ?? 1) : 0;
+  return [-3 + shift, Math.log10(2) + shift];
+}
+
+function syncControls() {
+  const preset = presetOf(state.preset);
+  $("preset").value = state.preset;
+  $("preset-import").hidden = state.preset !== "import";
+  $("preset-import").textContent = state.preset === "import" ? `Imported: ${state.data?.name ?? ""}` : "";
+  $("note").textContent = preset ? preset.note : state.data?.description || `${state.data?.count} lines from ${state.data?.name}${state.data?.hasUV ? ", with u, v" : ", u, v from x, y"}.`;
+  // figure chips
+  const chips = $("figures");
+  chips.replaceChildren();
+  if (preset) {
+    const list = state.data.sigmas[preset.sigmas] ?? [];
+    for (const f of preset.figures) {
+      const sigma = list[f.sigma];
+      if (sigma === undefined) continue;
+      const b = document.createElement("button");
+      b.type = "button";
+      b.className = "chip";
+      b.innerHTML = `Fig. ${f.label} <span>σ ${fmt(sigma, 3)}</span>`;
+      b.title = f.title ? `Fig. ${f.label}: ${f.title}` : `Fig. ${f.label}`;
+      b.addEventListener("click", () => {
+        state.sigma = sigma;
+        state.lines = f.lines ?? true;
+        if (f.through !== undefined) state.through = f.through;
+        syncControls();
+        setView(f.view ?? "front");
+        settled();
+      });
+      chips.append(b);
+    }
+  }
+  // form and topology
+  const canHeight = state.topology === "plane";
+  for (const input of document.querySelectorAll("input[name=mode]")) {
+    input.checked = input.value === state.mode;
+    input.disabled = input.value === "height" && !canHeight;
+  }
+  $("mode-height-label").classList.toggle("disabled", !canHeight);
+  $("topology").value = state.topology;
+  $("topology").disabled = state.mode === "height";
+  // sigma
+  const [lo, hi] = sigmaRange();
+  const slider = $("sigma");
+  slider.min = lo;
+  slider.max = hi;
+  slider.step = (hi - lo) / 1000;
+  slider.value = Math.log10(state.sigma);
+  $("sigma-value").value = fmt(state.sigma, 3);
+  $("sigma-unit").textContent = state.mode === "height" ? "data units" : "uv units";
+  $("stretch").value = state.stretch;
+  $("stretch-value").value = fmt(state.stretch, 3);
+  $("resolution").value = state.resolution;
+  $("resolution-value").value = state.resolution;
+  $("colour").value = state.colourBy;
+  $("wireframe").checked = state.wireframe;
+  $("lines").checked = state.lines;
+  $("through").checked = state.through;
+  $("through").disabled = !state.lines;
+  updateReadout();
+}
+
+function updateReadout() {
+  const d = state.data;
+  const cells = {
+    "r-lines": d ? String(d.count) : "–",
+    "r-grid": mesh ? `${mesh.nu} × ${mesh.nv}${mesh.coarse ? " (coarse)" : ""}` : "–",
+    "r-ms": hook.lastMs === null ? "–" : `${hook.lastMs < 10 ? hook.lastMs.toFixed(1) : Math.round(hook.lastMs)} ms`,
+    "r-simd": hook.simd ? "yes" : "no",
+    "r-workers": pool ? String(pool.size) : "–",
+  };
+  for (const [id, text] of Object.entries(cells)) $(id).textContent = text;
+  $("r-form").textContent = state.mode === "height" ? "z = f(x, y)" : `F(u, v) · ${state.topology}`;
+}
+
+function updateLegend() {
+  const legend = $("legend");
+  const stops = (row) => Array.from({ length: 9 }, (_, k) => `rgb(${mapColour(row, k / 8).join(",")})`).join(",");
+  const rows = [];
+  const [lo, hi] = valueRange();
+  if (state.lines) rows.push(["lines: data value z", stops(MAP_LINES), lo, hi]);
+  if (state.colourBy === "height") rows.push(["surface: height z", stops(MAP_HEIGHT), ...heightRange()]);
+  if (state.colourBy === "distance" && mesh?.distance) rows.push(["surface: distance to the nearest line", stops(MAP_DISTANCE), 0, mesh.distance.max]);
+  const html = rows.map(([label, gradient, a, b]) =>
+    `<div class="legend-row"><div class="legend-label">${label}</div><div class="legend-bar" style="background:linear-gradient(90deg,${gradient})"></div>` +
+    `<div class="legend-ends"><span>${fmt(a, 3)}</span><span>${fmt(b, 3)}</span></div></div>`).join("");
+  if (legend.innerHTML !== html) legend.innerHTML = html;
+  legend.hidden = rows.length === 0;
+}
+
+function bindNumber(slider, box, { parse, apply, live }) {
+  // the slider: live while dragging; the box: typed values, applied on Enter or leaving it
+  slider.addEventListener("input", () => {
+    apply(parse(Number(slider.value), "slider"));
+    live ? moving() : request();
+  });
+  slider.addEventListener("change", () => settled());
+  box.addEventListener("change", () => {
+    const x = Number(box.value.trim());
+    const value = box.value.trim() === "" || !Number.isFinite(x) ? null : parse(x, "box");
+    if (value === null) {
+      showMessage(`${box.dataset.name}: "${box.value}" is not a valid value (${box.dataset.rule}).`, "input");
+      syncControls();
+      return;
+    }
+    clearMessage("input");
+    apply(value);
+    settled();
+  });
+}
+
+function installControls() {
+  const select = $("preset");
+  for (const p of PRESETS) select.append(new Option(`${p.label} (${p.figure})`, p.id));
+  select.append(Object.assign(new Option("Imported file", "import"), { disabled: true, id: "preset-import" }));
+  select.addEventListener("change", () => loadPreset(select.value));
+
+  bindNumber($("sigma"), $("sigma-value"), {
+    parse: (x, from) => (from === "slider" ? Number((10 ** x).toPrecision(4)) : x > 0 ? x : null),
+    apply: (x) => { state.sigma = x; syncControls(); writeHashSoon(); },
+    live: true,
+  });
+  bindNumber($("stretch"), $("stretch-value"), {
+    parse: (x) => (x >= 0 ? x : null),
+    apply: (x) => { state.stretch = x; syncControls(); writeHashSoon(); },
+    live: true,
+  });
+  bindNumber($("resolution"), $("resolution-value"), {
+    parse: (x) => (Number.isInteger(x) && x >= RES_MIN && x <= RES_MAX ? x : null),
+    apply: (x) => { state.resolution = x; syncControls(); writeHashSoon(); },
+    live: false,
+  });
+
+  for (const input of document.querySelectorAll("input[name=mode]")) {
+    input.addEventListener("change", () => {
+      if (!input.checked || input.value === state.mode) return;
+      // keep the same smoothness: uv units are data units over the domain's larger side
+      const size = state.data.size;
+      state.sigma = Number((input.value === "height" ? state.sigma * size : state.sigma / size).toPrecision(4));
+      state.mode = input.value;
+      if (state.mode === "height") state.topology = "plane";
+      syncControls();
+      writeHash();
+      settled();
+    });
+  }
+  $("topology").addEventListener("change", () => {
+    state.topology = $("topology").value;
+    syncControls();
+    writeHash();
+    settled();
+  });
+  $("colour").addEventListener("change", () => {
+    state.colourBy = $("colour").value;
+    if (mesh) renderer.setValues(colourValues());
+    writeHash();
+    invalidate();
+  });
+  for (const id of ["wireframe", "lines", "through"]) {
+    $(id).addEventListener("change", () => {
+      state[id] = $(id).checked;
+      syncControls();
+      writeHash();
+      invalidate();
+    });
+  }
+  $("view-reset").addEventListener("click", () => setView("reset"));
+  $("view-front").addEventListener("click", () => setView("front"));
+  $("view-back").addEventListener("click", () => setView("back"));
+  $("view-top").addEventListener("click", () => setView("top"));
+  $("message-close").addEventListener("click", () => clearMessage());
+
+  // import
+  $("open").addEventListener("click", () => $("file").click());
+  $("file").addEventListener("change", async () => {
+    const file = $("file").files[0];
+    $("file").value = "";
+    if (file) await importFile(file);
+  });
+  const stage = $("stage");
+  let depth = 0;
+  stage.addEventListener("dragenter", (e) => { e.preventDefault(); depth++; stage.classList.add("dropping"); });
+  stage.addEventListener("dragover", (e) => { e.preventDefault(); e.dataTransfer.dropEffect = "copy"; });
+  stage.addEventListener("dragleave", () => { if (--depth <= 0) { depth = 0; stage.classList.remove("dropping"); } });
+  stage.addEventListener("drop", (e) => {
+    e.preventDefault();
+    depth = 0;
+    stage.classList.remove("dropping");
+    const file = e.dataTransfer.files[0];
+    if (file) importFile(file);
+    else showMessage("Drop a .json or .csv line file.", "import");
+  });
+
+  // export
+  const base = () => `raglines-${state.preset === "import" ? state.data.name : state.preset}-sigma${fmt(state.sigma, 3)}`;
+  const describe = () => `raglines ${state.mode === "height" ? "height field" : `surface (${state.topology})`}, ${state.data.count} lines from ${state.data.name}, sigma ${state.sigma}, stretch ${state.stretch}, grid ${mesh.nu} x ${mesh.nv}`;
+  const needMesh = () => {
+    if (!mesh) showMessage("Nothing to export yet.", "export");
+    return Boolean(mesh);
+  };
+  $("export-obj").addEventListener("click", async () => {
+    await idle(); // the full grid, not a coarse one
+    if (needMesh()) download(new Blob([meshToObj(mesh, describe())], { type: "model/obj" }), `${base()}.obj`);
+  });
+  $("export-stl").addEventListener("click", async () => {
+    await idle();
+    if (needMesh()) download(new Blob([meshToStl(mesh, describe())], { type: "model/stl" }), `${base()}.stl`);
+  });
+  $("export-json").addEventListener("click", () => {
+    const sigmas = state.mode === "height" ? { height_field: [state.sigma] } : { parametric: [state.sigma] };
+    const text = linesToJson(state.data, { topology: state.topology, sigmas, stretch: state.stretch });
+    download(new Blob([text], { type: "application/json" }), `${base()}-lines.json`);
+  });
+  $("export-png").addEventListener("click", () => {
+    frame();
+    $("view").toBlob((blob) => download(blob, `${base()}.png`), "image/png");
+  });
+
+  window.addEventListener("keydown", (e) => {
+    if (e.target.closest?.("input, select, textarea") || e.ctrlKey || e.metaKey || e.altKey) return;
+    const actions = {
+      r: () => setView("reset"), f: () => setView("front"), b: () => setView("back"), t: () => setView("top"),
+      w: () => $("wireframe").click(), l: () => $("lines").click(), s: () => $("through").click(),
+    };
+    actions[e.key]?.();
+  });
+  window.addEventListener("hashchange", () => {
+    if (location.hash !== writtenHash) applyHash();
+  });
+}
+
+function download(blob, name) {
+  const url = URL.createObjectURL(blob);
+  const a = Object.assign(document.createElement("a"), { href: url, download: name });
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 10000);
+}
+
+// ---- start -------------------------------------------------------------------------------
+
+async function start() {
+  const canvas = $("view");
+  try {
+    renderer = new Renderer(canvas);
+  } catch (error) {
+    showMessage(`${error.message}: the viewer needs WebGL2.`);
+    document.body.dataset.ready = "error";
+    return;
+  }
+  new ResizeObserver(([entry]) => {
+    const box = entry.devicePixelContentBoxSize?.[0];
+    deviceSize = box ? [box.inlineSize, box.blockSize] : null;
+    invalidate();
+  }).observe(canvas);
+  installOrbit(canvas);
+  installControls();
+  try {
+    const module = await WebAssembly.compileStreaming(fetch("/pkg/raglines_bg.wasm"));
+    await init({ module_or_path: module });
+    // a SIMD build, once there is one, says so through an export named simd
+    const simd = raglines.simd;
+    hook.simd = typeof simd === "function" ? Boolean(simd()) : typeof simd !== "undefined" ? Boolean(simd) : false;
+    const workers = Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2));
+    pool = await SurfaceWorkers.create({ workers, wasm: module });
+  } catch (error) {
+    showMessage(`Could not start the package: ${error.message}`);
+    document.body.dataset.ready = "error";
+    return;
+  }
+  await applyHash();
+  hook.ready = true;
+  document.body.dataset.ready = "true";
+}
+
+start();
