@@ -32,6 +32,9 @@ export interface SurfaceOptions {
   sigma: number;
   /** Elongation along each line: sigma_along = sigma + stretch * length. Default 0.5, >= 0. */
   stretch?: number;
+  /** Relative weight grid evaluation may drop by culling lines that cannot matter on a tile.
+   * Default 1e-9; 0 sums every line at every sample (the exact global sum). */
+  tolerance?: number;
   /** [xmin, xmax, ymin, ymax] for the planar parametrization when uv0/uv1 are not given. */
   bounds?: [number, number, number, number];
 }
@@ -41,6 +44,8 @@ export interface HeightFieldOptions {
   sigma: number;
   /** Elongation along each line. Default 0.5, >= 0. */
   stretch?: number;
+  /** Culling tolerance of grids, as in SurfaceOptions. */
+  tolerance?: number;
 }
 
 /** A triangulated grid. Vertex (i, j) is at index j * nu + i (v outer). positions and normals
@@ -132,6 +137,7 @@ struct Options {
     topology: Option<String>,
     sigma: Option<f64>,
     stretch: Option<f64>,
+    tolerance: Option<f64>,
     bounds: Option<[f64; 4]>,
 }
 
@@ -178,6 +184,7 @@ fn options(value: JsValue, known: &[&str]) -> Result<Options, JsError> {
         topology: option(&value, "topology")?,
         sigma: option(&value, "sigma")?,
         stretch: option(&value, "stretch")?,
+        tolerance: option(&value, "tolerance")?,
         bounds: option(&value, "bounds")?,
     })
 }
@@ -213,7 +220,10 @@ impl JsSurface {
         #[wasm_bindgen(unchecked_param_type = "SurfaceOptions")] options: JsValue,
     ) -> Result<JsSurface, JsError> {
         lines_object(&lines)?;
-        let options = self::options(options, &["topology", "sigma", "stretch", "bounds"])?;
+        let options = self::options(
+            options,
+            &["topology", "sigma", "stretch", "tolerance", "bounds"],
+        )?;
         let smoothness = smoothness(&options)?;
         let topology = options
             .topology
@@ -275,6 +285,19 @@ impl JsSurface {
     #[wasm_bindgen(getter, js_name = lineCount)]
     pub fn line_count(&self) -> usize {
         self.inner.lines().len()
+    }
+
+    /// The relative weight grid evaluation may drop by culling (default 1e-9); 0 sums every
+    /// line at every sample.
+    #[wasm_bindgen(getter)]
+    pub fn tolerance(&self) -> f64 {
+        self.inner.tolerance()
+    }
+
+    /// Sets the culling tolerance (0 to below 1).
+    #[wasm_bindgen(setter)]
+    pub fn set_tolerance(&mut self, tolerance: f64) -> Result<(), JsError> {
+        self.inner.set_tolerance(tolerance).map_err(js_error)
     }
 
     /// "plane", "cylinder" or "torus".
@@ -404,11 +427,27 @@ impl JsHeightField {
         #[wasm_bindgen(unchecked_param_type = "HeightFieldOptions")] options: JsValue,
     ) -> Result<JsHeightField, JsError> {
         lines_object(&lines)?;
-        let smoothness = smoothness(&self::options(options, &["sigma", "stretch"])?)?;
+        let options = self::options(options, &["sigma", "stretch", "tolerance"])?;
+        let smoothness = smoothness(&options)?;
         let (p0, p1) = (required(&lines, "p0")?, required(&lines, "p1")?);
-        Ok(JsHeightField {
-            inner: HeightField::from_arrays(&p0, &p1, smoothness).map_err(js_error)?,
-        })
+        let mut inner = HeightField::from_arrays(&p0, &p1, smoothness).map_err(js_error)?;
+        if let Some(tolerance) = options.tolerance {
+            inner.set_tolerance(tolerance).map_err(js_error)?;
+        }
+        Ok(JsHeightField { inner })
+    }
+
+    /// The relative weight grid evaluation may drop by culling (default 1e-9); 0 sums every
+    /// line at every sample.
+    #[wasm_bindgen(getter)]
+    pub fn tolerance(&self) -> f64 {
+        self.inner.surface().tolerance()
+    }
+
+    /// Sets the culling tolerance (0 to below 1).
+    #[wasm_bindgen(setter)]
+    pub fn set_tolerance(&mut self, tolerance: f64) -> Result<(), JsError> {
+        self.inner.set_tolerance(tolerance).map_err(js_error)
     }
 
     /// Smoothness in data units.
