@@ -35,6 +35,7 @@ const hook = {
   requested: 0,
   dropped: 0, // stale results not drawn
   frames: 0,
+  drawnEvaluations: 0, // the evaluation count when the last frame was drawn
   vertexCount: 0,
   lineCount: 0,
   grid: null,
@@ -107,6 +108,7 @@ async function pump() {
       sigma: state.sigma, stretch: state.stretch,
     };
     job.resolution = coarse ? coarseResolution(state.resolution) : state.resolution;
+    job.coarse = job.resolution < state.resolution;
     if (mesh && mesh.key === job.key && mesh.sigma === job.sigma && mesh.stretch === job.stretch && mesh.nu === job.resolution) continue;
     // 1. the lines, if the data, form or topology changed
     if (!lastGood || lastGood.key !== job.key) {
@@ -140,7 +142,7 @@ async function pump() {
         hook.dropped++; // a newer request changed the surface itself: this result is stale
         continue;
       }
-      show(result, job, ms, coarse);
+      show(result, job, ms, job.coarse);
       clearMessage("surface");
     } catch (error) {
       showMessage(`Evaluation failed: ${error.message}`, "surface");
@@ -223,6 +225,7 @@ function moving() {
 }
 function settled() {
   clearTimeout(refineTimer);
+  writeHash();
   request();
 }
 
@@ -290,6 +293,7 @@ function frame() {
     dpr: window.devicePixelRatio || 1,
   });
   hook.frames++;
+  hook.drawnEvaluations = hook.evaluations;
   updateLegend();
 }
 

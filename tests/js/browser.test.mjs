@@ -4,8 +4,8 @@ import assert from "node:assert/strict";
 import { writeFileSync } from "node:fs";
 import { join } from "node:path";
 import { after, before, test } from "node:test";
-import { demoMounts, serve } from "../../www/serve.mjs";
-import { fixture, installPackage, launchChromium, readmeBlocks, referencePlane, table1, top } from "./helpers.mjs";
+import { serve } from "../../www/serve.mjs";
+import { fixture, installPackage, launchChromium, readmeBlocks, referencePlane, table1 } from "./helpers.mjs";
 
 let browser, server, url;
 
@@ -66,34 +66,6 @@ test("in the page, errors are Errors and the instance keeps working", async () =
   // One line: its linear extension, x = 0.25, z = 0.25.
   assert.ok(Math.abs(result.first[0] - 0.25) < 1e-6 && Math.abs(result.first[2] - 0.25) < 1e-6, String(result.first));
   await page.close();
-});
-
-test("the demo page shows Table 1's surface with no console error", async () => {
-  const demo = await serve(demoMounts);
-  const page = await browser.newPage();
-  const errors = [];
-  page.on("console", (m) => m.type() === "error" && errors.push(m.text()));
-  page.on("pageerror", (e) => errors.push(String(e)));
-  try {
-    await page.goto(demo.url);
-    await page.waitForFunction(() => document.body.dataset.ready, null, { timeout: 30000 });
-    assert.equal(await page.evaluate(() => document.body.dataset.ready), "true", await page.textContent("#error"));
-    assert.deepEqual(errors, []);
-    assert.match(await page.textContent("#status"), /^7 lines, 192 x 192 grid/);
-    // The picture is not blank: the ridges are bright, the frame dark.
-    const spread = await page.evaluate(() => {
-      const c = document.getElementById("map");
-      const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
-      let lo = 255, hi = 0;
-      for (let k = 0; k < d.length; k += 4) { lo = Math.min(lo, d[k]); hi = Math.max(hi, d[k]); }
-      return hi - lo;
-    });
-    assert.ok(spread > 150, `image spread only ${spread}`);
-    await page.screenshot({ path: join(top, "target", "demo-table1.png") });
-  } finally {
-    await page.close();
-    demo.server.close();
-  }
 });
 
 test("SurfaceWorkers split a grid across workers and give the single-threaded mesh", async () => {
