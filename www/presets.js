@@ -2,6 +2,7 @@
 // `sigmas` list; `figures` names the figures the fixture's sigmas recreate, in its order
 // (extra entries reuse a sigma and change the view or hide the lines, as the paper does).
 // Cameras: yaw around z from +x, pitch above the xy plane, in degrees; zoom < 1 is closer.
+// `through`: the lines' hidden parts show faintly through the surface.
 
 export const PRESETS = [
   {
@@ -33,7 +34,7 @@ export const PRESETS = [
   },
   {
     id: "table2",
-    label: "Table 2 · cube on a cylinder",
+    label: "Table 2 · open cube",
     figure: "Fig. 5b–c",
     file: "table2.json",
     mode: "parametric",
@@ -62,6 +63,7 @@ export const PRESETS = [
     sigmas: "parametric",
     figures: [{ label: "6b", sigma: 0 }, { label: "6c", sigma: 1, title: "smaller sigma" }],
     camera: { yaw: -62, pitch: 32, zoom: 0.7 },
+    through: true, // the squares lie mostly inside the tube: show them faintly through it
     note: "Four unit squares standing around the z axis, each a cross-section of the tube: u runs around a square, v around the axis; both wrap, the surface is closed.",
   },
 ];

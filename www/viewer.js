@@ -10,7 +10,7 @@ const $ = (id) => document.getElementById(id);
 const FOVY = (32 * Math.PI) / 180;
 const RES_MIN = 16, RES_MAX = 512;
 const COARSE_BUDGET_MS = 30; // a coarse grid while a slider moves should come back this fast
-const REFINE_AFTER_MS = 180; // the hand has stopped when no input came for this long
+const REFINE_AFTER_MS = 250; // the hand has stopped when no input came for this long
 
 // ---- state -------------------------------------------------------------------------------
 
@@ -498,8 +498,9 @@ async function loadPreset(id, overrides = {}) {
     stretch: overrides.stretch ?? data.stretch ?? 0.5,
     resolution: overrides.resolution ?? state.resolution,
     lines: overrides.lines ?? true,
+    through: overrides.through ?? preset.through ?? false,
   });
-  for (const key of ["colourBy", "wireframe", "through"]) if (overrides[key] !== undefined) state[key] = overrides[key];
+  for (const key of ["colourBy", "wireframe"]) if (overrides[key] !== undefined) state[key] = overrides[key];
   state.camera = overrides.camera ?? defaultCamera();
   autoFrame = !overrides.camera;
   if (!overrides.preset) clearMessage();

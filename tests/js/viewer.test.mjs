@@ -397,3 +397,23 @@ test("a link reproduces the state; orbit, zoom and pan move the camera and the h
     await page.close();
   }
 });
+
+test("the README's line-file examples are what the viewer reads", () => {
+  const text = readFileSync(join(top, "README.md"), "utf8");
+  const viewer = text.slice(text.indexOf("## Viewer"));
+  const blocks = [...viewer.matchAll(/```(json|csv)\n([\s\S]*?)```/g)];
+  assert.equal(blocks.length, 3);
+  const [lines, points, csv] = blocks.map(([, lang, body]) => parseLineFile(body, `example.${lang}`));
+  assert.equal(lines.count, 1);
+  assert.equal(lines.topology, "cylinder");
+  assert.deepEqual(lines.sigmas, { parametric: [0.1, 0.05] });
+  assert.equal(points.count, 1);
+  assert.deepEqual([...points.p1], [5.5, 0, 0.5]);
+  assert.equal(csv.count, 2);
+  assert.equal(csv.hasUV, false);
+  // every fixture is a valid line file, in both of its forms
+  for (const t of ["table1", "table2", "table3", "table4"]) {
+    const data = parseLineFile(readFileSync(join(top, "tests", "fixtures", `${t}.json`), "utf8"), `${t}.json`);
+    assert.equal(data.count, { table1: 7, table2: 12, table3: 20, table4: 16 }[t]);
+  }
+});
