@@ -115,7 +115,8 @@ pub fn slack(lines: usize, tolerance: f64, topology: Topology, max_sigma_along: 
 }
 
 /// Keeps the lines of `candidates` that can matter on `rect` (see the module docs), writing
-/// them to `kept` (cleared first). `bounds` is scratch space, reused between calls.
+/// them to `kept` (cleared first), and returns the smallest upper bound. `bounds` is scratch
+/// space, reused between calls.
 pub fn cull(
     topology: Topology,
     lines: &[CullLine],
@@ -124,7 +125,7 @@ pub fn cull(
     slack: f64,
     bounds: &mut Vec<f64>,
     kept: &mut Vec<u32>,
-) {
+) -> f64 {
     bounds.clear();
     let mut best_upper = f64::INFINITY;
     for &i in candidates {
@@ -141,4 +142,5 @@ pub fn cull(
             .filter(|(_, &lower)| lower <= cutoff)
             .map(|(&i, _)| i),
     );
+    best_upper
 }

@@ -133,13 +133,15 @@ impl HeightField {
             .collect();
         let tolerance = self.surface.tolerance();
         let band = &ys[rows];
-        Ok(tiles::for_each_sample(
+        let stats = tiles::for_each_sample(
             self.surface.prepared(),
             &xs,
             band,
             tolerance,
+            self.surface.kernel(),
             |i, j, sample| visit(j * nx + i, xs[i], band[j], sample),
-        ))
+        );
+        Ok(stats.pairs)
     }
 
     /// The culling tolerance of grids (see [`Surface::set_tolerance`]).

@@ -21,13 +21,13 @@ pub const KERNEL_SLACK: f64 = 40.0;
 
 /// One line's coefficients at one smoothness.
 #[derive(Clone, Copy, Debug)]
-struct PreparedLine {
-    mid: DVec2,
-    dir: DVec2,
-    form: Exponent,
-    ln_weight: f64,
-    mid_point: DVec3,
-    slope: DVec3,
+pub(crate) struct PreparedLine {
+    pub(crate) mid: DVec2,
+    pub(crate) dir: DVec2,
+    pub(crate) form: Exponent,
+    pub(crate) ln_weight: f64,
+    pub(crate) mid_point: DVec3,
+    pub(crate) slope: DVec3,
 }
 
 /// All lines' coefficients at one smoothness: rebuilt in O(N) when sigma or stretch change,
@@ -38,6 +38,7 @@ pub struct Prepared {
     lines: Vec<PreparedLine>,
     cull: Vec<CullLine>,
     max_sigma_along: f64,
+    sigma: f64,
 }
 
 impl Prepared {
@@ -78,12 +79,22 @@ impl Prepared {
             lines: lines_prepared,
             cull,
             max_sigma_along,
+            sigma: smoothness.sigma,
         }
     }
 
     /// The topology of the lines.
     pub fn topology(&self) -> Topology {
         self.topology
+    }
+
+    /// The smoothness's sigma.
+    pub fn sigma(&self) -> f64 {
+        self.sigma
+    }
+
+    pub(crate) fn line(&self, i: usize) -> &PreparedLine {
+        &self.lines[i]
     }
 
     /// The number of lines.

@@ -30,8 +30,10 @@ mod lines;
 mod parametrize;
 pub mod reference;
 mod sample;
+pub mod simd;
 mod smoothness;
 mod surface;
+pub mod tile_kernel;
 pub mod tiles;
 mod topology;
 

@@ -2,7 +2,7 @@
 
 use crate::grid::{self, GridRows, Mesh};
 use crate::kernel::Prepared;
-use crate::tiles;
+use crate::tiles::{self, Kernel};
 use crate::{Error, LineSet, Sample, Smoothness};
 use core::ops::Range;
 use glam::DVec2;
@@ -29,6 +29,7 @@ pub struct Surface {
     lines: LineSet,
     smoothness: Smoothness,
     tolerance: f64,
+    kernel: Kernel,
     prepared: Prepared,
 }
 
@@ -45,6 +46,7 @@ impl Surface {
             lines,
             smoothness,
             tolerance: DEFAULT_TOLERANCE,
+            kernel: Kernel::Auto,
             prepared,
         })
     }
@@ -67,6 +69,17 @@ impl Surface {
                 requirement: "a finite number from 0 to below 1",
             })
         }
+    }
+
+    /// Which kernel grid tiles use: [`Kernel::Auto`] (the default) or float64 everywhere, for
+    /// comparisons.
+    pub fn set_kernel(&mut self, kernel: Kernel) {
+        self.kernel = kernel;
+    }
+
+    /// The kernel grid tiles use.
+    pub fn kernel(&self) -> Kernel {
+        self.kernel
     }
 
     /// The prepared kernel data (for the height field's grids).
@@ -146,13 +159,15 @@ impl Surface {
         let us: Vec<f64> = grid::axis(nu, topology.periodic_u()).collect();
         let vs: Vec<f64> = grid::axis(nv, topology.periodic_v()).collect();
         let mut out = GridRows::zeroed(nu * rows.len());
-        out.pairs = tiles::for_each_sample(
+        let stats = tiles::for_each_sample(
             &self.prepared,
             &us,
             &vs[rows],
             self.tolerance,
+            self.kernel,
             |i, j, sample| out.set(j * nu + i, sample.position, sample.normal()),
         );
+        out.pairs = stats.pairs;
         Ok(out)
     }
 }

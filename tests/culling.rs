@@ -8,16 +8,38 @@ use glam::{DVec2, DVec3};
 use raglines::culling::{CullLine, Rect};
 use raglines::images::{nearest_offset, Exponent};
 use raglines::kernel::Prepared;
-use raglines::{grid, reference, tiles, LineSet, Smoothness, Surface, Topology};
+use raglines::tiles::{self, Kernel};
+use raglines::{grid, reference, LineSet, Smoothness, Surface, Topology};
 
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 /// Compares a culled grid with the reference at every sample.
 fn check_grid(label: &str, lines: &LineSet, sigma: f64, tolerance: f64, nu: usize, nv: usize) {
+    for kernel in [Kernel::Auto, Kernel::Float64] {
+        check_grid_with(
+            &format!("{label} {kernel:?}"),
+            lines,
+            sigma,
+            tolerance,
+            (nu, nv),
+            kernel,
+        );
+    }
+}
+
+fn check_grid_with(
+    label: &str,
+    lines: &LineSet,
+    sigma: f64,
+    tolerance: f64,
+    (nu, nv): (usize, usize),
+    kernel: Kernel,
+) {
     let smoothness = Smoothness::new(sigma).unwrap();
     let mut surface = Surface::new(lines.clone(), smoothness).unwrap();
     surface.set_tolerance(tolerance).unwrap();
+    surface.set_kernel(kernel);
     let mesh = surface.evaluate_grid(nu, nv).unwrap();
     let topology = lines.topology();
     let diag = lines.diagonal();
@@ -99,15 +121,16 @@ tests! {
         let prepared = Prepared::new(&lines, Smoothness::new(0.005).unwrap());
         let axis: Vec<f64> = grid::axis(192, false).collect();
         let mut count = 0;
-        let pairs = tiles::for_each_sample(&prepared, &axis, &axis, 1e-9, |_, _, s| {
+        let pairs = tiles::for_each_sample(&prepared, &axis, &axis, 1e-9, tiles::Kernel::Auto, |_, _, s| {
             assert!(s.position.is_finite());
             count += 1;
-        });
+        })
+        .pairs;
         assert_eq!(count, 192 * 192);
         let all = (192 * 192 * 400) as f64;
         assert!((pairs as f64) < 0.05 * all, "culling kept {pairs} of {all} pairs");
         // Tolerance 0 is the exact global sum.
-        assert_eq!(tiles::for_each_sample(&prepared, &axis, &axis, 0.0, |_, _, _| {}), all as u64);
+        assert_eq!(tiles::for_each_sample(&prepared, &axis, &axis, 0.0, tiles::Kernel::Auto, |_, _, _| {}).pairs, all as u64);
         // Two lines in one part of the square, samples all over it at sigma 1e-4: the tiles
         // far away still find them. (Not much farther: there the lines' extrapolated values
         // outgrow what float32 positions hold to 1e-5 of the data's diagonal.)

@@ -1,0 +1,81 @@
+//! The float32 vector kernel: its `exp` against float64, and whole grids it evaluates against
+//! the reference, on whichever build runs the tests (simd128 or baseline).
+
+mod common;
+
+use common::*;
+use glam::{DVec2, DVec3};
+use raglines::kernel::Prepared;
+use raglines::simd::{F32x4, EXP_FLUSH};
+use raglines::tiles::{self, Kernel};
+use raglines::{grid, reference, Smoothness, Topology};
+
+#[cfg(target_arch = "wasm32")]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+
+tests! {
+    fn exp_neg_has_relative_error_below_2e_7_and_no_denormals() {
+        let mut worst: f64 = 0.0;
+        let mut x = -20.0f32;
+        while x < 90.0 {
+            let lanes = [x, x + 0.0013, x + 0.0057, x + 0.0091];
+            let got = F32x4::from_array(lanes).exp_neg().to_array();
+            for (k, &xk) in lanes.iter().enumerate() {
+                let exact = (-(xk as f64)).exp();
+                if xk >= EXP_FLUSH {
+                    assert_eq!(got[k], 0.0, "exp(-{xk}) is flushed to 0");
+                } else {
+                    assert!(got[k].is_normal(), "exp(-{xk}) = {} is not a normal float", got[k]);
+                    worst = worst.max(((got[k] as f64) - exact).abs() / exact);
+                }
+            }
+            x += 0.0173;
+        }
+        assert!(worst < 2e-7, "worst relative error {worst:e}");
+        let special = F32x4::from_array([f32::NAN, f32::INFINITY, 1e30, 0.0]).exp_neg().to_array();
+        assert_eq!(special, [0.0, 0.0, 0.0, 1.0]);
+    }
+
+    fn the_float32_kernel_matches_the_reference_where_it_runs() {
+        let mut rng = Rng::new(40);
+        // Grids fine enough that a tile (8 x 8 samples) is narrower than sigma.
+        for (topology, sigma) in [(Topology::Plane, 0.05), (Topology::Plane, 0.3), (Topology::Cylinder, 0.08), (Topology::Torus, 0.1)] {
+            let lines = random_lines(&mut rng, 150, topology, 0.1);
+            let smoothness = Smoothness::new(sigma).unwrap();
+            let prepared = Prepared::new(&lines, smoothness);
+            let (nu, nv) = (160, 150);
+            let us: Vec<f64> = grid::axis(nu, topology.periodic_u()).collect();
+            let vs: Vec<f64> = grid::axis(nv, topology.periodic_v()).collect();
+            let diag = lines.diagonal();
+            let mut worst = (0.0f64, 0.0f64);
+            let stats = tiles::for_each_sample(&prepared, &us, &vs, raglines::DEFAULT_TOLERANCE, Kernel::Auto, |i, j, s| {
+                let exact = reference::evaluate(&lines, smoothness, DVec2::new(us[i], vs[j]));
+                // The float32 results as the package stores them.
+                let p = s.position.as_vec3().as_dvec3();
+                let label = format!("{topology:?} sigma={sigma} ({i}, {j})");
+                assert_close3(&label, p, exact.position, 1e-5 * diag);
+                worst.0 = worst.0.max((p - exact.position).length() / diag);
+                if exact.du.cross(exact.dv).length() > 1e-6 * diag * diag {
+                    let angle = angle_degrees(s.normal().as_vec3().as_dvec3(), exact.normal());
+                    assert!(angle < 0.1, "{label}: normal off by {angle} degrees");
+                    worst.1 = worst.1.max(angle);
+                }
+            });
+            let tiles = stats.tiles_f32 + stats.tiles_f64;
+            assert!(stats.tiles_f32 * 10 >= tiles * 9, "{topology:?} sigma={sigma}: only {} of {tiles} tiles in float32", stats.tiles_f32);
+            assert!(worst.0 < 1e-5 && worst.1 < 0.1, "{worst:?}");
+        }
+    }
+
+    fn tiles_too_wide_for_float32_fall_back_to_float64() {
+        // At sigma 1e-3 a tile of a 64 x 64 grid is 100 sigma wide: float32 would misweight
+        // competing lines, so every tile takes the float64 kernel.
+        let f = fixture("table1");
+        let prepared = Prepared::new(&f.lines, Smoothness::new(1e-3).unwrap());
+        let axis: Vec<f64> = grid::axis(64, false).collect();
+        let stats = tiles::for_each_sample(&prepared, &axis, &axis, 1e-9, Kernel::Auto, |_, _, s| assert!(s.position.is_finite()));
+        assert_eq!(stats.tiles_f32, 0);
+        assert_eq!(stats.tiles_f64, 64);
+        let _ = DVec3::ZERO;
+    }
+}
