@@ -301,7 +301,9 @@ let deviceSize = null; // [w, h] in device pixels from the ResizeObserver, when 
 function resize() {
   const canvas = $("view");
   const dpr = window.devicePixelRatio || 1;
-  const [w, h] = deviceSize ?? [Math.round(canvas.clientWidth * dpr), Math.round(canvas.clientHeight * dpr)];
+  let [w, h] = [Math.round(canvas.clientWidth * dpr), Math.round(canvas.clientHeight * dpr)];
+  // the observer's exact device pixels, unless they disagree with devicePixelRatio (emulation)
+  if (deviceSize && Math.abs(deviceSize[0] - w) <= 2 && Math.abs(deviceSize[1] - h) <= 2) [w, h] = deviceSize;
   if (w > 0 && h > 0 && (canvas.width !== w || canvas.height !== h)) {
     canvas.width = w;
     canvas.height = h;
@@ -804,11 +806,25 @@ async function start() {
     document.body.dataset.ready = "error";
     return;
   }
-  new ResizeObserver(([entry]) => {
+  // exact device pixels where the browser reports them (and then a zoom or a move to another
+  // screen resizes too); otherwise CSS pixels times devicePixelRatio, re-read when it changes
+  const observer = new ResizeObserver(([entry]) => {
     const box = entry.devicePixelContentBoxSize?.[0];
     deviceSize = box ? [box.inlineSize, box.blockSize] : null;
     invalidate();
-  }).observe(canvas);
+  });
+  try {
+    observer.observe(canvas, { box: "device-pixel-content-box" });
+  } catch {
+    observer.observe(canvas);
+  }
+  const watchRatio = () => {
+    matchMedia(`(resolution: ${window.devicePixelRatio}dppx)`).addEventListener("change", () => {
+      invalidate();
+      watchRatio();
+    }, { once: true });
+  };
+  watchRatio();
   installOrbit(canvas);
   installControls();
   try {

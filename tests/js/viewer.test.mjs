@@ -22,8 +22,8 @@ after(async () => {
 });
 
 /** A fresh page on the viewer at `hash`, ready and idle; collects console errors. */
-async function openViewer(hash = "") {
-  const page = await browser.newPage({ viewport: { width: 1100, height: 720 }, acceptDownloads: true });
+async function openViewer(hash = "", { deviceScaleFactor = 1 } = {}) {
+  const page = await browser.newPage({ viewport: { width: 1100, height: 720 }, deviceScaleFactor, acceptDownloads: true });
   const errors = [];
   page.on("console", (m) => m.type() === "error" && errors.push(m.text()));
   page.on("pageerror", (e) => errors.push(String(e)));
@@ -386,12 +386,37 @@ test("a link reproduces the state; orbit, zoom and pan move the camera and the h
     assert.notDeepEqual(v.state.camera.target, [0.5, 0.5, 0.5], "right-drag pans");
     assert.ok(difference(start, await pixels(page)) > 2);
     await page.waitForFunction((d) => new URLSearchParams(location.hash.slice(1)).get("view").split(",")[2] !== "4", null);
-    // an unknown preset in a link falls back to Table 1 with a message
-    await page.goto(url + "#preset=nope");
-    await page.reload();
-    await page.waitForFunction(() => window.raglinesViewer?.ready);
-    assert.equal((await viewer(page)).state.preset, "table1");
-    assert.match(await page.textContent("#message-text"), /No preset "nope"/);
+    assert.deepEqual(errors, []);
+  } finally {
+    await page.close();
+  }
+  // an unknown preset in a link falls back to Table 1 with a message
+  const other = await openViewer("preset=nope&res=24");
+  try {
+    assert.equal((await viewer(other.page)).state.preset, "table1");
+    assert.match(await other.page.textContent("#message-text"), /No preset "nope"/);
+    assert.deepEqual(other.errors, []);
+  } finally {
+    await other.page.close();
+  }
+});
+
+test("the canvas follows the window's size on a high-DPI screen", async () => {
+  const { page, errors } = await openViewer("preset=table2&res=24", { deviceScaleFactor: 2 });
+  try {
+    const size = () => page.evaluate(() => {
+      const c = document.getElementById("view");
+      return [c.width, c.height, c.clientWidth, c.clientHeight];
+    });
+    let [w, h, cw, ch] = await size();
+    assert.deepEqual([w, h], [2 * cw, 2 * ch]);
+    await page.setViewportSize({ width: 900, height: 600 });
+    await page.waitForFunction(([w0]) => document.getElementById("view").width !== w0, [w]);
+    await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+    [w, h, cw, ch] = await size();
+    assert.deepEqual([w, h], [2 * cw, 2 * ch]);
+    assert.equal(ch, 600);
+    assertSurface(await pixels(page), "after resizing");
     assert.deepEqual(errors, []);
   } finally {
     await page.close();
