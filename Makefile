@@ -44,12 +44,15 @@ lint: tools
 	cargo fmt --check
 	cargo clippy --all-targets -- -D warnings
 	cargo clippy --target $(TARGET) --all-targets -- -D warnings
+	RUSTFLAGS="-C target-feature=+simd128" cargo clippy --target $(TARGET) --all-targets --target-dir target/simd -- -D warnings
 
 native-test:
 	cargo test
 
+# The math tests in the browser, on both builds the package ships.
 wasm-test: tools browser
 	cargo test --target $(TARGET)
+	RUSTFLAGS="-C target-feature=+simd128" cargo test --target $(TARGET) --target-dir target/simd
 
 # The npm package: wasm-bindgen's web target, package.json from pkg.json + Cargo.toml's version.
 MAKE_PACKAGE_JSON := const fs = require("fs"); \
@@ -58,10 +61,17 @@ MAKE_PACKAGE_JSON := const fs = require("fs"); \
   fs.writeFileSync("pkg/package.json", JSON.stringify({ name, version, ...rest }, null, 2) + "\n");
 pkg: tools
 	cargo build --release --target $(TARGET) --lib
-	rm -rf pkg
-	wasm-bindgen --target web --out-dir pkg --out-name raglines target/$(TARGET)/release/raglines.wasm
+	RUSTFLAGS="-C target-feature=+simd128" cargo build --release --target $(TARGET) --lib --target-dir target/simd
+	rm -rf pkg target/simd/bindgen
+	wasm-bindgen --target web --out-dir pkg --out-name raglines_glue target/$(TARGET)/release/raglines.wasm
+	wasm-bindgen --target web --out-dir target/simd/bindgen --out-name raglines_glue target/simd/$(TARGET)/release/raglines.wasm
+	@# Both builds come from the same source, so they share one glue file.
+	cmp pkg/raglines_glue.js target/simd/bindgen/raglines_glue.js
+	mv pkg/raglines_glue_bg.wasm pkg/raglines_bg.wasm
+	cp target/simd/bindgen/raglines_glue_bg.wasm pkg/raglines_simd_bg.wasm
+	rm -f pkg/raglines_glue_bg.wasm.d.ts
 	node -e '$(MAKE_PACKAGE_JSON)'
-	cp src/js/workers.js src/js/workers.d.ts src/js/worker.js README.md pkg/
+	cp src/js/raglines.js src/js/raglines.d.ts src/js/workers.js src/js/workers.d.ts src/js/worker.js README.md pkg/
 
 js-test: pkg js-deps browser
 	node --test tests/js/

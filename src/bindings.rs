@@ -394,6 +394,12 @@ fn mesh_object(
     Ok(object.into())
 }
 
+/// Whether this module is the simd128 build (the package ships both and picks at `init()`).
+#[wasm_bindgen(js_name = simdBuild)]
+pub fn simd_build() -> bool {
+    crate::simd::SIMD
+}
+
 /// Rows per culling tile. Grids split by rows at multiples of this give exactly the values of
 /// the whole grid (the tiles, and so the lines each one sums, are the same).
 #[wasm_bindgen(js_name = gridTileRows)]

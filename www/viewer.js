@@ -828,13 +828,13 @@ async function start() {
   installOrbit(canvas);
   installControls();
   try {
-    const module = await WebAssembly.compileStreaming(fetch("/pkg/raglines_bg.wasm"));
+    // The build init() would pick (SIMD where the browser has it), compiled once for the page
+    // and its workers.
+    const module = await WebAssembly.compileStreaming(fetch(raglines.wasmUrl));
     await init({ module_or_path: module });
-    // a SIMD build, once there is one, says so through an export named simd
-    const simd = raglines.simd;
-    hook.simd = typeof simd === "function" ? Boolean(simd()) : typeof simd !== "undefined" ? Boolean(simd) : false;
     const workers = Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2));
     pool = await SurfaceWorkers.create({ workers, wasm: module });
+    hook.simd = pool.simd;
   } catch (error) {
     showMessage(`Could not start the package: ${error.message}`);
     document.body.dataset.ready = "error";

@@ -3,10 +3,12 @@ import type { LineArrays, SurfaceOptions, HeightFieldOptions, Mesh } from "./rag
 /** Evaluates raglines grids across Web Workers, split by rows. */
 export class SurfaceWorkers {
   /** Starts `workers` module workers (default: one per core, at most 8) and loads the wasm in
-   * each; `wasm` is where raglines_bg.wasm is (default: beside this file) or a compiled module. */
+   * each; `wasm` is the wasm file's URL (default: the build init() picks) or a compiled module. */
   static create(options?: { workers?: number; wasm?: URL | string | WebAssembly.Module }): Promise<SurfaceWorkers>;
   /** Number of workers. */
   readonly size: number;
+  /** Whether the workers run the SIMD build. */
+  readonly simd: boolean;
   /** Sends a parametric surface's lines to every worker; resolves to the line count. */
   setSurface(lines: LineArrays, options: SurfaceOptions): Promise<number>;
   /** Sends a height field's lines to every worker; resolves to the line count. */

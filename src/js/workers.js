@@ -11,6 +11,7 @@
 // each worker's rows come back as transferred buffers (not copied) and are laid into one mesh.
 // Every method returns a promise; one that fails rejects with an Error naming the problem and
 // leaves the pool working, with the last good state.
+import { wasmUrl } from "./raglines.js";
 
 /** A sensible default: one worker per core, at most 8. */
 function defaultWorkers() {
@@ -25,11 +26,13 @@ export class SurfaceWorkers {
   #topology = "plane";
   #indices = new Map();
   #tileRows = 8;
+  #simd = false;
 
   /**
    * Starts `workers` module workers and loads the wasm in each.
    * @param {{ workers?: number, wasm?: URL | string | WebAssembly.Module }} [options]
-   *   `wasm`: where raglines_bg.wasm is (default: beside this file), or a compiled module.
+   *   `wasm`: the wasm file's URL (default: the build `init()` picks, SIMD where supported),
+   *   or a compiled module.
    */
   static async create({ workers = defaultWorkers(), wasm } = {}) {
     if (!Number.isInteger(workers) || workers < 1 || workers > 64) {
@@ -37,7 +40,7 @@ export class SurfaceWorkers {
     }
     const module = wasm instanceof WebAssembly.Module
       ? wasm
-      : await WebAssembly.compileStreaming(fetch(wasm ?? new URL("./raglines_bg.wasm", import.meta.url)));
+      : await WebAssembly.compileStreaming(fetch(wasm ?? wasmUrl));
     const pool = new SurfaceWorkers();
     for (let k = 0; k < workers; k++) {
       const worker = new Worker(new URL("./worker.js", import.meta.url), { type: "module" });
@@ -47,12 +50,18 @@ export class SurfaceWorkers {
     }
     const [ready] = await pool.#all(() => ({ type: "init", module }));
     pool.#tileRows = ready.tileRows;
+    pool.#simd = ready.simd;
     return pool;
   }
 
   /** Number of workers. */
   get size() {
     return this.#workers.length;
+  }
+
+  /** Whether the workers run the SIMD build. */
+  get simd() {
+    return this.#simd;
   }
 
   /** Sends the lines of a parametric Surface (same arguments as `new Surface`) to every worker. */

@@ -17,6 +17,26 @@ import { initSync, Surface, HeightField } from "raglines";
 initSync({ module: readFileSync(new URL(import.meta.resolve("raglines/raglines_bg.wasm"))) });
 `;
 
+test("both builds load in Node and say which they are", () => {
+  const out = run(`import { readFileSync } from "node:fs";
+import * as raglines from "raglines";
+const bytes = (file) => readFileSync(new URL(import.meta.resolve("raglines/" + file)));
+const before = raglines.simd;
+raglines.initSync({ module: bytes("raglines_bg.wasm") });
+const baseline = raglines.simd;
+console.log(JSON.stringify({ before, baseline, supported: raglines.simdSupported, url: String(raglines.wasmUrl) }));`);
+  const r = JSON.parse(out);
+  assert.deepEqual([r.before, r.baseline, r.supported], [false, false, true]);
+  assert.match(r.url, /raglines_simd_bg\.wasm$/);
+  const simd = JSON.parse(run(`import { readFileSync } from "node:fs";
+import * as raglines from "raglines";
+raglines.initSync({ module: readFileSync(new URL(import.meta.resolve("raglines/raglines_simd_bg.wasm"))) });
+const s = new raglines.Surface({ p0: [0, 0, 0], p1: [1, 0, 1] }, { sigma: 0.1, bounds: [0, 1, -1, 1] });
+console.log(JSON.stringify({ simd: raglines.simd, at: [...s.evaluateAt([0.25], [0.5])] }));`));
+  assert.equal(simd.simd, true);
+  assert.ok(Math.abs(simd.at[0] - 0.25) < 1e-6 && Math.abs(simd.at[2] - 0.25) < 1e-6, String(simd.at));
+});
+
 test("the package manifest is complete and matches Cargo.toml", () => {
   const manifest = JSON.parse(readFileSync(join(app, "node_modules", "raglines", "package.json"), "utf8"));
   const version = /^version = "(.*)"/m.exec(readFileSync(join(top, "Cargo.toml"), "utf8"))[1];
@@ -26,7 +46,11 @@ test("the package manifest is complete and matches Cargo.toml", () => {
   assert.equal(manifest.exports["."].types, "./raglines.d.ts");
   assert.equal(manifest.sideEffects, false);
   assert.deepEqual([...files].sort(), [...manifest.files, "package.json"].sort());
-  const types = readFileSync(join(app, "node_modules", "raglines", "raglines.d.ts"), "utf8");
+  const entry = readFileSync(join(app, "node_modules", "raglines", "raglines.d.ts"), "utf8");
+  for (const piece of ['export * from "./raglines_glue.js"', "export let simd: boolean", "export default function init"]) {
+    assert.ok(entry.includes(piece), `raglines.d.ts lacks ${piece}`);
+  }
+  const types = readFileSync(join(app, "node_modules", "raglines", "raglines_glue.d.ts"), "utf8");
   for (const piece of ["export class Surface", "export class HeightField", "evaluateGrid(nu: number, nv: number): Mesh", "export interface SurfaceOptions", "lineCount", "free(): void"]) {
     assert.ok(types.includes(piece), `raglines.d.ts lacks ${piece}`);
   }
