@@ -244,9 +244,11 @@ impl JsSurface {
             uv1: uv1.as_deref(),
         };
         let set = LineSet::from_arrays(&arrays, topology, domain).map_err(js_error)?;
-        Ok(JsSurface {
-            inner: Surface::new(set, smoothness).map_err(js_error)?,
-        })
+        let mut inner = Surface::new(set, smoothness).map_err(js_error)?;
+        if let Some(tolerance) = options.tolerance {
+            inner.set_tolerance(tolerance).map_err(js_error)?;
+        }
+        Ok(JsSurface { inner })
     }
 
     /// Smoothness in parameter units. Setting it is cheap: the lines are not re-sent.

@@ -9,6 +9,7 @@ use crate::culling::{cull, slack, Rect};
 use crate::kernel::Prepared;
 use crate::tile_kernel::TileTerms;
 use crate::Sample;
+use core::ops::Range;
 use glam::DVec2;
 
 /// Samples per side of a culling block.
@@ -60,68 +61,132 @@ pub fn for_each_sample(
             ..Stats::default()
         };
     }
-    let topology = prepared.topology();
-    let lines = prepared.cull_lines();
     let slack = slack(
         prepared.len(),
         tolerance,
-        topology,
+        prepared.topology(),
         prepared.max_sigma_along(),
     );
     let all: Vec<u32> = (0..prepared.len() as u32).collect();
-    let (mut block_kept, mut tile_kept, mut scratch) = (Vec::new(), Vec::new(), Vec::new());
-    let mut terms = TileTerms::default();
-    let mut stats = Stats::default();
-    let rect = |i0: usize, i1: usize, j0: usize, j1: usize| {
-        let (u_min, u_max) = range(&us[i0..i1]);
-        let (v_min, v_max) = range(&vs[j0..j1]);
-        Rect::spanning(DVec2::new(u_min, v_min), DVec2::new(u_max, v_max))
+    let mut walk = Walk {
+        prepared,
+        us,
+        vs,
+        slack,
+        kernel,
+        scratch: Vec::new(),
+        kept: Default::default(),
+        terms: TileTerms::default(),
+        stats: Stats::default(),
     };
+    let mut block_kept = Vec::new();
     for bj in (0..vs.len()).step_by(BLOCK) {
         for bi in (0..us.len()).step_by(BLOCK) {
             let (bi1, bj1) = ((bi + BLOCK).min(us.len()), (bj + BLOCK).min(vs.len()));
-            let block = rect(bi, bi1, bj, bj1);
-            cull(
-                topology,
-                lines,
-                &all,
-                &block,
-                slack,
-                &mut scratch,
-                &mut block_kept,
-            );
+            let block = walk.rect(bi, bi1, bj, bj1);
+            walk.cull(&all, &block, &mut block_kept);
             for tj in (bj..bj1).step_by(TILE) {
                 for ti in (bi..bi1).step_by(TILE) {
                     let (ti1, tj1) = ((ti + TILE).min(bi1), (tj + TILE).min(bj1));
-                    let tile = rect(ti, ti1, tj, tj1);
-                    let best = cull(
-                        topology,
-                        lines,
-                        &block_kept,
-                        &tile,
-                        slack,
-                        &mut scratch,
-                        &mut tile_kept,
-                    );
-                    stats.pairs += ((ti1 - ti) * (tj1 - tj) * tile_kept.len()) as u64;
-                    if kernel == Kernel::Auto
-                        && terms.build(prepared, &tile_kept, &tile, best, slack)
-                    {
-                        stats.tiles_f32 += 1;
-                        terms.evaluate(&us[ti..ti1], &vs[tj..tj1], ti, tj, &mut visit);
-                        continue;
-                    }
-                    stats.tiles_f64 += 1;
-                    for (j, &v) in vs.iter().enumerate().take(tj1).skip(tj) {
-                        for (i, &u) in us.iter().enumerate().take(ti1).skip(ti) {
-                            visit(i, j, prepared.evaluate_subset(DVec2::new(u, v), &tile_kept));
-                        }
-                    }
+                    walk.tile(ti..ti1, tj..tj1, &block_kept, 0, &mut visit);
                 }
             }
         }
     }
-    stats
+    walk.stats
+}
+
+/// Tiles are split in four down to this many levels below [`TILE`] (8 -> 4 -> 2 samples a
+/// side) when the float32 kernel cannot take them whole.
+const SPLITS: usize = 2;
+
+/// The state of one grid evaluation: the grid, scratch space for culling, and counts.
+struct Walk<'a> {
+    prepared: &'a Prepared,
+    us: &'a [f64],
+    vs: &'a [f64],
+    slack: f64,
+    kernel: Kernel,
+    scratch: Vec<f64>,
+    /// The lines kept at each tile level.
+    kept: [Vec<u32>; SPLITS + 1],
+    terms: TileTerms,
+    stats: Stats,
+}
+
+impl Walk<'_> {
+    fn rect(&self, i0: usize, i1: usize, j0: usize, j1: usize) -> Rect {
+        let (u_min, u_max) = range(&self.us[i0..i1]);
+        let (v_min, v_max) = range(&self.vs[j0..j1]);
+        Rect::spanning(DVec2::new(u_min, v_min), DVec2::new(u_max, v_max))
+    }
+
+    fn cull(&mut self, candidates: &[u32], rect: &Rect, kept: &mut Vec<u32>) -> f64 {
+        let lines = self.prepared.cull_lines();
+        cull(
+            self.prepared.topology(),
+            lines,
+            candidates,
+            rect,
+            self.slack,
+            &mut self.scratch,
+            kept,
+        )
+    }
+
+    /// Culls `candidates` for the tile of samples `is x js` and evaluates it: with the float32
+    /// kernel if it can take the tile, else split in four (at most [`SPLITS`] times), else
+    /// with the float64 kernel.
+    fn tile(
+        &mut self,
+        is: Range<usize>,
+        js: Range<usize>,
+        candidates: &[u32],
+        level: usize,
+        visit: &mut impl FnMut(usize, usize, Sample),
+    ) {
+        let rect = self.rect(is.start, is.end, js.start, js.end);
+        let mut kept = core::mem::take(&mut self.kept[level]);
+        let best = self.cull(candidates, &rect, &mut kept);
+        let samples = is.len() * js.len();
+        if self.kernel == Kernel::Auto
+            && self
+                .terms
+                .build(self.prepared, &kept, &rect, best, self.slack)
+        {
+            self.stats.tiles_f32 += 1;
+            self.stats.pairs += (samples * kept.len()) as u64;
+            self.terms.evaluate(
+                &self.us[is.clone()],
+                &self.vs[js.clone()],
+                is.start,
+                js.start,
+                visit,
+            );
+        } else if self.kernel == Kernel::Auto && level < SPLITS && samples > 1 {
+            let (mi, mj) = (
+                (is.start + is.end).div_ceil(2),
+                (js.start + js.end).div_ceil(2),
+            );
+            for sub_j in [js.start..mj, mj..js.end] {
+                for sub_i in [is.start..mi, mi..is.end] {
+                    if !sub_i.is_empty() && !sub_j.is_empty() {
+                        self.tile(sub_i.clone(), sub_j.clone(), &kept, level + 1, visit);
+                    }
+                }
+            }
+        } else {
+            self.stats.tiles_f64 += 1;
+            self.stats.pairs += (samples * kept.len()) as u64;
+            for j in js.clone() {
+                for i in is.clone() {
+                    let q = DVec2::new(self.us[i], self.vs[j]);
+                    visit(i, j, self.prepared.evaluate_subset(q, &kept));
+                }
+            }
+        }
+        self.kept[level] = kept;
+    }
 }
 
 /// Smallest and largest value.

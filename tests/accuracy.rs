@@ -101,7 +101,7 @@ tests! {
                         let at = |a: &[f32]| DVec3::new(a[k] as f64, a[k + 1] as f64, a[k + 2] as f64);
                         let label = format!("{name} sigma={sigma} grid ({i}, {j})");
                         assert_close3(&label, at(&mesh.positions), exact.position, POSITION_TOLERANCE * diag);
-                        if exact.du.cross(exact.dv).length() > 1e-6 * diag * diag {
+                        if normal_is_defined(&exact, diag) {
                             let angle = angle_degrees(at(&mesh.normals), exact.normal());
                             assert!(angle <= NORMAL_TOLERANCE_DEGREES, "{label}: normal off by {angle} degrees");
                             compared += 1;

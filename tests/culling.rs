@@ -52,7 +52,7 @@ fn check_grid_with(
             let exact = reference::evaluate(lines, smoothness, DVec2::new(u, v));
             let label = format!("{label} sigma={sigma:e} tolerance={tolerance:e} ({i}, {j})");
             assert_close3(&label, at(&mesh.positions), exact.position, 1e-5 * diag);
-            if exact.du.cross(exact.dv).length() > 1e-6 * diag * diag {
+            if normal_is_defined(&exact, diag) {
                 let angle = angle_degrees(at(&mesh.normals), exact.normal());
                 assert!(angle <= 0.1, "{label}: normal off by {angle} degrees");
             }

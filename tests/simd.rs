@@ -55,7 +55,7 @@ tests! {
                 let label = format!("{topology:?} sigma={sigma} ({i}, {j})");
                 assert_close3(&label, p, exact.position, 1e-5 * diag);
                 worst.0 = worst.0.max((p - exact.position).length() / diag);
-                if exact.du.cross(exact.dv).length() > 1e-6 * diag * diag {
+                if normal_is_defined(&exact, diag) {
                     let angle = angle_degrees(s.normal().as_vec3().as_dvec3(), exact.normal());
                     assert!(angle < 0.1, "{label}: normal off by {angle} degrees");
                     worst.1 = worst.1.max(angle);
@@ -75,7 +75,8 @@ tests! {
         let axis: Vec<f64> = grid::axis(64, false).collect();
         let stats = tiles::for_each_sample(&prepared, &axis, &axis, 1e-9, Kernel::Auto, |_, _, s| assert!(s.position.is_finite()));
         assert_eq!(stats.tiles_f32, 0);
-        assert_eq!(stats.tiles_f64, 64);
+        // Each 8 x 8 tile was split twice, down to 2 x 2, before giving up on float32.
+        assert_eq!(stats.tiles_f64, 32 * 32);
         let _ = DVec3::ZERO;
     }
 }

@@ -251,6 +251,18 @@ pub fn assert_close(label: &str, actual: f64, expected: f64, tolerance: f64) {
     );
 }
 
+/// Whether a sample's normal is well defined, SPEC.md's "|dF/du x dF/dv| not tiny": the cross
+/// product is not small against the data's scale (1e-6 of the squared diagonal) nor against
+/// the derivatives' own (1e-3 of |dF/du|^2 + |dF/dv|^2). Below that the derivatives are nearly
+/// parallel or one nearly vanishes (a pole of the parametrization, a ruled strip), and the
+/// normal turns by the derivatives' relative error over that ratio: no float32 kernel holds it
+/// to 0.1 degree there.
+pub fn normal_is_defined(s: &raglines::Sample, diagonal: f64) -> bool {
+    let cross = s.du.cross(s.dv).length();
+    cross > 1e-6 * diagonal * diagonal
+        && cross > 1e-3 * (s.du.length_squared() + s.dv.length_squared())
+}
+
 /// The angle between two vectors, in degrees.
 pub fn angle_degrees(a: DVec3, b: DVec3) -> f64 {
     a.angle_between(b).to_degrees()

@@ -1,0 +1,88 @@
+// The benchmark scenarios in headless Chromium, the package's real target: each build (simd,
+// baseline, and the exact global sum) on one thread, and the 1,000-line case on 1 and 2
+// workers. Reads target/bench/scenarios.json (written by the native bench), writes
+// target/bench/browser.json. Run by `make bench`; timings are measured, never asserted.
+import { readFileSync, writeFileSync } from "node:fs";
+import { join } from "node:path";
+import { launchChromium, top } from "../tests/js/helpers.mjs";
+import { serve } from "../www/serve.mjs";
+
+const RUNS = 10;
+// Above this many pairs the exact sum is timed on a coarser grid (as natively) and reported
+// per pair.
+const EXACT_PAIRS_LIMIT = 3e8;
+
+const scenarios = JSON.parse(readFileSync(join(top, "target", "bench", "scenarios.json"), "utf8"));
+const { server, url } = await serve({ "/pkg/": join(top, "pkg"), "/": join(top, "benches", "page") });
+const browser = await launchChromium();
+const results = [];
+
+async function page(wasm) {
+  const p = await browser.newPage();
+  await p.goto(url);
+  await p.evaluate(async (wasm) => {
+    const raglines = await import("/pkg/raglines.js");
+    await raglines.default({ module_or_path: `/pkg/${wasm}` });
+    window.raglines = raglines;
+  }, wasm);
+  return p;
+}
+
+// One scenario on one build: median of RUNS grid evaluations.
+async function time(p, s, tolerance) {
+  let [nu, nv] = s.grid;
+  if (tolerance === 0) while (nu * nv * s.n > EXACT_PAIRS_LIMIT) [nu, nv] = [nu / 2, nv / 2];
+  return p.evaluate(async ({ s, nu, nv, tolerance, runs }) => {
+    const { Surface } = window.raglines;
+    const surface = new Surface({ p0: s.p0, p1: s.p1, uv0: s.uv0, uv1: s.uv1 }, { topology: s.topology, sigma: s.sigma, tolerance });
+    const first = surface.evaluateGrid(nu, nv);
+    const times = [];
+    for (let k = 0; k < runs; k++) {
+      const t0 = performance.now();
+      surface.evaluateGrid(nu, nv);
+      times.push(performance.now() - t0);
+    }
+    surface.free();
+    times.sort((a, b) => a - b);
+    return { ms: times[Math.floor(runs / 2)], pairs: first.pairs, grid: [nu, nv], simd: window.raglines.simd };
+  }, { s, nu, nv, tolerance, runs: RUNS });
+}
+
+for (const [build, wasm, tolerance] of [["simd", "raglines_simd_bg.wasm", 1e-9], ["baseline", "raglines_bg.wasm", 1e-9], ["exact", "raglines_simd_bg.wasm", 0]]) {
+  const p = await page(wasm);
+  for (const s of scenarios) {
+    const r = await time(p, s, tolerance);
+    results.push({ scenario: s.name, n: s.n, sigma: s.sigma, build, threads: 1, ...r });
+    console.error(`${build} ${s.name} sigma=${s.sigma.toPrecision(3)}: ${r.ms.toFixed(2)} ms (${r.grid.join("x")}, simd=${r.simd})`);
+  }
+  await p.close();
+}
+
+// Workers: the 1,000-line case, dense (sigma 0.1), on 1 and 2 workers of the SIMD build.
+const dense = scenarios.find((s) => s.name === "random-1000" && s.sigma === 0.1);
+for (const workers of [1, 2]) {
+  const p = await page("raglines_simd_bg.wasm");
+  const r = await p.evaluate(async ({ s, workers, runs }) => {
+    const { SurfaceWorkers } = await import("/pkg/workers.js");
+    const pool = await SurfaceWorkers.create({ workers, wasm: "/pkg/raglines_simd_bg.wasm" });
+    await pool.setSurface({ p0: s.p0, p1: s.p1, uv0: s.uv0, uv1: s.uv1 }, { topology: s.topology, sigma: s.sigma });
+    const first = await pool.evaluateGrid(...s.grid);
+    const times = [];
+    for (let k = 0; k < runs; k++) {
+      const t0 = performance.now();
+      await pool.evaluateGrid(...s.grid);
+      times.push(performance.now() - t0);
+    }
+    pool.terminate();
+    times.sort((a, b) => a - b);
+    return { ms: times[Math.floor(runs / 2)], pairs: first.pairs, grid: s.grid, simd: pool.simd };
+  }, { s: dense, workers, runs: RUNS });
+  results.push({ scenario: dense.name, n: dense.n, sigma: dense.sigma, build: "simd", threads: workers, workers: true, ...r });
+  console.error(`simd ${workers} worker(s): ${r.ms.toFixed(2)} ms`);
+  await p.close();
+}
+
+const version = browser.version();
+await browser.close();
+server.close();
+writeFileSync(join(top, "target", "bench", "browser.json"), JSON.stringify({ browser: version, results }, null, 1));
