@@ -15,7 +15,7 @@ export CHROMEDRIVER ?= /usr/bin/chromedriver
 export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER := wasm-bindgen-test-runner
 export WASM_BINDGEN_TEST_TIMEOUT ?= 600
 
-.PHONY: test demo pkg tools browser js-deps lint native-test wasm-test js-test clean
+.PHONY: test demo bench pkg tools browser js-deps lint native-test wasm-test js-test clean
 
 test: lint native-test wasm-test js-test
 
@@ -75,6 +75,13 @@ pkg: tools
 
 js-test: pkg js-deps browser
 	node --test tests/js/
+
+# Benchmarks, measured and never asserted: native criterion benches, then the same scenarios in
+# headless Chromium; prints one table (also in target/bench/table.md, for BENCHMARKS.md).
+bench: pkg js-deps browser
+	cargo bench --bench evaluate
+	node benches/browser.mjs
+	node benches/report.mjs
 
 clean:
 	cargo clean

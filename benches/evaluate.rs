@@ -29,7 +29,7 @@ fn bench(c: &mut Criterion) {
         .warm_up_time(std::time::Duration::from_millis(500))
         .measurement_time(std::time::Duration::from_secs(2));
     for s in &all {
-        for (build, tolerance) in [("baseline", raglines::DEFAULT_TOLERANCE), ("exact", 0.0)] {
+        for (build, tolerance) in [("culled", raglines::DEFAULT_TOLERANCE), ("exact", 0.0)] {
             let mut surface =
                 Surface::new(s.lines.clone(), Smoothness::new(s.sigma).unwrap()).unwrap();
             surface.set_tolerance(tolerance).unwrap();

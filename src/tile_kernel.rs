@@ -23,6 +23,9 @@ pub const FLUSH_TERMS: usize = 32;
 /// at most this, times `exp(-(its bound above the best))`.
 const GUARD: f64 = 8.0;
 
+/// The widest tile the float32 kernel takes: half-diagonal at most this many sigma.
+const MAX_WIDTH: f64 = 2.0;
+
 /// The largest spread of exponents across a tile that the float32 sums hold comfortably.
 const MAX_SPREAD: f64 = 20.0;
 
@@ -68,8 +71,10 @@ impl TileTerms {
     ) -> bool {
         let topology = prepared.topology();
         let h = rect.half.length();
-        // Wider tiles vary too much for float32 (and the image budget below assumes h <= sigma).
-        if h > prepared.sigma() {
+        // Tiles much wider than sigma vary too much for float32 anyway; the image budget
+        // below is derived for h <= MAX_WIDTH sigma.
+        let k = h / prepared.sigma();
+        if k > MAX_WIDTH {
             return false;
         }
         let lambda = 1.0 / (prepared.sigma() * prepared.sigma());
@@ -83,11 +88,13 @@ impl TileTerms {
             let line = prepared.line(i as usize);
             let form = line.form;
             let r0 = nearest_offset(topology, rect.center, line.mid);
-            // Over the tile an image's exponent drops at most |g| h + lambda h^2 / 2, with
-            // |g| <= sqrt(2 lambda E); so images whose unshifted exponent at the centre exceeds
-            // y = C + sqrt(2 C) + 2, C = cutoff + ln W + 1/2, stay above the cutoff everywhere.
-            let c = (cutoff + line.ln_weight + 0.5).max(0.0);
-            let y = c + (2.0 * c).sqrt() + 2.0;
+            // Over the tile an image's exponent drops at most |g| h + lambda h^2 / 2 with
+            // |g| <= sqrt(2 lambda E), that is k sqrt(2 E) + k^2 / 2 for h = k sigma; so images
+            // whose unshifted exponent at the centre exceeds y = C + k sqrt(2 C) + 2.5 k^2,
+            // C = cutoff + ln W, stay above the cutoff everywhere
+            // (y - k sqrt(2 y) - k^2 / 2 >= C, as sqrt(2 y) <= sqrt(2 C) + 2 k).
+            let c = (cutoff + line.ln_weight).max(0.0);
+            let y = c + k * (2.0 * c).sqrt() + 2.5 * k * k;
             for_each_image(topology, &form, r0, (y - form.at(r0)).max(0.0), |x| {
                 let e_c = form.at(x) - line.ln_weight;
                 let g = form.gradient(x);
