@@ -20,7 +20,11 @@ use glam::{DVec2, DVec3};
 pub const FLUSH_TERMS: usize = 32;
 
 /// The largest rounding magnitude allowed for a term near the best: `|a0| + |g| h + |Q| h^2 / 2`
-/// at most this, times `exp(-(its bound above the best))`.
+/// at most this, times `exp(-(its bound above the best))`. Float32 rounds that sum to about
+/// `8 * 6e-8 = 5e-7`: each weight is off by at most that, relative, so the position by at most
+/// that times the spread of the lines' values. The derivatives multiply it by the exponent's
+/// gradient, which is why this is not larger: at 24 normals were seen 0.17 degree off (SPEC.md
+/// allows 0.1), at 12 within it but with little margin.
 const GUARD: f64 = 8.0;
 
 /// The widest tile the float32 kernel takes: half-diagonal at most this many sigma.
@@ -111,7 +115,9 @@ impl TileTerms {
                 // magnitude; it must stay small wherever the term's weight counts.
                 let magnitude = (e_c - best_upper).abs() + variation;
                 let above = (lower - best_upper).max(0.0);
-                if magnitude * (-above).exp() > GUARD || best_upper - lower > MAX_SPREAD {
+                if (magnitude > GUARD && magnitude * (-above).exp() > GUARD)
+                    || best_upper - lower > MAX_SPREAD
+                {
                     ok = false;
                 }
                 self.values.push(value);

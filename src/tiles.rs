@@ -1,9 +1,10 @@
 //! Grids evaluated tile by tile, each tile summing only the lines that can matter on it.
 //!
-//! Two levels: blocks of `BLOCK x BLOCK` samples cull the whole line set, tiles of
-//! `TILE x TILE` samples cull their block's survivors (a line that can matter on a tile can
-//! matter on its block, so nothing is lost between levels). With tolerance 0 every sample
-//! sums every line: the exact global sum.
+//! Levels: blocks of `BLOCK x BLOCK` samples cull the whole line set, sub-blocks of
+//! `SUB_BLOCK x SUB_BLOCK` cull their block's survivors, tiles of `TILE x TILE` cull their
+//! sub-block's (a line that can matter on a tile can matter on every rectangle holding it, so
+//! nothing is lost between levels, and a tile keeps the same lines whatever the levels above
+//! it). With tolerance 0 every sample sums every line: the exact global sum.
 
 use crate::culling::{cull, slack, Rect};
 use crate::kernel::Prepared;
@@ -14,6 +15,8 @@ use glam::DVec2;
 
 /// Samples per side of a culling block.
 pub const BLOCK: usize = 64;
+/// Samples per side of a culling sub-block.
+pub const SUB_BLOCK: usize = 16;
 /// Samples per side of a tile.
 pub const TILE: usize = 8;
 
@@ -79,17 +82,15 @@ pub fn for_each_sample(
         terms: TileTerms::default(),
         stats: Stats::default(),
     };
-    let mut block_kept = Vec::new();
-    for bj in (0..vs.len()).step_by(BLOCK) {
-        for bi in (0..us.len()).step_by(BLOCK) {
-            let (bi1, bj1) = ((bi + BLOCK).min(us.len()), (bj + BLOCK).min(vs.len()));
-            let block = walk.rect(bi, bi1, bj, bj1);
-            walk.cull(&all, &block, &mut block_kept);
-            for tj in (bj..bj1).step_by(TILE) {
-                for ti in (bi..bi1).step_by(TILE) {
-                    let (ti1, tj1) = ((ti + TILE).min(bi1), (tj + TILE).min(bj1));
-                    walk.tile(ti..ti1, tj..tj1, &block_kept, 0, &mut visit);
-                }
+    let (mut block_kept, mut sub_kept) = (Vec::new(), Vec::new());
+    for (bi, bj) in squares(0..us.len(), 0..vs.len(), BLOCK) {
+        let block = walk.rect(bi.start, bi.end, bj.start, bj.end);
+        walk.cull(&all, &block, &mut block_kept);
+        for (si, sj) in squares(bi, bj, SUB_BLOCK) {
+            let sub = walk.rect(si.start, si.end, sj.start, sj.end);
+            walk.cull(&block_kept, &sub, &mut sub_kept);
+            for (ti, tj) in squares(si, sj, TILE) {
+                walk.tile(ti, tj, &sub_kept, 0, &mut visit);
             }
         }
     }
@@ -187,6 +188,17 @@ impl Walk<'_> {
         }
         self.kept[level] = kept;
     }
+}
+
+/// The squares of side `side` (smaller at the far edges) that cover `is x js`, rows outer.
+fn squares(is: Range<usize>, js: Range<usize>, side: usize) -> Vec<(Range<usize>, Range<usize>)> {
+    let mut out = Vec::new();
+    for j in js.clone().step_by(side) {
+        for i in is.clone().step_by(side) {
+            out.push((i..(i + side).min(is.end), j..(j + side).min(js.end)));
+        }
+    }
+    out
 }
 
 /// Smallest and largest value.

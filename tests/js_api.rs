@@ -300,6 +300,7 @@ fn every_bad_input_throws_an_error_naming_the_argument_and_the_instance_keeps_wo
     // Setters refuse bad values and keep the old ones.
     assert_error(s.set_sigma(-0.5), &["sigma", "got -0.5"]);
     assert_error(s.set_stretch(f64::INFINITY), &["stretch", "inf"]);
+    assert_error(s.set_tolerance(-1e-3), &["tolerance"]);
     assert_eq!((s.sigma(), s.stretch()), (0.1, 0.5));
     // After all that, the same instance (and module) still serves.
     assert_eq!(s.evaluate_at(q().0, q().1).unwrap().to_vec(), reference);
@@ -354,4 +355,36 @@ fn the_height_field_api_matches_the_core() {
         smoother.evaluate_at(&x, &y).unwrap()
     );
     let _ = DVec2::ZERO;
+}
+
+#[wasm_bindgen_test::wasm_bindgen_test]
+fn tolerance_zero_is_the_exact_global_sum() {
+    let a = table4();
+    let exact = JsSurface::new(
+        lines_js(&a, f32s),
+        object(&[
+            ("topology", "torus".into()),
+            ("sigma", 0.02.into()),
+            ("tolerance", 0.0.into()),
+        ]),
+    )
+    .unwrap();
+    let mut culled = JsSurface::new(lines_js(&a, f32s), torus_options(0.02)).unwrap();
+    assert_eq!(
+        (exact.tolerance(), culled.tolerance()),
+        (0.0, raglines::DEFAULT_TOLERANCE)
+    );
+    let pairs = |s: &JsSurface| {
+        get(&s.evaluate_grid(32.0, 32.0).unwrap(), "pairs")
+            .as_f64()
+            .unwrap()
+    };
+    assert_eq!(pairs(&exact), 16.0 * 32.0 * 32.0);
+    assert!(
+        pairs(&culled) < 0.5 * pairs(&exact),
+        "culling kept {} pairs",
+        pairs(&culled)
+    );
+    culled.set_tolerance(0.0).unwrap();
+    assert_eq!(pairs(&culled), pairs(&exact));
 }

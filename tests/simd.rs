@@ -38,8 +38,9 @@ tests! {
 
     fn the_float32_kernel_matches_the_reference_where_it_runs() {
         let mut rng = Rng::new(40);
-        // Grids fine enough that a tile (8 x 8 samples) is narrower than sigma.
-        for (topology, sigma) in [(Topology::Plane, 0.05), (Topology::Plane, 0.3), (Topology::Cylinder, 0.08), (Topology::Torus, 0.1)] {
+        // Grids fine enough that tiles (8 x 8 samples, or 4 x 4 at sigma 0.008) are at most
+        // two sigma wide.
+        for (topology, sigma) in [(Topology::Plane, 0.008), (Topology::Plane, 0.05), (Topology::Plane, 0.3), (Topology::Cylinder, 0.08), (Topology::Torus, 0.1)] {
             let lines = random_lines(&mut rng, 150, topology, 0.1);
             let smoothness = Smoothness::new(sigma).unwrap();
             let prepared = Prepared::new(&lines, smoothness);
