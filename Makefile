@@ -43,8 +43,8 @@ tests/js/node_modules/.installed: tests/js/package.json tests/js/package-lock.js
 lint: tools
 	cargo fmt --check
 	cargo clippy --all-targets -- -D warnings
-	cargo clippy --target $(TARGET) --all-targets -- -D warnings
-	RUSTFLAGS="-C target-feature=+simd128" cargo clippy --target $(TARGET) --all-targets --target-dir target/simd -- -D warnings
+	cargo clippy --target $(TARGET) --lib --tests -- -D warnings
+	RUSTFLAGS="-C target-feature=+simd128" cargo clippy --target $(TARGET) --lib --tests --target-dir target/simd -- -D warnings
 
 native-test:
 	cargo test

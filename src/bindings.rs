@@ -251,57 +251,6 @@ impl JsSurface {
         Ok(JsSurface { inner })
     }
 
-    /// Smoothness in parameter units. Setting it is cheap: the lines are not re-sent.
-    #[wasm_bindgen(getter)]
-    pub fn sigma(&self) -> f64 {
-        self.inner.smoothness().sigma
-    }
-
-    /// Sets sigma (> 0); on error the surface keeps its old sigma.
-    #[wasm_bindgen(setter)]
-    pub fn set_sigma(&mut self, sigma: f64) -> Result<(), JsError> {
-        let s = Smoothness {
-            sigma,
-            ..self.inner.smoothness()
-        };
-        self.inner.set_smoothness(s).map_err(js_error)
-    }
-
-    /// Elongation along each line (>= 0).
-    #[wasm_bindgen(getter)]
-    pub fn stretch(&self) -> f64 {
-        self.inner.smoothness().stretch
-    }
-
-    /// Sets stretch (>= 0); on error the surface keeps its old stretch.
-    #[wasm_bindgen(setter)]
-    pub fn set_stretch(&mut self, stretch: f64) -> Result<(), JsError> {
-        let s = Smoothness {
-            stretch,
-            ..self.inner.smoothness()
-        };
-        self.inner.set_smoothness(s).map_err(js_error)
-    }
-
-    /// The number of lines, N.
-    #[wasm_bindgen(getter, js_name = lineCount)]
-    pub fn line_count(&self) -> usize {
-        self.inner.lines().len()
-    }
-
-    /// The relative weight grid evaluation may drop by culling (default 1e-9); 0 sums every
-    /// line at every sample.
-    #[wasm_bindgen(getter)]
-    pub fn tolerance(&self) -> f64 {
-        self.inner.tolerance()
-    }
-
-    /// Sets the culling tolerance (0 to below 1).
-    #[wasm_bindgen(setter)]
-    pub fn set_tolerance(&mut self, tolerance: f64) -> Result<(), JsError> {
-        self.inner.set_tolerance(tolerance).map_err(js_error)
-    }
-
     /// "plane", "cylinder" or "torus".
     #[wasm_bindgen(getter)]
     pub fn topology(&self) -> String {
@@ -440,60 +389,12 @@ impl JsHeightField {
         let (p0, p1) = (required(&lines, "p0")?, required(&lines, "p1")?);
         let mut inner = HeightField::from_arrays(&p0, &p1, smoothness).map_err(js_error)?;
         if let Some(tolerance) = options.tolerance {
-            inner.set_tolerance(tolerance).map_err(js_error)?;
+            inner
+                .surface_mut()
+                .set_tolerance(tolerance)
+                .map_err(js_error)?;
         }
         Ok(JsHeightField { inner })
-    }
-
-    /// The relative weight grid evaluation may drop by culling (default 1e-9); 0 sums every
-    /// line at every sample.
-    #[wasm_bindgen(getter)]
-    pub fn tolerance(&self) -> f64 {
-        self.inner.surface().tolerance()
-    }
-
-    /// Sets the culling tolerance (0 to below 1).
-    #[wasm_bindgen(setter)]
-    pub fn set_tolerance(&mut self, tolerance: f64) -> Result<(), JsError> {
-        self.inner.set_tolerance(tolerance).map_err(js_error)
-    }
-
-    /// Smoothness in data units.
-    #[wasm_bindgen(getter)]
-    pub fn sigma(&self) -> f64 {
-        self.inner.surface().smoothness().sigma
-    }
-
-    /// Sets sigma (> 0); on error the field keeps its old sigma.
-    #[wasm_bindgen(setter)]
-    pub fn set_sigma(&mut self, sigma: f64) -> Result<(), JsError> {
-        let s = Smoothness {
-            sigma,
-            ..self.inner.surface().smoothness()
-        };
-        self.inner.set_smoothness(s).map_err(js_error)
-    }
-
-    /// Elongation along each line (>= 0).
-    #[wasm_bindgen(getter)]
-    pub fn stretch(&self) -> f64 {
-        self.inner.surface().smoothness().stretch
-    }
-
-    /// Sets stretch (>= 0); on error the field keeps its old stretch.
-    #[wasm_bindgen(setter)]
-    pub fn set_stretch(&mut self, stretch: f64) -> Result<(), JsError> {
-        let s = Smoothness {
-            stretch,
-            ..self.inner.surface().smoothness()
-        };
-        self.inner.set_smoothness(s).map_err(js_error)
-    }
-
-    /// The number of lines, N.
-    #[wasm_bindgen(getter, js_name = lineCount)]
-    pub fn line_count(&self) -> usize {
-        self.inner.surface().lines().len()
     }
 
     /// Heights at the points (x[k], y[k]).
@@ -571,6 +472,83 @@ impl JsHeightField {
             .evaluate_mesh_rows(domain, nx, ny, rows)
             .map_err(js_error)?;
         mesh_object(&part.positions, &part.normals, None, (nx, ny, part.pairs))
+    }
+}
+
+/// The accessors Surface and HeightField share (sigma, stretch, tolerance, lineCount), all on
+/// the core Surface each one holds.
+macro_rules! shared_accessors {
+    ($class:ident, $js:ident, $units:literal) => {
+        #[wasm_bindgen(js_class = $js)]
+        impl $class {
+            #[doc = concat!("Smoothness in ", $units, ". Setting it is cheap: the lines are not re-sent.")]
+            #[wasm_bindgen(getter)]
+            pub fn sigma(&self) -> f64 {
+                self.core().smoothness().sigma
+            }
+
+            /// Sets sigma (> 0); on error the old sigma stays.
+            #[wasm_bindgen(setter)]
+            pub fn set_sigma(&mut self, sigma: f64) -> Result<(), JsError> {
+                let s = Smoothness { sigma, ..self.core().smoothness() };
+                self.core_mut().set_smoothness(s).map_err(js_error)
+            }
+
+            /// Elongation along each line (>= 0): sigma_along = sigma + stretch * length.
+            #[wasm_bindgen(getter)]
+            pub fn stretch(&self) -> f64 {
+                self.core().smoothness().stretch
+            }
+
+            /// Sets stretch (>= 0); on error the old stretch stays.
+            #[wasm_bindgen(setter)]
+            pub fn set_stretch(&mut self, stretch: f64) -> Result<(), JsError> {
+                let s = Smoothness { stretch, ..self.core().smoothness() };
+                self.core_mut().set_smoothness(s).map_err(js_error)
+            }
+
+            /// The relative weight grid evaluation may drop by culling (default 1e-9); 0 sums
+            /// every line at every sample.
+            #[wasm_bindgen(getter)]
+            pub fn tolerance(&self) -> f64 {
+                self.core().tolerance()
+            }
+
+            /// Sets the culling tolerance (0 to below 1).
+            #[wasm_bindgen(setter)]
+            pub fn set_tolerance(&mut self, tolerance: f64) -> Result<(), JsError> {
+                self.core_mut().set_tolerance(tolerance).map_err(js_error)
+            }
+
+            /// The number of lines, N.
+            #[wasm_bindgen(getter, js_name = lineCount)]
+            pub fn line_count(&self) -> usize {
+                self.core().lines().len()
+            }
+        }
+    };
+}
+
+shared_accessors!(JsSurface, Surface, "parameter units");
+shared_accessors!(JsHeightField, HeightField, "data units");
+
+impl JsSurface {
+    fn core(&self) -> &Surface {
+        &self.inner
+    }
+
+    fn core_mut(&mut self) -> &mut Surface {
+        &mut self.inner
+    }
+}
+
+impl JsHeightField {
+    fn core(&self) -> &Surface {
+        self.inner.surface()
+    }
+
+    fn core_mut(&mut self) -> &mut Surface {
+        self.inner.surface_mut()
     }
 }
 

@@ -45,9 +45,10 @@ impl HeightField {
         &self.surface
     }
 
-    /// Changes sigma and stretch (see [`Surface::set_smoothness`]).
-    pub fn set_smoothness(&mut self, smoothness: Smoothness) -> Result<(), Error> {
-        self.surface.set_smoothness(smoothness)
+    /// The underlying surface, to change sigma, stretch or the culling tolerance
+    /// ([`Surface::set_smoothness`], [`Surface::set_tolerance`]).
+    pub fn surface_mut(&mut self) -> &mut Surface {
+        &mut self.surface
     }
 
     /// The height at `(x, y)`.
@@ -142,10 +143,5 @@ impl HeightField {
             |i, j, sample| visit(j * nx + i, xs[i], band[j], sample),
         );
         Ok(stats.pairs)
-    }
-
-    /// The culling tolerance of grids (see [`Surface::set_tolerance`]).
-    pub fn set_tolerance(&mut self, tolerance: f64) -> Result<(), Error> {
-        self.surface.set_tolerance(tolerance)
     }
 }
