@@ -1,8 +1,6 @@
-//! The evaluation kernel the package runs: per-line coefficients prepared once per sigma, one
-//! pass per sample with a running exponent shift (online softmax).
-//!
-//! This is the one place to swap for a faster kernel (SIMD, culling): everything above it
-//! (grids, normals, bindings) only calls [`Prepared::evaluate`].
+//! The float64 kernel: per-line coefficients prepared once per sigma, one pass per sample with
+//! a running exponent shift (online softmax). It serves `evaluate_at`, the exact global sum
+//! (tolerance 0), and the grid tiles the float32 kernel ([`crate::tile_kernel`]) refuses.
 //!
 //! Precision: the exponent of each term is formed in float64. Far from the lines at small
 //! sigma the exponents are huge (1e8 at sigma = 1e-4) while the differences between them that
@@ -31,7 +29,8 @@ pub(crate) struct PreparedLine {
 }
 
 /// All lines' coefficients at one smoothness: rebuilt in O(N) when sigma or stretch change,
-/// without touching the validated lines.
+/// without touching the validated lines. `cull` holds the few numbers culling reads, packed
+/// apart from the rest so its bound loops touch less memory.
 #[derive(Clone, Debug)]
 pub struct Prepared {
     topology: Topology,

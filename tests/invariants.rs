@@ -308,9 +308,10 @@ tests! {
             let us: Vec<f64> = grid::axis(nu, topology.periodic_u()).collect();
             let vs: Vec<f64> = grid::axis(nv, topology.periodic_v()).collect();
             for (i, j) in [(0, 0), (5, 3), (nu - 1, nv - 1)] {
-                let p = s.evaluate(DVec2::new(us[i], vs[j])).position.as_vec3();
+                let p = s.evaluate(DVec2::new(us[i], vs[j])).position;
                 let k = 3 * (j * nu + i);
-                assert_eq!(&mesh.positions[k..k + 3], &p.to_array(), "{name} vertex ({i}, {j})");
+                let got = glam::Vec3::from_slice(&mesh.positions[k..k + 3]).as_dvec3();
+                assert_close3(&format!("{name} vertex ({i}, {j})"), got, p, 1e-5 * f.lines.diagonal());
             }
             if !topology.periodic_u() {
                 assert_eq!(us[nu - 1], 1.0);
@@ -352,16 +353,26 @@ tests! {
     fn grids_split_by_rows_join_into_the_whole_grid() {
         let f = fixture("table4");
         let s = surface(&f.lines, 0.07);
-        let whole = s.evaluate_grid(13, 10).unwrap();
-        let mut positions = Vec::new();
-        let mut normals = Vec::new();
-        for rows in [0..3, 3..3, 3..7, 7..10] {
-            let part = s.evaluate_rows(13, 10, rows).unwrap();
-            positions.extend(part.positions);
-            normals.extend(part.normals);
-        }
-        assert_eq!((positions, normals), (whole.positions, whole.normals));
-        assert!(s.evaluate_rows(13, 10, 4..11).is_err());
+        let (nu, nv) = (13, 20);
+        let whole = s.evaluate_grid(nu, nv).unwrap();
+        let join = |bands: &[std::ops::Range<usize>]| {
+            let (mut positions, mut normals) = (Vec::new(), Vec::new());
+            for rows in bands {
+                let part = s.evaluate_rows(nu, nv, rows.clone()).unwrap();
+                positions.extend(part.positions);
+                normals.extend(part.normals);
+            }
+            (positions, normals)
+        };
+        // Bands cut at whole tiles: exactly the whole grid.
+        let tile = raglines::tiles::TILE;
+        assert_eq!(join(&[0..tile, tile..tile, tile..nv]), (whole.positions.clone(), whole.normals.clone()));
+        // Anywhere else: the same surface within SPEC.md's tolerance (the tiles differ).
+        let (positions, normals) = join(&[0..3, 3..3, 3..7, 7..nv]);
+        let tolerance = 1e-5 * f.lines.diagonal() as f32;
+        assert!(positions.iter().zip(&whole.positions).all(|(a, b)| (a - b).abs() <= tolerance));
+        assert!(normals.iter().zip(&whole.normals).all(|(a, b)| (a - b).abs() <= 1e-3));
+        assert!(s.evaluate_rows(nu, nv, 4..21).is_err());
     }
 
     fn height_field_meshes_carry_heights_and_upward_analytic_normals() {
