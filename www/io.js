@@ -258,7 +258,7 @@ function faceNormal(P, a, b, c) {
 export function meshToObj(mesh, comment = "raglines surface") {
   const { positions: P, normals: N, indices: I } = mesh;
   const n = P.length / 3;
-  const f = (x) => (Number.isInteger(x) ? String(x) : x.toPrecision(7).replace(/\.?0+$/, "").replace(/\.?0+e/, "e"));
+  const f = formatNumber;
   const out = [`# ${comment.replace(/\n/g, " ")}`, `# ${n} vertices, ${I.length / 3} triangles, grid ${mesh.nu} x ${mesh.nv}`];
   for (let v = 0; v < n; v++) out.push(`v ${f(P[3 * v])} ${f(P[3 * v + 1])} ${f(P[3 * v + 2])}`);
   for (let v = 0; v < n; v++) out.push(`vn ${f(N[3 * v])} ${f(N[3 * v + 1])} ${f(N[3 * v + 2])}`);
@@ -267,6 +267,15 @@ export function meshToObj(mesh, comment = "raglines surface") {
     out.push(`f ${a}//${a} ${b}//${b} ${c}//${c}`);
   }
   return out.join("\n") + "\n";
+}
+
+/** A number in 7 significant digits, trailing zeros of the mantissa dropped (never the
+ * exponent's: 2.5e-10 stays 2.5e-10). */
+export function formatNumber(x) {
+  if (Number.isInteger(x)) return String(x);
+  const [mantissa, exponent] = x.toPrecision(7).split("e");
+  const short = mantissa.includes(".") ? mantissa.replace(/\.?0+$/, "") : mantissa;
+  return exponent ? `${short}e${exponent}` : short;
 }
 
 /** Binary STL: 80-byte header, triangle count, then normal, 3 vertices and 0 per triangle. */

@@ -4,7 +4,7 @@ import assert from "node:assert/strict";
 import { mkdirSync, readFileSync } from "node:fs";
 import { join } from "node:path";
 import { after, before, test } from "node:test";
-import { parseLineFile } from "../../www/io.js";
+import { formatNumber, parseLineFile } from "../../www/io.js";
 import { demoMounts, serve } from "../../www/serve.mjs";
 import { fixture, launchChromium, top } from "./helpers.mjs";
 
@@ -441,4 +441,12 @@ test("the README's line-file examples are what the viewer reads", () => {
     const data = parseLineFile(readFileSync(join(top, "tests", "fixtures", `${t}.json`), "utf8"), `${t}.json`);
     assert.equal(data.count, { table1: 7, table2: 12, table3: 20, table4: 16 }[t]);
   }
+});
+
+test("OBJ numbers round-trip, tiny and large ones included", () => {
+  for (const x of [0, -1, 0.5, -0.9601, 2.7948957e-10, -2.5e-10, 1.25e21, 123456.7, 1 / 3]) {
+    const text = formatNumber(x);
+    assert.ok(Math.abs(Number(text) - x) <= 1e-6 * Math.abs(x), `${x} written as ${text}`);
+  }
+  assert.equal(formatNumber(-2.5e-10), "-2.5e-10");
 });
