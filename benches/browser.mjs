@@ -12,7 +12,9 @@ const RUNS = 10;
 // per pair.
 const EXACT_PAIRS_LIMIT = 3e8;
 
-const scenarios = JSON.parse(readFileSync(join(top, "target", "bench", "scenarios.json"), "utf8"));
+// BENCH_ONLY=name runs only the scenarios whose name contains it (for quick comparisons).
+const only = process.env.BENCH_ONLY ?? "";
+const scenarios = JSON.parse(readFileSync(join(top, "target", "bench", "scenarios.json"), "utf8")).filter((s) => s.name.includes(only));
 const { server, url } = await serve({ "/pkg/": join(top, "pkg"), "/": join(top, "benches", "page") });
 const browser = await launchChromium();
 const results = [];
@@ -48,7 +50,8 @@ async function time(p, s, tolerance) {
   }, { s, nu, nv, tolerance, runs: RUNS });
 }
 
-for (const [build, wasm, tolerance] of [["simd", "raglines_simd_bg.wasm", 1e-9], ["baseline", "raglines_bg.wasm", 1e-9], ["exact", "raglines_simd_bg.wasm", 0]]) {
+const builds = [["simd", "raglines_simd_bg.wasm", 1e-9], ["baseline", "raglines_bg.wasm", 1e-9], ["exact", "raglines_simd_bg.wasm", 0]];
+for (const [build, wasm, tolerance] of builds.filter(([b]) => (process.env.BENCH_BUILDS ?? "simd,baseline,exact").split(",").includes(b))) {
   const p = await page(wasm);
   for (const s of scenarios) {
     const r = await time(p, s, tolerance);
@@ -60,7 +63,7 @@ for (const [build, wasm, tolerance] of [["simd", "raglines_simd_bg.wasm", 1e-9],
 
 // Workers: the 1,000-line case, dense (sigma 0.1), on 1 and 2 workers of the SIMD build.
 const dense = scenarios.find((s) => s.name === "random-1000" && s.sigma === 0.1);
-for (const workers of [1, 2]) {
+for (const workers of dense ? [1, 2] : []) {
   const p = await page("raglines_simd_bg.wasm");
   const r = await p.evaluate(async ({ s, workers, runs }) => {
     const { SurfaceWorkers } = await import("/pkg/workers.js");
