@@ -4,7 +4,7 @@
 //! Each line gets a Gaussian stretched along it; the surface is the weighted mean of the
 //! lines' linear values, and one smoothness parameter sigma moves it from following the lines
 //! closely (sharp edges) to a smooth global shape. `../shared/SPEC.md` of the project is the
-//! exact contract; [`reference`] implements it in float64 and [`Surface`] is what the package
+//! exact contract; [`mod@reference`] implements it in float64 and [`Surface`] is what the package
 //! runs.
 //!
 //! ```
