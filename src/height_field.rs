@@ -2,7 +2,6 @@
 
 use crate::grid::{self, GridRows};
 use crate::surface::check_samples;
-use crate::tiles;
 use crate::{
     Error, LineArrays, LineSet, Mesh, PlanarDomain, Sample, Smoothness, Surface, Topology,
 };
@@ -126,22 +125,13 @@ impl HeightField {
         let nx = grid::resolution("nx", nx as f64, false)?;
         let ny = grid::resolution("ny", ny as f64, false)?;
         grid::check_rows(&rows, ny)?;
-        let xs: Vec<f64> = grid::axis(nx, false)
-            .map(|s| domain.x_min + s * (domain.x_max - domain.x_min))
-            .collect();
-        let ys: Vec<f64> = grid::axis(ny, false)
-            .map(|t| domain.y_min + t * (domain.y_max - domain.y_min))
-            .collect();
-        let tolerance = self.surface.tolerance();
-        let band = &ys[rows];
-        let stats = tiles::for_each_sample(
-            self.surface.prepared(),
-            &xs,
-            band,
-            tolerance,
-            self.surface.kernel(),
-            |i, j, sample| visit(j * nx + i, xs[i], band[j], sample),
-        );
+        let xs = grid::axis(nx, false).map(|s| domain.x_min + s * (domain.x_max - domain.x_min));
+        let ys = grid::axis(ny, false).map(|t| domain.y_min + t * (domain.y_max - domain.y_min));
+        let stats = self
+            .surface
+            .for_each_grid_sample(xs, ys, rows, |i, j, x, y, sample| {
+                visit(j * nx + i, x, y, sample)
+            });
         Ok(stats.pairs)
     }
 }

@@ -2,10 +2,12 @@
 
 use crate::grid::{self, GridRows, Mesh};
 use crate::kernel::Prepared;
-use crate::tiles::{self, Kernel};
+use crate::tiles::{self, Kernel, Scratch};
 use crate::{Error, LineSet, Sample, Smoothness};
+use core::mem::take;
 use core::ops::Range;
 use glam::DVec2;
+use std::sync::Mutex;
 
 /// A surface fitted to a line set at a smoothness, ready to evaluate.
 ///
@@ -24,13 +26,15 @@ use glam::DVec2;
 /// let mesh = surface.evaluate_grid(16, 16).unwrap();
 /// assert_eq!(mesh.positions.len(), 3 * 16 * 16);
 /// ```
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct Surface {
     lines: LineSet,
     smoothness: Smoothness,
     tolerance: f64,
     kernel: Kernel,
     prepared: Prepared,
+    /// Buffers grid evaluation reuses, so that evaluating again allocates only the output.
+    scratch: Mutex<Scratch>,
 }
 
 /// The relative weight grid evaluation may drop by culling, unless told otherwise: far below
@@ -48,6 +52,7 @@ impl Surface {
             tolerance: DEFAULT_TOLERANCE,
             kernel: Kernel::Auto,
             prepared,
+            scratch: Mutex::default(),
         })
     }
 
@@ -80,11 +85,6 @@ impl Surface {
     /// The kernel grid tiles use.
     pub fn kernel(&self) -> Kernel {
         self.kernel
-    }
-
-    /// The prepared kernel data (for the height field's grids).
-    pub(crate) fn prepared(&self) -> &Prepared {
-        &self.prepared
     }
 
     /// The lines.
@@ -156,19 +156,64 @@ impl Surface {
         let nu = grid::resolution("nu", nu as f64, topology.periodic_u())?;
         let nv = grid::resolution("nv", nv as f64, topology.periodic_v())?;
         grid::check_rows(&rows, nv)?;
-        let us: Vec<f64> = grid::axis(nu, topology.periodic_u()).collect();
-        let vs: Vec<f64> = grid::axis(nv, topology.periodic_v()).collect();
         let mut out = GridRows::zeroed(nu * rows.len());
-        let stats = tiles::for_each_sample(
-            &self.prepared,
-            &us,
-            &vs[rows],
-            self.tolerance,
-            self.kernel,
-            |i, j, sample| out.set(j * nu + i, sample.position, sample.normal()),
-        );
+        let us = grid::axis(nu, topology.periodic_u());
+        let vs = grid::axis(nv, topology.periodic_v());
+        let stats = self.for_each_grid_sample(us, vs, rows, |i, j, _, _, sample| {
+            out.set(j * nu + i, sample.position, sample.normal())
+        });
         out.pairs = stats.pairs;
         Ok(out)
+    }
+
+    /// Evaluates the grid `us x vs[rows]` tile by tile, with this surface's tolerance and
+    /// kernel and its reused buffers, calling `visit(i, j, u, v, sample)` (`j` counted from
+    /// `rows.start`).
+    pub(crate) fn for_each_grid_sample(
+        &self,
+        us: impl Iterator<Item = f64>,
+        vs: impl Iterator<Item = f64>,
+        rows: Range<usize>,
+        mut visit: impl FnMut(usize, usize, f64, f64, Sample),
+    ) -> tiles::Stats {
+        let evaluate = |scratch: &mut Scratch| {
+            let (mut axis_u, mut axis_v) = take(&mut scratch.axes);
+            axis_u.clear();
+            axis_u.extend(us);
+            axis_v.clear();
+            axis_v.extend(vs);
+            let band = &axis_v[rows];
+            let (tolerance, kernel) = (self.tolerance, self.kernel);
+            let stats = tiles::for_each_sample_with(
+                scratch,
+                &self.prepared,
+                &axis_u,
+                band,
+                tolerance,
+                kernel,
+                |i, j, s| visit(i, j, axis_u[i], band[j], s),
+            );
+            scratch.axes = (axis_u, axis_v);
+            stats
+        };
+        // Buffers in use elsewhere (another thread evaluating the same surface): fresh ones.
+        match self.scratch.try_lock() {
+            Ok(mut scratch) => evaluate(&mut scratch),
+            Err(_) => evaluate(&mut Scratch::default()),
+        }
+    }
+}
+
+impl Clone for Surface {
+    fn clone(&self) -> Self {
+        Surface {
+            lines: self.lines.clone(),
+            smoothness: self.smoothness,
+            tolerance: self.tolerance,
+            kernel: self.kernel,
+            prepared: self.prepared.clone(),
+            scratch: Mutex::default(),
+        }
     }
 }
 

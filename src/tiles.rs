@@ -10,6 +10,7 @@ use crate::culling::{cull, slack, Rect};
 use crate::kernel::Prepared;
 use crate::tile_kernel::TileTerms;
 use crate::Sample;
+use core::mem::take;
 use core::ops::Range;
 use glam::DVec2;
 
@@ -41,10 +42,45 @@ pub struct Stats {
     pub tiles_f64: u64,
 }
 
+/// Buffers a grid evaluation reuses: evaluating again with the same `Scratch` allocates
+/// nothing but what the caller's `visit` keeps.
+#[derive(Debug, Default)]
+pub struct Scratch {
+    all: Vec<u32>,
+    block_kept: Vec<u32>,
+    sub_kept: Vec<u32>,
+    bounds: Vec<f64>,
+    kept: [Vec<u32>; SPLITS + 1],
+    terms: TileTerms,
+    /// Sample coordinates, for callers that build the grid's axes (filled by them).
+    pub(crate) axes: (Vec<f64>, Vec<f64>),
+}
+
 /// Evaluates the grid `us x vs` (sample `(i, j)` at `(us[i], vs[j])`) and calls
 /// `visit(i, j, sample)` once per sample, in tile order. `tolerance` is the relative weight
 /// culling may drop (see [`crate::culling`]); 0 sums every line at every sample in float64.
 pub fn for_each_sample(
+    prepared: &Prepared,
+    us: &[f64],
+    vs: &[f64],
+    tolerance: f64,
+    kernel: Kernel,
+    visit: impl FnMut(usize, usize, Sample),
+) -> Stats {
+    for_each_sample_with(
+        &mut Scratch::default(),
+        prepared,
+        us,
+        vs,
+        tolerance,
+        kernel,
+        visit,
+    )
+}
+
+/// [`for_each_sample`] with buffers kept between calls.
+pub fn for_each_sample_with(
+    scratch: &mut Scratch,
     prepared: &Prepared,
     us: &[f64],
     vs: &[f64],
@@ -70,19 +106,23 @@ pub fn for_each_sample(
         prepared.topology(),
         prepared.max_sigma_along(),
     );
-    let all: Vec<u32> = (0..prepared.len() as u32).collect();
+
+    let mut all = take(&mut scratch.all);
+    all.clear();
+    all.extend(0..prepared.len() as u32);
+    let (mut block_kept, mut sub_kept) =
+        (take(&mut scratch.block_kept), take(&mut scratch.sub_kept));
     let mut walk = Walk {
         prepared,
         us,
         vs,
         slack,
         kernel,
-        scratch: Vec::new(),
-        kept: Default::default(),
-        terms: TileTerms::default(),
+        scratch: take(&mut scratch.bounds),
+        kept: take(&mut scratch.kept),
+        terms: take(&mut scratch.terms),
         stats: Stats::default(),
     };
-    let (mut block_kept, mut sub_kept) = (Vec::new(), Vec::new());
     for (bi, bj) in squares(0..us.len(), 0..vs.len(), BLOCK) {
         let block = walk.rect(bi.start, bi.end, bj.start, bj.end);
         walk.cull(&all, &block, &mut block_kept);
@@ -94,7 +134,10 @@ pub fn for_each_sample(
             }
         }
     }
-    walk.stats
+    let stats = walk.stats;
+    (scratch.all, scratch.block_kept, scratch.sub_kept) = (all, block_kept, sub_kept);
+    (scratch.bounds, scratch.kept, scratch.terms) = (walk.scratch, walk.kept, walk.terms);
+    stats
 }
 
 /// Tiles are split in four down to this many levels below [`TILE`] (8 -> 4 -> 2 samples a
@@ -147,7 +190,7 @@ impl Walk<'_> {
         visit: &mut impl FnMut(usize, usize, Sample),
     ) {
         let rect = self.rect(is.start, is.end, js.start, js.end);
-        let mut kept = core::mem::take(&mut self.kept[level]);
+        let mut kept = take(&mut self.kept[level]);
         let best = self.cull(candidates, &rect, &mut kept);
         let samples = is.len() * js.len();
         if self.kernel == Kernel::Auto
@@ -191,14 +234,17 @@ impl Walk<'_> {
 }
 
 /// The squares of side `side` (smaller at the far edges) that cover `is x js`, rows outer.
-fn squares(is: Range<usize>, js: Range<usize>, side: usize) -> Vec<(Range<usize>, Range<usize>)> {
-    let mut out = Vec::new();
-    for j in js.clone().step_by(side) {
-        for i in is.clone().step_by(side) {
-            out.push((i..(i + side).min(is.end), j..(j + side).min(js.end)));
-        }
-    }
-    out
+fn squares(
+    is: Range<usize>,
+    js: Range<usize>,
+    side: usize,
+) -> impl Iterator<Item = (Range<usize>, Range<usize>)> {
+    js.clone().step_by(side).flat_map(move |j| {
+        let is = is.clone();
+        is.clone()
+            .step_by(side)
+            .map(move |i| (i..(i + side).min(is.end), j..(j + side).min(js.end)))
+    })
 }
 
 /// Smallest and largest value.

@@ -1,0 +1,49 @@
+//! Evaluating a grid again allocates nothing but its output (native only: the count comes
+//! from a global allocator wrapper).
+#![cfg(not(target_arch = "wasm32"))]
+
+mod common;
+
+use common::*;
+use raglines::{Smoothness, Surface};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn evaluating_a_grid_again_allocates_only_its_output() {
+    for (name, sigma) in [("table1", 0.05), ("table4", 0.02), ("table2", 1e-3)] {
+        let f = fixture(name);
+        let mut surface = Surface::new(f.lines.clone(), Smoothness::new(sigma).unwrap()).unwrap();
+        let _ = surface.evaluate_grid(96, 80).unwrap();
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let mesh = surface.evaluate_grid(96, 80).unwrap();
+        let count = ALLOCATIONS.load(Ordering::Relaxed) - before;
+        // positions, normals, indices
+        assert_eq!(count, 3, "{name} sigma={sigma}: {count} allocations for one grid");
+        assert_eq!(mesh.positions.len(), 3 * 96 * 80);
+        // The same after a change of sigma, which re-prepares the lines (that allocates).
+        surface.set_smoothness(Smoothness::new(sigma * 2.0).unwrap()).unwrap();
+        let _ = surface.evaluate_grid(96, 80).unwrap();
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let _ = surface.evaluate_grid(96, 80).unwrap();
+        assert_eq!(ALLOCATIONS.load(Ordering::Relaxed) - before, 3, "{name} after a new sigma");
+    }
+}
