@@ -37,13 +37,22 @@ fn evaluating_a_grid_again_allocates_only_its_output() {
         let mesh = surface.evaluate_grid(96, 80).unwrap();
         let count = ALLOCATIONS.load(Ordering::Relaxed) - before;
         // positions, normals, indices
-        assert_eq!(count, 3, "{name} sigma={sigma}: {count} allocations for one grid");
+        assert_eq!(
+            count, 3,
+            "{name} sigma={sigma}: {count} allocations for one grid"
+        );
         assert_eq!(mesh.positions.len(), 3 * 96 * 80);
         // The same after a change of sigma, which re-prepares the lines (that allocates).
-        surface.set_smoothness(Smoothness::new(sigma * 2.0).unwrap()).unwrap();
+        surface
+            .set_smoothness(Smoothness::new(sigma * 2.0).unwrap())
+            .unwrap();
         let _ = surface.evaluate_grid(96, 80).unwrap();
         let before = ALLOCATIONS.load(Ordering::Relaxed);
         let _ = surface.evaluate_grid(96, 80).unwrap();
-        assert_eq!(ALLOCATIONS.load(Ordering::Relaxed) - before, 3, "{name} after a new sigma");
+        assert_eq!(
+            ALLOCATIONS.load(Ordering::Relaxed) - before,
+            3,
+            "{name} after a new sigma"
+        );
     }
 }
