@@ -140,7 +140,11 @@ impl LineArrays<'_> {
 
 /// Checks that every value is finite; `offset` is the index of `values[0]` in the flat array
 /// the error names.
-fn check_finite_at(argument: &'static str, values: &[f64], offset: usize) -> Result<(), Error> {
+pub(crate) fn check_finite_at(
+    argument: &'static str,
+    values: &[f64],
+    offset: usize,
+) -> Result<(), Error> {
     match values.iter().position(|v| !v.is_finite()) {
         Some(i) => Err(Error::NotFinite {
             argument,

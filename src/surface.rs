@@ -2,6 +2,7 @@
 
 use crate::grid::{self, GridRows, Mesh};
 use crate::kernel::Prepared;
+use crate::lines::check_finite_at;
 use crate::tiles::{self, Kernel, Scratch};
 use crate::{Error, LineSet, Sample, Smoothness};
 use core::mem::take;
@@ -229,14 +230,7 @@ pub(crate) fn check_samples(
             second: second.len(),
         });
     }
-    for (argument, values) in [(names.0, first), (names.1, second)] {
-        if let Some(index) = values.iter().position(|x| !x.is_finite()) {
-            return Err(Error::NotFinite {
-                argument,
-                index,
-                value: values[index],
-            });
-        }
-    }
+    check_finite_at(names.0, first, 0)?;
+    check_finite_at(names.1, second, 0)?;
     Ok(())
 }
