@@ -90,6 +90,24 @@ pub enum Error {
         /// Upper bound.
         max: f64,
     },
+    /// A file that cannot be read: its format, where the problem is, and what it is.
+    Parse {
+        /// `"OBJ"`, `"PLY"`, `"OFF"`, `"STL"` or `"PNG"`.
+        format: &'static str,
+        /// Where: `"line 12"`, `"byte 84"`, `"vertex 3"` or `"end of file"`.
+        position: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A mesh whose faces or texture coordinates do not fit its vertices.
+    InvalidMesh(String),
+    /// An argument of a reader or converter that is not what it must be.
+    InvalidArgument {
+        /// The argument, for example `"width"`.
+        argument: &'static str,
+        /// What is wrong with it.
+        message: String,
+    },
 }
 
 impl fmt::Display for Error {
@@ -134,6 +152,11 @@ impl fmt::Display for Error {
                 f,
                 "bounds: the domain in {axis} runs from {min} to {max}; it needs a finite, positive extent"
             ),
+            Error::Parse { format, position, message } => {
+                write!(f, "{format} file, {position}: {message}")
+            }
+            Error::InvalidMesh(message) => write!(f, "mesh: {message}"),
+            Error::InvalidArgument { argument, message } => write!(f, "{argument}: {message}"),
         }
     }
 }
