@@ -52,7 +52,7 @@ pub enum Error {
         /// What it must be, for example `"a finite number > 0"`.
         requirement: &'static str,
     },
-    /// A topology name that is not `plane`, `cylinder` or `torus`.
+    /// A topology name that is not `plane`, `cylinder`, `torus` or `sphere`.
     UnknownTopology(String),
     /// A grid resolution outside the supported range or not an integer.
     Resolution {
@@ -134,7 +134,7 @@ impl fmt::Display for Error {
             }
             Error::UnknownTopology(name) => write!(
                 f,
-                "topology: unknown topology {name:?}; expected \"plane\", \"cylinder\" or \"torus\""
+                "topology: unknown topology {name:?}; expected \"plane\", \"cylinder\", \"torus\" or \"sphere\""
             ),
             Error::Resolution { argument, value, min, max } => write!(
                 f,

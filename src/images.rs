@@ -73,7 +73,8 @@ pub fn for_each_image(
     };
     match topology {
         Topology::Plane => visit(r0),
-        Topology::Cylinder => {
+        // The sphere's own evaluator never asks; its chart wraps in u as the cylinder does.
+        Topology::Cylinder | Topology::Sphere => {
             // v is fixed; E as a function of x_u is minimal at -Q_uv x_v / Q_uu.
             let center = -form.quv * r0.y / form.quu;
             let floor = 0.5 * r0.y * r0.y * form.det / form.quu;

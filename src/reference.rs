@@ -4,7 +4,9 @@
 //! not speed: it collects every term, finds the smallest exponent, then sums.
 
 use crate::images::{for_each_image, nearest_offset, Exponent};
-use crate::{LineSet, Sample, Smoothness};
+use crate::sphere::{sphere_point, sphere_tangents, SphereLine};
+use crate::sums::Term;
+use crate::{LineSet, Sample, Smoothness, Topology};
 use glam::{DVec2, DVec3};
 
 /// Images whose weight is below `exp(-REFERENCE_SLACK)` of their line's nearest image are left
@@ -20,21 +22,21 @@ pub enum Images {
     NearestOnly,
 }
 
-struct Term {
-    exponent: f64,
-    value: DVec3,
-    value_grad: [DVec3; 2],
-    exponent_grad: DVec2,
-}
-
 /// The exact surface and its derivatives at parameter point `q`.
 pub fn evaluate(lines: &LineSet, smoothness: Smoothness, q: DVec2) -> Sample {
     evaluate_with(lines, smoothness, q, Images::All)
 }
 
-/// [`evaluate`] with a choice of images.
+/// [`evaluate`] with a choice of images (the sphere has none).
 pub fn evaluate_with(lines: &LineSet, smoothness: Smoothness, q: DVec2, images: Images) -> Sample {
     let topology = lines.topology();
+    if topology == Topology::Sphere {
+        let (s, frame) = (sphere_point(q), sphere_tangents(q));
+        let terms: Vec<Term> = (0..lines.len())
+            .map(|i| SphereLine::new(lines, i, smoothness).term(s, &frame))
+            .collect();
+        return two_pass(&terms);
+    }
     let mut terms = Vec::new();
     for line in lines.geometry() {
         let form = Exponent::new(line, smoothness);
@@ -55,6 +57,11 @@ pub fn evaluate_with(lines: &LineSet, smoothness: Smoothness, q: DVec2, images: 
             Images::NearestOnly => push(r0),
         }
     }
+    two_pass(&terms)
+}
+
+/// The weighted mean of the terms and its derivatives: find the smallest exponent, then sum.
+fn two_pass(terms: &[Term]) -> Sample {
     // Shift by the smallest exponent so the largest weight is 1: never 0/0, for any sigma.
     let shift = terms
         .iter()

@@ -3,8 +3,9 @@
 use crate::grid::{self, GridRows, Mesh};
 use crate::kernel::Prepared;
 use crate::lines::check_finite_at;
+use crate::sphere::{SphereKernel, SphereScratch};
 use crate::tiles::{self, Kernel, Scratch};
-use crate::{Error, LineSet, Sample, Smoothness};
+use crate::{Error, LineSet, Sample, Smoothness, Topology};
 use core::mem::take;
 use core::ops::Range;
 use glam::DVec2;
@@ -33,9 +34,31 @@ pub struct Surface {
     smoothness: Smoothness,
     tolerance: f64,
     kernel: Kernel,
-    prepared: Prepared,
+    prepared: Evaluator,
     /// Buffers grid evaluation reuses, so that evaluating again allocates only the output.
-    scratch: Mutex<Scratch>,
+    scratch: Mutex<Buffers>,
+}
+
+/// The prepared lines, for the flat domains or for the sphere.
+#[derive(Clone, Debug)]
+enum Evaluator {
+    Flat(Prepared),
+    Sphere(SphereKernel),
+}
+
+impl Evaluator {
+    fn new(lines: &LineSet, smoothness: Smoothness) -> Self {
+        match lines.topology() {
+            Topology::Sphere => Evaluator::Sphere(SphereKernel::new(lines, smoothness)),
+            _ => Evaluator::Flat(Prepared::new(lines, smoothness)),
+        }
+    }
+}
+
+#[derive(Debug, Default)]
+struct Buffers {
+    flat: Scratch,
+    sphere: SphereScratch,
 }
 
 /// The relative weight grid evaluation may drop by culling, unless told otherwise: far below
@@ -46,7 +69,7 @@ impl Surface {
     /// Prepares the surface; fails only if `smoothness` is invalid.
     pub fn new(lines: LineSet, smoothness: Smoothness) -> Result<Self, Error> {
         let smoothness = smoothness.validated()?;
-        let prepared = Prepared::new(&lines, smoothness);
+        let prepared = Evaluator::new(&lines, smoothness);
         Ok(Surface {
             lines,
             smoothness,
@@ -102,13 +125,17 @@ impl Surface {
     /// On error nothing changes.
     pub fn set_smoothness(&mut self, smoothness: Smoothness) -> Result<(), Error> {
         self.smoothness = smoothness.validated()?;
-        self.prepared = Prepared::new(&self.lines, self.smoothness);
+        self.prepared = Evaluator::new(&self.lines, self.smoothness);
         Ok(())
     }
 
-    /// The surface and its analytic derivatives at parameter point `q`.
+    /// The surface and its analytic derivatives at parameter point `q` (on the sphere, the
+    /// derivatives along its unit tangents: see [`crate::sphere`]).
     pub fn evaluate(&self, q: DVec2) -> Sample {
-        self.prepared.evaluate(q)
+        match &self.prepared {
+            Evaluator::Flat(prepared) => prepared.evaluate(q),
+            Evaluator::Sphere(sphere) => sphere.evaluate(q),
+        }
     }
 
     /// Positions at the parameter points `(u[k], v[k])`: `x, y, z` per point.
@@ -177,30 +204,43 @@ impl Surface {
         rows: Range<usize>,
         mut visit: impl FnMut(usize, usize, f64, f64, Sample),
     ) -> tiles::Stats {
-        let evaluate = |scratch: &mut Scratch| {
-            let (mut axis_u, mut axis_v) = take(&mut scratch.axes);
+        let evaluate = |buffers: &mut Buffers| {
+            let (mut axis_u, mut axis_v) = take(&mut buffers.flat.axes);
             axis_u.clear();
             axis_u.extend(us);
             axis_v.clear();
             axis_v.extend(vs);
             let band = &axis_v[rows];
             let (tolerance, kernel) = (self.tolerance, self.kernel);
-            let stats = tiles::for_each_sample_with(
-                scratch,
-                &self.prepared,
-                &axis_u,
-                band,
-                tolerance,
-                kernel,
-                |i, j, s| visit(i, j, axis_u[i], band[j], s),
-            );
-            scratch.axes = (axis_u, axis_v);
+            let mut visit = |i, j, s| visit(i, j, axis_u[i], band[j], s);
+            let stats = match &self.prepared {
+                Evaluator::Flat(prepared) => tiles::for_each_sample_with(
+                    &mut buffers.flat,
+                    prepared,
+                    &axis_u,
+                    band,
+                    tolerance,
+                    kernel,
+                    &mut visit,
+                ),
+                Evaluator::Sphere(sphere) => tiles::Stats {
+                    pairs: sphere.for_each_sample(
+                        &mut buffers.sphere,
+                        &axis_u,
+                        band,
+                        tolerance,
+                        &mut visit,
+                    ),
+                    ..tiles::Stats::default()
+                },
+            };
+            buffers.flat.axes = (axis_u, axis_v);
             stats
         };
         // Buffers in use elsewhere (another thread evaluating the same surface): fresh ones.
         match self.scratch.try_lock() {
-            Ok(mut scratch) => evaluate(&mut scratch),
-            Err(_) => evaluate(&mut Scratch::default()),
+            Ok(mut buffers) => evaluate(&mut buffers),
+            Err(_) => evaluate(&mut Buffers::default()),
         }
     }
 }

@@ -1,4 +1,4 @@
-//! The three parameter domains: plane, cylinder (u periodic) and torus (u and v periodic).
+//! The parameter domains: plane, cylinder (u periodic), torus (u and v periodic) and sphere.
 
 use crate::Error;
 use core::str::FromStr;
@@ -14,12 +14,20 @@ pub enum Topology {
     Cylinder,
     /// u and v periodic: a closed surface (Fig. 6).
     Torus,
+    /// The parameter sphere ([`crate::sphere`]): a closed surface with no seam and no pole.
+    /// `(u, v)` are longitude (period 1) and latitude (0 at the south pole, 1 at the north);
+    /// distances are measured in 3-D on the sphere itself, so the chart's seam and poles leave
+    /// no trace on the surface.
+    Sphere,
 }
 
 impl Topology {
     /// Whether the u axis wraps around.
     pub fn periodic_u(self) -> bool {
-        matches!(self, Topology::Cylinder | Topology::Torus)
+        matches!(
+            self,
+            Topology::Cylinder | Topology::Torus | Topology::Sphere
+        )
     }
 
     /// Whether the v axis wraps around.
@@ -27,12 +35,13 @@ impl Topology {
         matches!(self, Topology::Torus)
     }
 
-    /// The name used in options objects: `"plane"`, `"cylinder"` or `"torus"`.
+    /// The name used in options objects: `"plane"`, `"cylinder"`, `"torus"` or `"sphere"`.
     pub fn name(self) -> &'static str {
         match self {
             Topology::Plane => "plane",
             Topology::Cylinder => "cylinder",
             Topology::Torus => "torus",
+            Topology::Sphere => "sphere",
         }
     }
 
@@ -79,6 +88,7 @@ impl FromStr for Topology {
             "plane" => Ok(Topology::Plane),
             "cylinder" => Ok(Topology::Cylinder),
             "torus" => Ok(Topology::Torus),
+            "sphere" => Ok(Topology::Sphere),
             other => Err(Error::UnknownTopology(other.to_string())),
         }
     }

@@ -267,3 +267,77 @@ pub fn normal_is_defined(s: &raglines::Sample, diagonal: f64) -> bool {
 pub fn angle_degrees(a: DVec3, b: DVec3) -> f64 {
     a.angle_between(b).to_degrees()
 }
+
+/// A unit icosphere: the icosahedron with each triangle split `subdivisions` times into four,
+/// vertices pushed onto the sphere. 10 * 4^k + 2 vertices, 20 * 4^k triangles.
+pub fn icosphere(subdivisions: u32) -> raglines::PolygonMesh {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let mut positions: Vec<DVec3> = [
+        (-1.0, t, 0.0), (1.0, t, 0.0), (-1.0, -t, 0.0), (1.0, -t, 0.0),
+        (0.0, -1.0, t), (0.0, 1.0, t), (0.0, -1.0, -t), (0.0, 1.0, -t),
+        (t, 0.0, -1.0), (t, 0.0, 1.0), (-t, 0.0, -1.0), (-t, 0.0, 1.0),
+    ]
+    .iter()
+    .map(|&(x, y, z)| DVec3::new(x, y, z).normalize())
+    .collect();
+    let mut faces: Vec<[u32; 3]> = vec![
+        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4],
+        [11, 10, 2], [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8],
+        [3, 8, 9], [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+    ];
+    for _ in 0..subdivisions {
+        let mut middles = std::collections::HashMap::new();
+        let mut middle = |a: u32, b: u32, positions: &mut Vec<DVec3>| {
+            *middles.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                let p = (positions[a as usize] + positions[b as usize]).normalize();
+                positions.push(p);
+                positions.len() as u32 - 1
+            })
+        };
+        faces = faces
+            .iter()
+            .flat_map(|&[a, b, c]| {
+                let ab = middle(a, b, &mut positions);
+                let bc = middle(b, c, &mut positions);
+                let ca = middle(c, a, &mut positions);
+                [[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]
+            })
+            .collect();
+    }
+    let offsets = (0..=faces.len() as u32).map(|f| 3 * f).collect();
+    let vertices = faces.into_iter().flatten().collect();
+    raglines::PolygonMesh::new(positions, offsets, vertices, None).unwrap()
+}
+
+/// Each undirected edge of a mesh's faces once, `[a, b]` with `a < b`.
+pub fn face_edges(mesh: &raglines::PolygonMesh) -> Vec<[u32; 2]> {
+    let mut edges: Vec<[u32; 2]> = mesh
+        .faces()
+        .flat_map(|f| (0..f.len()).map(move |k| {
+            let (a, b) = (f[k], f[(k + 1) % f.len()]);
+            [a.min(b), a.max(b)]
+        }))
+        .collect();
+    edges.sort_unstable();
+    edges.dedup();
+    edges
+}
+
+/// Lines along `edges` of a mesh, with the vertices' parameters `uv`.
+pub fn edge_lines(
+    mesh: &raglines::PolygonMesh,
+    edges: &[[u32; 2]],
+    uv: &[DVec2],
+    topology: Topology,
+) -> LineSet {
+    let lines = edges
+        .iter()
+        .map(|&[a, b]| Line {
+            p0: mesh.positions[a as usize],
+            p1: mesh.positions[b as usize],
+            uv0: uv[a as usize],
+            uv1: uv[b as usize],
+        })
+        .collect();
+    LineSet::new(lines, topology).unwrap()
+}

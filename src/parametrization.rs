@@ -1,0 +1,298 @@
+//! Parameter coordinates for the vertices of a mesh: plane, best-fit plane, cylinder, sphere,
+//! or the file's own texture coordinates.
+
+use crate::sphere::sphere_uv;
+use crate::{Error, PlanarDomain, PolygonMesh, Topology};
+use core::f64::consts::TAU;
+use glam::{DMat3, DVec2, DVec3};
+
+/// How vertices get their `(u, v)`. Each says what it assumes of the data.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Parametrization {
+    /// `u, v` from `x, y` through the domain (the vertices' bounding box when `None`):
+    /// SPEC.md's eqs. 20-25, on the plane. Assumes the data is single-valued over the xy plane,
+    /// as terrain is.
+    Planar(Option<PlanarDomain>),
+    /// `u, v` along the two largest principal axes of the vertices, each scaled to [0, 1] over
+    /// the vertices' extent; on the plane. For tilted scans: assumes the data is single-valued
+    /// over its best-fit plane.
+    BestFitPlane,
+    /// `u` the angle around an axis over 2 pi (periodic), `v` the height along it scaled to
+    /// [0, 1]; on the cylinder. The axis is given, or found from the data ([`cylinder_axis`]).
+    /// Assumes every ray from the axis, square to it, meets the surface once (a tube, a knee).
+    Cylindrical(Option<Axis>),
+    /// Longitude and latitude of the direction from a centre (given, or the vertices'
+    /// centroid) on the parameter sphere ([`crate::sphere`]); closed, no seam, no pole. The
+    /// polar axis is the vertices' largest principal axis, which only decides where the grid
+    /// is densest. Assumes the object is star-shaped about the centre (every ray from it meets
+    /// the surface once).
+    Spherical(Option<DVec3>),
+    /// The mesh's texture coordinates as they are; on the plane.
+    TexCoords,
+}
+
+/// A line in space: a cylinder's axis.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Axis {
+    /// A point on the axis.
+    pub origin: DVec3,
+    /// Its direction (any length but zero).
+    pub direction: DVec3,
+}
+
+/// The parameters of every vertex of a mesh, and the domain they live on.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VertexParameters {
+    /// `(u, v)` per vertex, in the mesh's vertex order.
+    pub uv: Vec<DVec2>,
+    /// The domain: plane, cylinder or sphere.
+    pub topology: Topology,
+}
+
+impl Parametrization {
+    /// The name used in options objects: `"planar"`, `"best-fit"`, `"cylindrical"`,
+    /// `"spherical"` or `"texcoords"`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Parametrization::Planar(_) => "planar",
+            Parametrization::BestFitPlane => "best-fit",
+            Parametrization::Cylindrical(_) => "cylindrical",
+            Parametrization::Spherical(_) => "spherical",
+            Parametrization::TexCoords => "texcoords",
+        }
+    }
+
+    /// Parameters for every vertex of `mesh`. Fails when the data has no extent the method
+    /// needs (all vertices on one point or line, a vertex at the sphere's centre or on the
+    /// cylinder's axis), when `TexCoords` is asked of a mesh without them, or for a zero axis.
+    pub fn apply(&self, mesh: &PolygonMesh) -> Result<VertexParameters, Error> {
+        let points = &mesh.positions;
+        if points.is_empty() {
+            return Err(Error::InvalidMesh("no vertices to parametrize".into()));
+        }
+        let plane = |uv| Ok(VertexParameters { uv, topology: Topology::Plane });
+        match *self {
+            Parametrization::Planar(domain) => {
+                let domain = match domain {
+                    Some(d) => d,
+                    None => PlanarDomain::bounding(points)?,
+                };
+                plane(domain.map(points))
+            }
+            Parametrization::BestFitPlane => {
+                let frame = principal_frame(points);
+                let (e1, e2, _) = frame.axes;
+                plane(scaled(points, |p| {
+                    let r = p - frame.centroid;
+                    DVec2::new(r.dot(e1), r.dot(e2))
+                })?)
+            }
+            Parametrization::Cylindrical(axis) => {
+                let axis = match axis {
+                    Some(a) => check_axis(a)?,
+                    None => cylinder_axis(mesh),
+                };
+                cylindrical(points, axis)
+            }
+            Parametrization::Spherical(center) => {
+                let frame = principal_frame(points);
+                let center = center.unwrap_or(frame.centroid);
+                // Poles on the largest axis: (e2, e3, e1) is right-handed as (e1, e2, e3) is.
+                let (e1, e2, e3) = frame.axes;
+                let uv = points
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &p)| {
+                        let r = p - center;
+                        if r.length() <= 1e-12 * frame.size {
+                            return Err(Error::InvalidMesh(format!(
+                                "vertex {i} is at the centre of the spherical parametrization; \
+                                 give a centre the object is star-shaped about"
+                            )));
+                        }
+                        Ok(sphere_uv(DVec3::new(r.dot(e2), r.dot(e3), r.dot(e1))))
+                    })
+                    .collect::<Result<_, _>>()?;
+                Ok(VertexParameters { uv, topology: Topology::Sphere })
+            }
+            Parametrization::TexCoords => match &mesh.texcoords {
+                Some(t) => plane(t.clone()),
+                None => Err(Error::InvalidMesh(
+                    "the texcoords parametrization needs texture coordinates, and the mesh has none"
+                        .into(),
+                )),
+            },
+        }
+    }
+}
+
+/// The axis of a tube-like mesh: through the vertices' centroid, along the direction the
+/// face normals vary least in (the smallest principal axis of the area-weighted normals: a
+/// cylinder's normals are all square to its axis), which holds for short, wide tubes too.
+/// Without faces, the vertices' largest principal axis.
+pub fn cylinder_axis(mesh: &PolygonMesh) -> Axis {
+    let frame = principal_frame(&mesh.positions);
+    let mut normals = DMat3::ZERO;
+    for face in mesh.faces() {
+        // Newell's normal: twice the area times the unit normal, for any polygon.
+        let mut n = DVec3::ZERO;
+        for (k, &a) in face.iter().enumerate() {
+            let (p, q) = (
+                mesh.positions[a as usize],
+                mesh.positions[face[(k + 1) % face.len()] as usize],
+            );
+            n += p.cross(q);
+        }
+        let length = n.length();
+        if length > 0.0 {
+            // Weight by area: n n^T / |n| = area * unit n unit n^T (times 2).
+            normals += outer(n, n) * (1.0 / length);
+        }
+    }
+    let direction = if normals == DMat3::ZERO {
+        frame.axes.0
+    } else {
+        symmetric_eigen(normals).1[2]
+    };
+    Axis { origin: frame.centroid, direction }
+}
+
+fn check_axis(axis: Axis) -> Result<Axis, Error> {
+    let ok = axis.origin.is_finite() && axis.direction.is_finite() && axis.direction.length() > 0.0;
+    if ok {
+        Ok(axis)
+    } else {
+        Err(Error::InvalidArgument {
+            argument: "axis",
+            message: "needs a finite origin and a finite, non-zero direction".into(),
+        })
+    }
+}
+
+fn cylindrical(points: &[DVec3], axis: Axis) -> Result<VertexParameters, Error> {
+    let w = axis.direction.normalize();
+    // u = 0 along the direction, square to the axis, the vertices spread most in.
+    let mut spread = DMat3::ZERO;
+    for &p in points {
+        let r = p - axis.origin;
+        let r = r - w * r.dot(w);
+        spread += outer(r, r);
+    }
+    let e1 = symmetric_eigen(spread).1[0];
+    let e1 = (e1 - w * e1.dot(w)).normalize_or(w.any_orthonormal_vector());
+    let e2 = w.cross(e1);
+    let heights: Vec<f64> = points.iter().map(|&p| (p - axis.origin).dot(w)).collect();
+    let (lo, hi) = heights
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &h| (lo.min(h), hi.max(h)));
+    if !(hi > lo) {
+        return Err(Error::InvalidMesh(
+            "the vertices have no extent along the cylinder's axis".into(),
+        ));
+    }
+    let uv = points
+        .iter()
+        .zip(&heights)
+        .map(|(&p, &h)| {
+            let r = p - axis.origin;
+            let u = r.dot(e2).atan2(r.dot(e1)) / TAU;
+            let u = if u < 0.0 { u + 1.0 } else { u };
+            DVec2::new(if u >= 1.0 { 0.0 } else { u }, (h - lo) / (hi - lo))
+        })
+        .collect();
+    Ok(VertexParameters { uv, topology: Topology::Cylinder })
+}
+
+/// Maps points to 2-D by `project`, then scales each coordinate to [0, 1] over their extent.
+fn scaled(points: &[DVec3], project: impl Fn(DVec3) -> DVec2) -> Result<Vec<DVec2>, Error> {
+    let flat: Vec<DVec2> = points.iter().map(|&p| project(p)).collect();
+    let (lo, hi) = flat.iter().fold(
+        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+        |(lo, hi), &q| (lo.min(q), hi.max(q)),
+    );
+    let extent = hi - lo;
+    if !(extent.x > 0.0 && extent.y > 0.0) {
+        return Err(Error::InvalidMesh(
+            "the vertices lie on a line or a point: no plane fits them".into(),
+        ));
+    }
+    Ok(flat.iter().map(|&q| (q - lo) / extent).collect())
+}
+
+/// Centroid, principal axes (largest spread first, right-handed, the last turned towards +z
+/// where it is not square to z) and the size of a point set.
+struct PrincipalFrame {
+    centroid: DVec3,
+    axes: (DVec3, DVec3, DVec3),
+    /// The bounding-box diagonal.
+    size: f64,
+}
+
+fn principal_frame(points: &[DVec3]) -> PrincipalFrame {
+    let centroid = points.iter().copied().sum::<DVec3>() / points.len() as f64;
+    let covariance = points
+        .iter()
+        .map(|&p| outer(p - centroid, p - centroid))
+        .fold(DMat3::ZERO, |a, b| a + b);
+    let [e1, _, e3] = symmetric_eigen(covariance).1;
+    let e3 = if e3.z < 0.0 { -e3 } else { e3 };
+    let e2 = e3.cross(e1);
+    let (lo, hi) = points.iter().fold(
+        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+        |(lo, hi), &p| (lo.min(p), hi.max(p)),
+    );
+    PrincipalFrame { centroid, axes: (e1, e2, e3), size: (hi - lo).length() }
+}
+
+fn outer(a: DVec3, b: DVec3) -> DMat3 {
+    DMat3::from_cols(a * b.x, a * b.y, a * b.z)
+}
+
+/// Eigenvalues (largest first) and unit eigenvectors of a symmetric 3x3 matrix, by cyclic
+/// Jacobi rotations (exact to rounding for any symmetric input, repeated eigenvalues too).
+pub(crate) fn symmetric_eigen(m: DMat3) -> ([f64; 3], [DVec3; 3]) {
+    let mut a = m.to_cols_array_2d();
+    let mut v = DMat3::IDENTITY.to_cols_array_2d();
+    for _sweep in 0..50 {
+        let off = a[0][1].powi(2) + a[0][2].powi(2) + a[1][2].powi(2);
+        let scale = a[0][0].powi(2) + a[1][1].powi(2) + a[2][2].powi(2);
+        if off <= 1e-30 * scale || off == 0.0 {
+            break;
+        }
+        for (p, q) in [(0, 1), (0, 2), (1, 2)] {
+            if a[p][q] == 0.0 {
+                continue;
+            }
+            let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+            let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+            let t = if theta == 0.0 { 1.0 } else { t };
+            let c = 1.0 / (t * t + 1.0).sqrt();
+            let s = t * c;
+            // A <- J^T A J and V <- V J, with J the rotation in the (p, q) plane.
+            for k in 0..3 {
+                let (akp, akq) = (a[k][p], a[k][q]);
+                a[k][p] = c * akp - s * akq;
+                a[k][q] = s * akp + c * akq;
+            }
+            for k in 0..3 {
+                let (apk, aqk) = (a[p][k], a[q][k]);
+                a[p][k] = c * apk - s * aqk;
+                a[q][k] = s * apk + c * aqk;
+            }
+            for row in &mut v {
+                let (vp, vq) = (row[p], row[q]);
+                row[p] = c * vp - s * vq;
+                row[q] = s * vp + c * vq;
+            }
+        }
+    }
+    // The rotations treat `v[row][column]`: eigenvector k is column k.
+    let mut pairs: Vec<(f64, DVec3)> = (0..3)
+        .map(|k| (a[k][k], DVec3::new(v[0][k], v[1][k], v[2][k]).normalize()))
+        .collect();
+    pairs.sort_by(|x, y| y.0.total_cmp(&x.0));
+    (
+        [pairs[0].0, pairs[1].0, pairs[2].0],
+        [pairs[0].1, pairs[1].1, pairs[2].1],
+    )
+}
