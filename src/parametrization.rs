@@ -70,7 +70,12 @@ impl Parametrization {
         if points.is_empty() {
             return Err(Error::InvalidMesh("no vertices to parametrize".into()));
         }
-        let plane = |uv| Ok(VertexParameters { uv, topology: Topology::Plane });
+        let plane = |uv| {
+            Ok(VertexParameters {
+                uv,
+                topology: Topology::Plane,
+            })
+        };
         match *self {
             Parametrization::Planar(domain) => {
                 let domain = match domain {
@@ -154,7 +159,10 @@ pub fn cylinder_axis(mesh: &PolygonMesh) -> Axis {
     } else {
         symmetric_eigen(normals).1[2]
     };
-    Axis { origin: frame.centroid, direction }
+    Axis {
+        origin: frame.centroid,
+        direction,
+    }
 }
 
 fn check_axis(axis: Axis) -> Result<Axis, Error> {
@@ -184,8 +192,10 @@ fn cylindrical(points: &[DVec3], axis: Axis) -> Result<VertexParameters, Error> 
     let heights: Vec<f64> = points.iter().map(|&p| (p - axis.origin).dot(w)).collect();
     let (lo, hi) = heights
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &h| (lo.min(h), hi.max(h)));
-    if !(hi > lo) {
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &h| {
+            (lo.min(h), hi.max(h))
+        });
+    if hi.partial_cmp(&lo) != Some(core::cmp::Ordering::Greater) {
         return Err(Error::InvalidMesh(
             "the vertices have no extent along the cylinder's axis".into(),
         ));
@@ -200,7 +210,10 @@ fn cylindrical(points: &[DVec3], axis: Axis) -> Result<VertexParameters, Error> 
             DVec2::new(if u >= 1.0 { 0.0 } else { u }, (h - lo) / (hi - lo))
         })
         .collect();
-    Ok(VertexParameters { uv, topology: Topology::Cylinder })
+    Ok(VertexParameters {
+        uv,
+        topology: Topology::Cylinder,
+    })
 }
 
 /// Maps points to 2-D by `project`, then scales each coordinate to [0, 1] over their extent.
@@ -241,7 +254,11 @@ fn principal_frame(points: &[DVec3]) -> PrincipalFrame {
         (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
         |(lo, hi), &p| (lo.min(p), hi.max(p)),
     );
-    PrincipalFrame { centroid, axes: (e1, e2, e3), size: (hi - lo).length() }
+    PrincipalFrame {
+        centroid,
+        axes: (e1, e2, e3),
+        size: (hi - lo).length(),
+    }
 }
 
 fn outer(a: DVec3, b: DVec3) -> DMat3 {
@@ -269,15 +286,15 @@ pub(crate) fn symmetric_eigen(m: DMat3) -> ([f64; 3], [DVec3; 3]) {
             let c = 1.0 / (t * t + 1.0).sqrt();
             let s = t * c;
             // A <- J^T A J and V <- V J, with J the rotation in the (p, q) plane.
-            for k in 0..3 {
-                let (akp, akq) = (a[k][p], a[k][q]);
-                a[k][p] = c * akp - s * akq;
-                a[k][q] = s * akp + c * akq;
+            for row in &mut a {
+                let (akp, akq) = (row[p], row[q]);
+                row[p] = c * akp - s * akq;
+                row[q] = s * akp + c * akq;
             }
+            let (row_p, row_q) = (a[p], a[q]);
             for k in 0..3 {
-                let (apk, aqk) = (a[p][k], a[q][k]);
-                a[p][k] = c * apk - s * aqk;
-                a[q][k] = s * apk + c * aqk;
+                a[p][k] = c * row_p[k] - s * row_q[k];
+                a[q][k] = s * row_p[k] + c * row_q[k];
             }
             for row in &mut v {
                 let (vp, vq) = (row[p], row[q]);

@@ -56,7 +56,7 @@ pub fn sphere_tangents(uv: DVec2) -> [DVec3; 2] {
 /// Degenerate case: the zero vector gives the south pole `(0, 0)`.
 pub fn sphere_uv(direction: DVec3) -> DVec2 {
     let length = direction.length();
-    if !(length > 0.0) {
+    if length.is_nan() || length <= 0.0 {
         return DVec2::ZERO;
     }
     let u = direction.y.atan2(direction.x) / TAU;
@@ -90,7 +90,11 @@ impl SphereLine {
         let sigma_along = smoothness.sigma + smoothness.stretch * length;
         SphereLine {
             mid: (s0 + s1) * 0.5,
-            dir: if length > 0.0 { chord / length } else { DVec3::X },
+            dir: if length > 0.0 {
+                chord / length
+            } else {
+                DVec3::X
+            },
             along: 0.5 / (sigma_along * sigma_along),
             across: 0.5 / (smoothness.sigma * smoothness.sigma),
             ln_weight: geometry.weight.ln(),
@@ -231,8 +235,8 @@ impl SphereKernel {
         }
         let cutoff = best_upper + slack;
         scratch.kept.clear();
-        scratch.kept.extend(
-            (0..self.lines.len() as u32).filter(|&i| scratch.bounds[i as usize] <= cutoff),
-        );
+        scratch
+            .kept
+            .extend((0..self.lines.len() as u32).filter(|&i| scratch.bounds[i as usize] <= cutoff));
     }
 }

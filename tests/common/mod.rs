@@ -273,17 +273,43 @@ pub fn angle_degrees(a: DVec3, b: DVec3) -> f64 {
 pub fn icosphere(subdivisions: u32) -> raglines::PolygonMesh {
     let t = (1.0 + 5f64.sqrt()) / 2.0;
     let mut positions: Vec<DVec3> = [
-        (-1.0, t, 0.0), (1.0, t, 0.0), (-1.0, -t, 0.0), (1.0, -t, 0.0),
-        (0.0, -1.0, t), (0.0, 1.0, t), (0.0, -1.0, -t), (0.0, 1.0, -t),
-        (t, 0.0, -1.0), (t, 0.0, 1.0), (-t, 0.0, -1.0), (-t, 0.0, 1.0),
+        (-1.0, t, 0.0),
+        (1.0, t, 0.0),
+        (-1.0, -t, 0.0),
+        (1.0, -t, 0.0),
+        (0.0, -1.0, t),
+        (0.0, 1.0, t),
+        (0.0, -1.0, -t),
+        (0.0, 1.0, -t),
+        (t, 0.0, -1.0),
+        (t, 0.0, 1.0),
+        (-t, 0.0, -1.0),
+        (-t, 0.0, 1.0),
     ]
     .iter()
     .map(|&(x, y, z)| DVec3::new(x, y, z).normalize())
     .collect();
     let mut faces: Vec<[u32; 3]> = vec![
-        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4],
-        [11, 10, 2], [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8],
-        [3, 8, 9], [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
     ];
     for _ in 0..subdivisions {
         let mut middles = std::collections::HashMap::new();
@@ -313,10 +339,12 @@ pub fn icosphere(subdivisions: u32) -> raglines::PolygonMesh {
 pub fn face_edges(mesh: &raglines::PolygonMesh) -> Vec<[u32; 2]> {
     let mut edges: Vec<[u32; 2]> = mesh
         .faces()
-        .flat_map(|f| (0..f.len()).map(move |k| {
-            let (a, b) = (f[k], f[(k + 1) % f.len()]);
-            [a.min(b), a.max(b)]
-        }))
+        .flat_map(|f| {
+            (0..f.len()).map(move |k| {
+                let (a, b) = (f[k], f[(k + 1) % f.len()]);
+                [a.min(b), a.max(b)]
+            })
+        })
         .collect();
     edges.sort_unstable();
     edges.dedup();
