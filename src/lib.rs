@@ -21,6 +21,7 @@
 #![warn(missing_docs)]
 
 pub mod culling;
+mod distance;
 mod error;
 pub mod grid;
 mod height_field;
@@ -30,6 +31,7 @@ mod lines;
 mod mesh;
 mod parametrization;
 mod parametrize;
+mod points;
 pub mod reference;
 mod sample;
 pub mod simd;
@@ -44,6 +46,7 @@ mod topology;
 #[cfg(target_arch = "wasm32")]
 pub mod bindings;
 
+pub use distance::DistanceReport;
 pub use error::Error;
 pub use grid::{GridRows, Mesh};
 pub use height_field::HeightField;

@@ -22,8 +22,9 @@
 //! poles, where `dF/du` itself vanishes, and oriented so that `du x dv` points the way
 //! `dF/du x dF/dv` does everywhere else.
 
+use crate::points::cells;
 use crate::sums::{OnlineSums, Term};
-use crate::{LineSet, Sample, Smoothness};
+use crate::{LineSet, Sample, Smoothness, Topology};
 use core::f64::consts::{PI, TAU};
 use glam::{DVec2, DVec3};
 
@@ -183,36 +184,78 @@ impl SphereKernel {
         tolerance: f64,
         mut visit: impl FnMut(usize, usize, Sample),
     ) -> u64 {
-        let slack = if tolerance > 0.0 {
-            (self.lines.len() as f64 / tolerance).ln()
-        } else {
-            f64::INFINITY
-        };
+        let slack = self.slack(tolerance);
         let mut pairs = 0;
         for j0 in (0..vs.len()).step_by(SPHERE_TILE) {
             let rows = j0..(j0 + SPHERE_TILE).min(vs.len());
             for i0 in (0..us.len()).step_by(SPHERE_TILE) {
                 let cols = i0..(i0 + SPHERE_TILE).min(us.len());
-                scratch.points.clear();
-                for &v in &vs[rows.clone()] {
-                    for &u in &us[cols.clone()] {
-                        let uv = DVec2::new(u, v);
-                        scratch.points.push((sphere_point(uv), sphere_tangents(uv)));
-                    }
-                }
-                self.cull(scratch, slack);
-                pairs += (scratch.points.len() * scratch.kept.len()) as u64;
                 let width = cols.len();
-                for (k, (s, frame)) in scratch.points.iter().enumerate() {
-                    let mut sums = OnlineSums::default();
-                    for &line in &scratch.kept {
-                        sums.add(&self.lines[line as usize].term(*s, frame));
-                    }
-                    visit(i0 + k % width, j0 + k / width, sums.finish());
-                }
+                let tile = vs[rows.clone()]
+                    .iter()
+                    .flat_map(|&v| us[cols.clone()].iter().map(move |&u| DVec2::new(u, v)));
+                pairs += self.evaluate_group(scratch, tile, slack, |k, sample| {
+                    visit(i0 + k % width, j0 + k / width, sample)
+                });
             }
         }
         pairs
+    }
+
+    /// Evaluates scattered points `uv`, nearby ones culled together, with `tolerance` as in
+    /// [`SphereKernel::for_each_sample`]; calls `visit(k, sample)` for point `k`. Returns the
+    /// pairs summed.
+    pub(crate) fn for_each_point(
+        &self,
+        scratch: &mut SphereScratch,
+        uv: &[DVec2],
+        tolerance: f64,
+        mut visit: impl FnMut(usize, Sample),
+    ) -> u64 {
+        let slack = self.slack(tolerance);
+        let (order, starts) = cells(uv, Topology::Sphere);
+        let mut pairs = 0;
+        for cell in starts.windows(2) {
+            let members = &order[cell[0]..cell[1]];
+            let points = members.iter().map(|&k| uv[k as usize]);
+            pairs += self.evaluate_group(scratch, points, slack, |k, sample| {
+                visit(members[k] as usize, sample)
+            });
+        }
+        pairs
+    }
+
+    /// `ln(N / tolerance)`, or infinity (keep every line) for tolerance 0.
+    fn slack(&self, tolerance: f64) -> f64 {
+        if tolerance > 0.0 {
+            (self.lines.len() as f64 / tolerance).ln()
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// Evaluates one group of points with the lines culled for the whole group; calls
+    /// `visit(k, sample)` for its `k`-th point and returns the pairs summed.
+    fn evaluate_group(
+        &self,
+        scratch: &mut SphereScratch,
+        points: impl Iterator<Item = DVec2>,
+        slack: f64,
+        mut visit: impl FnMut(usize, Sample),
+    ) -> u64 {
+        scratch.points.clear();
+        scratch
+            .points
+            .extend(points.map(|uv| (sphere_point(uv), sphere_tangents(uv))));
+        self.cull(scratch, slack);
+        for (k, (s, frame)) in scratch.points.iter().enumerate() {
+            let mut sums = OnlineSums::default();
+            for &line in &scratch.kept {
+                sums.add(&self.lines[line as usize].term(*s, frame));
+            }
+            visit(k, sums.finish());
+        }
+        (scratch.points.len() * scratch.kept.len()) as u64
     }
 
     /// Keeps in `scratch.kept` the lines that can matter on the ball around `scratch.points`:

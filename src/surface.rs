@@ -1,14 +1,16 @@
 //! The parametric surface F(u, v) over a line set: the crate's main entry point.
 
+use crate::culling::{self, Rect};
 use crate::grid::{self, GridRows, Mesh};
 use crate::kernel::Prepared;
 use crate::lines::check_finite_at;
+use crate::points::cells;
 use crate::sphere::{SphereKernel, SphereScratch};
 use crate::tiles::{self, Kernel, Scratch};
-use crate::{Error, LineSet, Sample, Smoothness, Topology};
+use crate::{DistanceReport, Error, LineSet, Sample, Smoothness, Topology};
 use core::mem::take;
 use core::ops::Range;
-use glam::DVec2;
+use glam::{DVec2, DVec3};
 use std::sync::Mutex;
 
 /// A surface fitted to a line set at a smoothness, ready to evaluate.
@@ -138,20 +140,113 @@ impl Surface {
         }
     }
 
-    /// Positions at the parameter points `(u[k], v[k])`: `x, y, z` per point.
+    /// Positions at the parameter points `(u[k], v[k])`: `x, y, z` per point. Nearby points
+    /// are culled together, with this surface's tolerance.
     pub fn evaluate_at(&self, u: &[f64], v: &[f64]) -> Result<Vec<f32>, Error> {
         check_samples(u, v, ("u", "v"))?;
-        let mut out = Vec::with_capacity(3 * u.len());
-        for (&u, &v) in u.iter().zip(v) {
-            out.extend_from_slice(
-                &self
-                    .evaluate(DVec2::new(u, v))
-                    .position
-                    .as_vec3()
-                    .to_array(),
-            );
-        }
+        let points: Vec<DVec2> = u.iter().zip(v).map(|(&u, &v)| DVec2::new(u, v)).collect();
+        let mut out = vec![0.0; 3 * u.len()];
+        self.for_each_point(&points, |k, sample| {
+            out[3 * k..3 * k + 3].copy_from_slice(&sample.position.as_vec3().to_array())
+        });
         Ok(out)
+    }
+
+    /// How far the surface is from data points `points` whose parameters are `uv` (a mesh's
+    /// vertices and the parametrization the lines came from): see [`DistanceReport`].
+    /// Fails when the arrays differ in length, are empty, or hold a value that is not finite.
+    pub fn distance_to_points(
+        &self,
+        points: &[DVec3],
+        uv: &[DVec2],
+    ) -> Result<DistanceReport, Error> {
+        if points.len() != uv.len() {
+            return Err(Error::SampleMismatch {
+                first: points.len(),
+                second: uv.len(),
+            });
+        }
+        if points.is_empty() {
+            return Err(Error::InvalidArgument {
+                argument: "points",
+                message: "no points to measure".into(),
+            });
+        }
+        for (k, (p, q)) in points.iter().zip(uv).enumerate() {
+            check_finite_at("points", &p.to_array(), 3 * k)?;
+            check_finite_at("uv", &q.to_array(), 2 * k)?;
+        }
+        let (mut sum, mut max, mut max_vertex) = (0.0, 0.0, 0);
+        self.for_each_point(uv, |k, sample| {
+            let d = (sample.position - points[k]).length();
+            sum += d * d;
+            if d > max {
+                (max, max_vertex) = (d, k);
+            }
+        });
+        let (lo, hi) = points.iter().fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        );
+        Ok(DistanceReport {
+            rms: (sum / points.len() as f64).sqrt(),
+            max,
+            max_vertex,
+            diagonal: (hi - lo).length(),
+            count: points.len(),
+        })
+    }
+
+    /// Evaluates scattered parameter points, calling `visit(k, sample)` for point `k`: cell by
+    /// cell, each cell culling the lines once with this surface's tolerance.
+    fn for_each_point(&self, points: &[DVec2], mut visit: impl FnMut(usize, Sample)) {
+        let mut guard = self.scratch.try_lock();
+        let mut fresh = Buffers::default();
+        let buffers = match guard.as_deref_mut() {
+            Ok(buffers) => buffers,
+            Err(_) => &mut fresh,
+        };
+        match &self.prepared {
+            Evaluator::Sphere(sphere) => {
+                sphere.for_each_point(&mut buffers.sphere, points, self.tolerance, visit);
+            }
+            Evaluator::Flat(prepared) if self.tolerance <= 0.0 => {
+                for (k, &q) in points.iter().enumerate() {
+                    visit(k, prepared.evaluate(q));
+                }
+            }
+            Evaluator::Flat(prepared) => {
+                let topology = prepared.topology();
+                let slack = culling::slack(
+                    prepared.len(),
+                    self.tolerance,
+                    topology,
+                    prepared.max_sigma_along(),
+                );
+                let all: Vec<u32> = (0..prepared.len() as u32).collect();
+                let (mut bounds, mut kept) = (Vec::new(), Vec::new());
+                let (order, starts) = cells(points, topology);
+                for cell in starts.windows(2) {
+                    let members = &order[cell[0]..cell[1]];
+                    let (lo, hi) = members.iter().fold(
+                        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+                        |(lo, hi), &k| {
+                            let q = topology.wrap_point(points[k as usize]);
+                            (lo.min(q), hi.max(q))
+                        },
+                    );
+                    let rect = Rect::spanning(lo, hi);
+                    let lines = prepared.cull_lines();
+                    culling::cull(topology, lines, &all, &rect, slack, &mut bounds, &mut kept);
+                    for &k in members {
+                        visit(
+                            k as usize,
+                            prepared.evaluate_subset(points[k as usize], &kept),
+                        );
+                    }
+                }
+            }
+        }
     }
 
     /// The surface on an `nu x nv` grid over the unit parameter square, with analytic normals

@@ -56,7 +56,7 @@ tests! {
             assert_message(Smoothness::new(sigma), &["sigma", "> 0"]);
         }
         assert_message(Smoothness::new(0.1).unwrap().with_stretch(-0.5), &["stretch", ">= 0", "-0.5"]);
-        assert_message("sphere".parse::<Topology>(), &["topology", "\"sphere\"", "plane", "cylinder", "torus"]);
+        assert_message("spheer".parse::<Topology>(), &["topology", "\"spheer\"", "plane", "cylinder", "torus", "sphere"]);
         let lines = build(&P0, &P1, None).unwrap();
         assert_message(Surface::new(lines, Smoothness { sigma: -2.0, stretch: 0.5 }), &["sigma", "-2"]);
     }
