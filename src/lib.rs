@@ -21,6 +21,7 @@
 #![warn(missing_docs)]
 
 pub mod culling;
+mod edges;
 mod error;
 pub mod grid;
 mod height_field;
@@ -28,6 +29,7 @@ pub mod images;
 pub mod kernel;
 mod lines;
 mod mesh;
+mod mesh_io;
 mod parametrize;
 pub mod reference;
 mod sample;
@@ -41,11 +43,13 @@ mod topology;
 #[cfg(target_arch = "wasm32")]
 pub mod bindings;
 
+pub use edges::{mesh_edges, EdgeSelection};
 pub use error::Error;
 pub use grid::{GridRows, Mesh};
 pub use height_field::HeightField;
 pub use lines::{Line, LineArrays, LineGeometry, LineSet};
 pub use mesh::PolygonMesh;
+pub use mesh_io::{read_mesh, read_obj, read_off, read_ply, read_stl, MeshFormat};
 pub use parametrize::PlanarDomain;
 pub use sample::Sample;
 pub use smoothness::{Smoothness, DEFAULT_STRETCH};

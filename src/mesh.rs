@@ -1,5 +1,6 @@
 //! Polygon meshes read from files or built from grids: vertices, faces and their edges.
 
+use crate::edges::EdgeUse;
 use crate::lines::check_finite_at;
 use crate::Error;
 use glam::{DVec2, DVec3};
@@ -33,11 +34,27 @@ impl PolygonMesh {
         face_vertices: Vec<u32>,
         texcoords: Option<Vec<DVec2>>,
     ) -> Result<Self, Error> {
+        let mesh = PolygonMesh {
+            positions,
+            face_offsets,
+            face_vertices,
+            texcoords,
+        };
+        mesh.validate()?;
+        Ok(mesh)
+    }
+
+    /// Checks what [`PolygonMesh::new`] checks, for a mesh whose public fields were set
+    /// directly: `Err(Error::InvalidMesh)` (or `Error::NotFinite` for a coordinate) naming the
+    /// first problem.
+    pub fn validate(&self) -> Result<(), Error> {
         let invalid = |message: String| Error::InvalidMesh(message);
+        let (positions, face_offsets, face_vertices) =
+            (&self.positions, &self.face_offsets, &self.face_vertices);
         for (i, p) in positions.iter().enumerate() {
             check_finite_at("positions", &p.to_array(), 3 * i)?;
         }
-        if let Some(t) = &texcoords {
+        if let Some(t) = &self.texcoords {
             if t.len() != positions.len() {
                 return Err(invalid(format!(
                     "{} texture coordinates for {} vertices",
@@ -57,7 +74,7 @@ impl PolygonMesh {
             ));
         }
         for (f, w) in face_offsets.windows(2).enumerate() {
-            if w[1] < w[0] + 3 {
+            if w[1] < w[0].saturating_add(3) {
                 return Err(invalid(format!(
                     "face {f} has {} vertices; a face needs at least 3",
                     w[1].saturating_sub(w[0])
@@ -73,12 +90,24 @@ impl PolygonMesh {
                 positions.len()
             )));
         }
-        Ok(PolygonMesh {
-            positions,
-            face_offsets,
-            face_vertices,
-            texcoords,
-        })
+        Ok(())
+    }
+
+    /// The number of boundary edges: undirected edges that exactly one face uses (once).
+    /// Edges are those of [`crate::mesh_edges`]; 0 for a mesh without faces.
+    pub fn boundary_edge_count(&self) -> usize {
+        let uses = EdgeUse::collect(self);
+        uses.chunk_by(|a, b| a.edge == b.edge)
+            .filter(|g| g.len() == 1)
+            .count()
+    }
+
+    /// Whether the mesh is closed: it has faces and every edge is used by exactly two faces
+    /// (a watertight, manifold surface such as a cube; split OBJ uv seams open it). `false`
+    /// for a mesh without faces.
+    pub fn is_closed(&self) -> bool {
+        let uses = EdgeUse::collect(self);
+        !uses.is_empty() && uses.chunk_by(|a, b| a.edge == b.edge).all(|g| g.len() == 2)
     }
 
     /// The number of faces.
