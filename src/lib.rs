@@ -22,6 +22,7 @@
 
 pub mod culling;
 mod distance;
+mod edges;
 mod error;
 pub mod grid;
 mod height_field;
@@ -29,6 +30,7 @@ pub mod images;
 pub mod kernel;
 mod lines;
 mod mesh;
+mod mesh_io;
 mod parametrization;
 mod parametrize;
 mod points;
@@ -47,11 +49,13 @@ mod topology;
 pub mod bindings;
 
 pub use distance::DistanceReport;
+pub use edges::{mesh_edges, EdgeSelection};
 pub use error::Error;
 pub use grid::{GridRows, Mesh};
 pub use height_field::HeightField;
 pub use lines::{Line, LineArrays, LineGeometry, LineSet};
 pub use mesh::PolygonMesh;
+pub use mesh_io::{read_mesh, read_obj, read_off, read_ply, read_stl, MeshFormat};
 pub use parametrization::{cylinder_axis, Axis, Parametrization, VertexParameters};
 pub use parametrize::PlanarDomain;
 pub use sample::Sample;
