@@ -62,6 +62,45 @@ impl Parametrization {
         }
     }
 
+    /// The parametrization that fits a mesh when it is clear from the data, in this order:
+    /// the file's texture coordinates if it has them; spherical for a closed mesh (every edge
+    /// in two faces); planar (x, y) for a height field over the xy plane (every face, by 99%
+    /// of the area, seen from the same side along z); best-fit for one over a tilted plane
+    /// (the same along the best-fit plane's normal); cylindrical otherwise. A mesh without
+    /// faces gets planar.
+    pub fn auto(mesh: &PolygonMesh) -> Parametrization {
+        if mesh.texcoords.is_some() {
+            return Parametrization::TexCoords;
+        }
+        if mesh.face_count() == 0 {
+            return Parametrization::Planar(None);
+        }
+        if mesh.is_closed() {
+            return Parametrization::Spherical(None);
+        }
+        let normals: Vec<DVec3> = mesh.faces().map(|f| newell_normal(mesh, f)).collect();
+        // Single-valued along `direction`: nearly all the area faces one way.
+        let single_valued = |direction: DVec3| {
+            let (mut up, mut down) = (0.0, 0.0);
+            for n in &normals {
+                let along = n.dot(direction);
+                if along > 0.0 {
+                    up += n.length();
+                } else {
+                    down += n.length();
+                }
+            }
+            up.min(down) <= 0.01 * (up + down)
+        };
+        if single_valued(DVec3::Z) {
+            Parametrization::Planar(None)
+        } else if single_valued(principal_frame(&mesh.positions).axes.2) {
+            Parametrization::BestFitPlane
+        } else {
+            Parametrization::Cylindrical(None)
+        }
+    }
+
     /// Parameters for every vertex of `mesh`. Fails when the data has no extent the method
     /// needs (all vertices on one point or line, a vertex at the sphere's centre or on the
     /// cylinder's axis), when `TexCoords` is asked of a mesh without them, or for a zero axis.
@@ -139,15 +178,7 @@ pub fn cylinder_axis(mesh: &PolygonMesh) -> Axis {
     let frame = principal_frame(&mesh.positions);
     let mut normals = DMat3::ZERO;
     for face in mesh.faces() {
-        // Newell's normal: twice the area times the unit normal, for any polygon.
-        let mut n = DVec3::ZERO;
-        for (k, &a) in face.iter().enumerate() {
-            let (p, q) = (
-                mesh.positions[a as usize],
-                mesh.positions[face[(k + 1) % face.len()] as usize],
-            );
-            n += p.cross(q);
-        }
+        let n = newell_normal(mesh, face);
         let length = n.length();
         if length > 0.0 {
             // Weight by area: n n^T / |n| = area * unit n unit n^T (times 2).
@@ -163,6 +194,19 @@ pub fn cylinder_axis(mesh: &PolygonMesh) -> Axis {
         origin: frame.centroid,
         direction,
     }
+}
+
+/// Newell's normal of a face: twice its area times its unit normal, for any polygon.
+fn newell_normal(mesh: &PolygonMesh, face: &[u32]) -> DVec3 {
+    let mut n = DVec3::ZERO;
+    for (k, &a) in face.iter().enumerate() {
+        let (p, q) = (
+            mesh.positions[a as usize],
+            mesh.positions[face[(k + 1) % face.len()] as usize],
+        );
+        n += p.cross(q);
+    }
+    n
 }
 
 fn check_axis(axis: Axis) -> Result<Axis, Error> {
