@@ -4,58 +4,15 @@
 
 mod common;
 
+use common::js::*;
 use common::*;
 use glam::DVec2;
-use js_sys::{Array, Float32Array, Float64Array, Object, Reflect, Uint32Array};
+use js_sys::{Array, Float32Array, Float64Array, Reflect, Uint32Array};
 use raglines::bindings::{JsHeightField, JsSurface};
 use raglines::{HeightField, LineArrays, LineSet, Smoothness, Surface, Topology};
-use wasm_bindgen::{JsCast, JsError, JsValue};
+use wasm_bindgen::{JsCast, JsValue};
 
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
-
-fn object(entries: &[(&str, JsValue)]) -> JsValue {
-    let o = Object::new();
-    for (k, v) in entries {
-        Reflect::set(&o, &JsValue::from_str(k), v).unwrap();
-    }
-    o.into()
-}
-
-fn f32s(values: &[f64]) -> JsValue {
-    let v: Vec<f32> = values.iter().map(|&x| x as f32).collect();
-    Float32Array::from(&v[..]).into()
-}
-
-fn plain(values: &[f64]) -> JsValue {
-    values
-        .iter()
-        .map(|&x| JsValue::from_f64(x))
-        .collect::<Array>()
-        .into()
-}
-
-fn get(o: &JsValue, key: &str) -> JsValue {
-    Reflect::get(o, &JsValue::from_str(key)).unwrap()
-}
-
-/// The message of a thrown error, which must be a real JS `Error`.
-#[track_caller]
-fn message<T>(result: Result<T, JsError>) -> String {
-    let value = JsValue::from(result.err().expect("expected an error"));
-    assert!(
-        value.is_instance_of::<js_sys::Error>(),
-        "not an Error: {value:?}"
-    );
-    String::from(value.unchecked_into::<js_sys::Error>().message())
-}
-
-#[track_caller]
-fn assert_error<T>(result: Result<T, JsError>, words: &[&str]) {
-    let text = message(result);
-    for w in words {
-        assert!(text.contains(w), "message {text:?} lacks {w:?}");
-    }
-}
 
 /// Table 4 (torus) as flat arrays, rounded to f32 so typed and plain inputs carry equal values.
 fn table4() -> [Vec<f64>; 4] {

@@ -36,6 +36,10 @@ const handlers = {
       : model.evaluateGridRows(grid.nu, grid.nv, start, end);
     return { positions: part.positions, normals: part.normals, pairs: part.pairs };
   },
+  distance({ positions, uv }) {
+    if (!model.distanceToPoints) throw new Error("distanceToPoints: the workers hold a HeightField, not a Surface");
+    return model.distanceToPoints(positions, uv);
+  },
   indices({ nu, nv, topology }) {
     return { indices: gridIndices(nu, nv, topology) };
   },

@@ -1,4 +1,4 @@
-import type { LineArrays, SurfaceOptions, HeightFieldOptions, Mesh } from "./raglines.js";
+import type { LineArrays, SurfaceOptions, HeightFieldOptions, Mesh, DistanceReport, Coordinates } from "./raglines.js";
 
 /** Evaluates raglines grids across Web Workers, split by rows. */
 export class SurfaceWorkers {
@@ -19,6 +19,8 @@ export class SurfaceWorkers {
   evaluateGrid(nu: number, nv: number): Promise<Mesh>;
   /** The height field's mesh, equal to HeightField.evaluateMesh(...). */
   evaluateMesh(xmin: number, xmax: number, ymin: number, ymax: number, nx: number, ny: number): Promise<Mesh>;
+  /** Surface.distanceToPoints(positions, uv) on the workers' surface (one worker computes it). */
+  distanceToPoints(positions: Coordinates, uv: Coordinates): Promise<DistanceReport>;
   /** Stops the workers; pending promises reject. */
   terminate(): void;
 }

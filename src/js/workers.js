@@ -93,6 +93,14 @@ export class SurfaceWorkers {
     return this.#grid({ nu: nx, nv: ny, bounds: [xmin, xmax, ymin, ymax] });
   }
 
+  /**
+   * How far the surface is from data points (a mesh's vertexPositions and vertexUv), as
+   * `Surface.distanceToPoints` reports it; one worker computes it, on the surface it holds.
+   */
+  distanceToPoints(positions, uv) {
+    return this.#call(0, { type: "distance", positions, uv });
+  }
+
   /** Stops the workers; pending promises reject. */
   terminate() {
     for (const w of this.#workers) w.terminate();

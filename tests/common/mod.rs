@@ -2,6 +2,9 @@
 //! sets, sample points, and approximate comparisons that print the difference.
 #![allow(dead_code)]
 
+#[cfg(target_arch = "wasm32")]
+pub mod js;
+
 use glam::{DVec2, DVec3};
 use raglines::{Line, LineArrays, LineSet, Topology};
 use serde_json::Value;

@@ -1,7 +1,7 @@
 // The installed package in headless Chromium, loaded the way the README says: an import map
 // and `await init()`, running the README's browser example as written.
 import assert from "node:assert/strict";
-import { writeFileSync } from "node:fs";
+import { readFileSync, writeFileSync } from "node:fs";
 import { join } from "node:path";
 import { after, before, test } from "node:test";
 import { serve } from "../../www/serve.mjs";
@@ -116,5 +116,44 @@ test("SurfaceWorkers split a grid across workers and give the single-threaded me
     assert.ok(f && f[0], `failure ${k} rejects with an Error`);
     for (const w of words[k]) assert.ok(f[1].includes(w), `${f[1]} lacks ${w}`);
   });
+  await page.close();
+});
+
+test("A mesh file through InputMesh and the workers: sphere grids and distances equal one thread's", async () => {
+  const page = await browser.newPage();
+  const errors = [];
+  page.on("pageerror", (e) => errors.push(String(e)));
+  await page.goto(url);
+  await page.waitForFunction(() => window.done === true);
+  const stl = [...readFileSync(new URL("../fixtures/meshes/cube_binary.stl", import.meta.url))];
+  const r = await page.evaluate(async (bytes) => {
+    const { InputMesh, Surface } = await import("raglines");
+    const { SurfaceWorkers } = await import("raglines/workers.js");
+    const same = (a, b) => a.length === b.length && a.every((x, i) => Object.is(x, b[i]));
+    const mesh = InputMesh.read(new Uint8Array(bytes), "cube.stl");
+    const lines = mesh.lines();
+    const options = { topology: lines.topology, sigma: 0.03 };
+    const pool = await SurfaceWorkers.create({ workers: 2 });
+    await pool.setSurface(lines, options);
+    const local = new Surface(lines, options);
+    const pooled = await pool.evaluateGrid(40, 21), single = local.evaluateGrid(40, 21);
+    const grid = ["positions", "normals", "indices"].every((k) => same(pooled[k], single[k]));
+    const far = await pool.distanceToPoints(lines.vertexPositions, lines.vertexUv);
+    const near = local.distanceToPoints(lines.vertexPositions, lines.vertexUv);
+    let rejected = null;
+    try { await pool.distanceToPoints([0, 0], [0, 0]); } catch (e) { rejected = e.message; }
+    const summary = { format: mesh.format, edges: mesh.edgeCount, lineCount: lines.lineCount, topology: lines.topology, grid, far, near, rejected };
+    pool.terminate(); local.free(); mesh.free();
+    return summary;
+  }, stl);
+  assert.deepEqual(errors, []);
+  assert.equal(r.format, "STL");
+  assert.equal(r.edges, 18);
+  assert.equal(r.lineCount, 18);
+  assert.equal(r.topology, "sphere");
+  assert.ok(r.grid, "pooled sphere grid equals the single-threaded one");
+  assert.deepEqual(r.far, r.near);
+  assert.ok(r.near.rms > 0 && r.near.rms < r.near.diagonal, JSON.stringify(r.near));
+  assert.match(r.rejected, /positions.*multiple of 3/);
   await page.close();
 });

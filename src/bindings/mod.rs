@@ -1,6 +1,10 @@
 //! The JavaScript API of SPEC.md: thin wasm-bindgen newtypes over the core, converting
 //! typed arrays and options objects in, and the core's [`Error`] into a JS `Error` out.
 
+mod data;
+
+pub use data::JsInputMesh;
+
 use crate::{
     grid, Error, HeightField, LineArrays, LineSet, PlanarDomain, Smoothness, Surface, Topology,
 };
@@ -26,8 +30,10 @@ export interface LineArrays {
 }
 
 export interface SurfaceOptions {
-  /** Parameter domain: "plane" (default), "cylinder" (u periodic) or "torus" (u and v periodic). */
-  topology?: "plane" | "cylinder" | "torus";
+  /** Parameter domain: "plane" (default), "cylinder" (u periodic), "torus" (u and v periodic)
+   * or "sphere" (u the longitude, periodic; v from the south pole, 0, to the north pole, 1;
+   * closed, with no seam and no pole). */
+  topology?: "plane" | "cylinder" | "torus" | "sphere";
   /** Smoothness, in parameter units; required, > 0. */
   sigma: number;
   /** Elongation along each line: sigma_along = sigma + stretch * length. Default 0.5, >= 0. */
@@ -72,12 +78,12 @@ export interface GridRows {
 }
 "#;
 
-fn js_error(error: Error) -> JsError {
+pub(crate) fn js_error(error: Error) -> JsError {
     JsError::new(&error.to_string())
 }
 
 /// Reads a coordinate array: `Float32Array`, `Float64Array` or an array of numbers.
-fn numbers(argument: &str, value: &JsValue) -> Result<Vec<f64>, JsError> {
+pub(crate) fn numbers(argument: &str, value: &JsValue) -> Result<Vec<f64>, JsError> {
     if let Some(a) = value.dyn_ref::<Float64Array>() {
         return Ok(a.to_vec());
     }
@@ -143,6 +149,15 @@ struct Options {
 
 /// Reads one option, naming it in the error: `options.sigma: invalid type: string "0.1", ...`.
 fn option<T: DeserializeOwned>(object: &JsValue, key: &str) -> Result<Option<T>, JsError> {
+    named_option(object, "options", key)
+}
+
+/// [`option`] of an object called `name` in messages.
+pub(crate) fn named_option<T: DeserializeOwned>(
+    object: &JsValue,
+    name: &str,
+    key: &str,
+) -> Result<Option<T>, JsError> {
     let value = Reflect::get(object, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED);
     if value.is_undefined() {
         return Ok(None);
@@ -152,10 +167,35 @@ fn option<T: DeserializeOwned>(object: &JsValue, key: &str) -> Result<Option<T>,
         .map_err(|e| {
             let text = e.to_string();
             JsError::new(&format!(
-                "options.{key}: {}",
+                "{name}.{key}: {}",
                 text.trim_start_matches("Error: ")
             ))
         })
+}
+
+/// Checks that `value` is an object whose keys are all in `known` (a misspelt key would
+/// otherwise be ignored silently); `name` and `example` go into the error messages.
+pub(crate) fn check_keys(
+    value: &JsValue,
+    name: &str,
+    known: &[&str],
+    example: &str,
+) -> Result<(), JsError> {
+    if !value.is_object() {
+        return Err(JsError::new(&format!(
+            "{name}: expected an object such as {example}"
+        )));
+    }
+    for key in Object::keys(value.unchecked_ref::<Object>()).iter() {
+        let key = key.as_string().unwrap_or_default();
+        if !known.contains(&key.as_str()) {
+            return Err(JsError::new(&format!(
+                "{name}.{key}: unknown option; expected one of {}",
+                known.join(", ")
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// Reads an options object, refusing keys outside `known` (a misspelt `sigam` would otherwise
@@ -166,20 +206,7 @@ fn options(value: JsValue, known: &[&str]) -> Result<Options, JsError> {
             "options.sigma: missing; sigma is required (a number > 0)",
         ));
     }
-    if !value.is_object() {
-        return Err(JsError::new(
-            "options: expected an object such as { sigma: 0.05 }",
-        ));
-    }
-    for key in Object::keys(value.unchecked_ref::<Object>()).iter() {
-        let key = key.as_string().unwrap_or_default();
-        if !known.contains(&key.as_str()) {
-            return Err(JsError::new(&format!(
-                "options.{key}: unknown option; expected one of {}",
-                known.join(", ")
-            )));
-        }
-    }
+    check_keys(&value, "options", known, "{ sigma: 0.05 }")?;
     Ok(Options {
         topology: option(&value, "topology")?,
         sigma: option(&value, "sigma")?,
@@ -201,7 +228,7 @@ fn smoothness(options: &Options) -> Result<Smoothness, JsError> {
     .map_err(js_error)
 }
 
-fn f32_array(values: &[f32]) -> Float32Array {
+pub(crate) fn f32_array(values: &[f32]) -> Float32Array {
     Float32Array::from(values)
 }
 
@@ -251,7 +278,7 @@ impl JsSurface {
         Ok(JsSurface { inner })
     }
 
-    /// "plane", "cylinder" or "torus".
+    /// "plane", "cylinder", "torus" or "sphere".
     #[wasm_bindgen(getter)]
     pub fn topology(&self) -> String {
         self.inner.lines().topology().name().to_string()
@@ -282,6 +309,24 @@ impl JsSurface {
             Some(&mesh.indices),
             (nu, nv, mesh.pairs),
         )
+    }
+
+    /// How far the surface is from data points: RMS and largest |F(uv_k) - P_k| over the
+    /// points `positions` (x, y, z each) with parameters `uv` (u, v each), as a mesh's
+    /// vertexPositions and vertexUv give them.
+    #[wasm_bindgen(js_name = distanceToPoints, unchecked_return_type = "DistanceReport")]
+    pub fn distance_to_points(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "Coordinates")] positions: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Coordinates")] uv: JsValue,
+    ) -> Result<JsValue, JsError> {
+        let points = data::points3("positions", &numbers("positions", &positions)?)?;
+        let uv = data::points2("uv", &numbers("uv", &uv)?)?;
+        let report = self
+            .inner
+            .distance_to_points(&points, &uv)
+            .map_err(js_error)?;
+        Ok(data::distance_object(&report))
     }
 
     /// Rows rowStart..rowEnd (v indices) of evaluateGrid(nu, nv), without indices: the piece

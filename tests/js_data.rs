@@ -1,0 +1,101 @@
+//! The real-data JS API as the browser sees it: mesh files in, lines equal to the native
+//! core's out, distances, the sphere topology, and clear errors.
+#![cfg(target_arch = "wasm32")]
+
+mod common;
+
+use common::js::*;
+use glam::{DVec2, DVec3};
+use js_sys::Float64Array;
+use raglines::bindings::{JsInputMesh, JsSurface};
+use raglines::{read_mesh, EdgeSelection, MeshLines, Parametrization, Smoothness, Surface};
+use wasm_bindgen::JsValue;
+
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+
+const CUBE_OBJ: &[u8] = include_bytes!("fixtures/meshes/cube.obj");
+const CUBE_STL: &[u8] = include_bytes!("fixtures/meshes/cube_binary.stl");
+
+fn floats(value: &JsValue) -> Vec<f64> {
+    Float64Array::new(value).to_vec()
+}
+
+tests! {
+    fn input_mesh_reads_files_and_counts_like_the_core() {
+        for (bytes, name, format, faces, edges) in [
+            (CUBE_OBJ, "cube.obj", "OBJ", 6, 12),
+            (CUBE_STL, "cube.stl", "STL", 12, 18),
+        ] {
+            let mesh = JsInputMesh::read(bytes, Some(name.into())).unwrap();
+            assert_eq!(mesh.format(), format);
+            assert_eq!((mesh.vertex_count(), mesh.face_count(), mesh.edge_count()), (8, faces, edges));
+            assert!(mesh.closed(), "{name} is a closed cube");
+            assert_eq!(mesh.auto_parametrization(), "spherical");
+            assert_eq!(mesh.positions().length(), 24);
+            // Without a name the content decides.
+            assert_eq!(JsInputMesh::read(bytes, None).unwrap().format(), format);
+        }
+    }
+
+    fn mesh_lines_equal_the_native_ones() {
+        let (native_mesh, _) = read_mesh(CUBE_STL, Some("cube.stl")).unwrap();
+        let mesh = JsInputMesh::read(CUBE_STL, None).unwrap();
+        let options = object(&[("parametrization", "spherical".into()), ("center", plain(&[0.5, 0.5, 0.5]))]);
+        let lines = mesh.lines(options).unwrap();
+        let native = MeshLines::new(&native_mesh, EdgeSelection::All, Some(Parametrization::Spherical(Some(DVec3::splat(0.5))))).unwrap();
+        assert_eq!(get(&lines, "topology").as_string().unwrap(), "sphere");
+        assert_eq!(get(&lines, "parametrization").as_string().unwrap(), "spherical");
+        assert_eq!(get(&lines, "lineCount").as_f64().unwrap(), 18.0);
+        let p0 = floats(&get(&lines, "p0"));
+        let uv1 = floats(&get(&lines, "uv1"));
+        for (k, l) in native.lines.lines().iter().enumerate() {
+            assert_eq!(&p0[3 * k..3 * k + 3], &l.p0.to_array());
+            assert_eq!(&uv1[2 * k..2 * k + 2], &l.uv1.to_array());
+        }
+        let vertex_uv = floats(&get(&lines, "vertexUv"));
+        assert_eq!(vertex_uv.len(), 16);
+        assert_eq!(DVec2::from_slice(&vertex_uv[6..8]), native.vertex_uv[3]);
+        // Edge selections: creases of a cube of triangles are its 12 edges.
+        let creases = mesh.lines(object(&[("edges", object(&[("minDihedral", 30.0.into())]))])).unwrap();
+        assert_eq!(get(&creases, "lineCount").as_f64().unwrap(), 12.0);
+        let half = mesh.lines(object(&[("edges", object(&[("fraction", 0.5.into()), ("seed", 3.0.into())]))])).unwrap();
+        assert_eq!(get(&half, "lineCount").as_f64().unwrap(), 9.0);
+    }
+
+    fn a_sphere_surface_and_its_distances_match_the_core() {
+        let mesh = JsInputMesh::read(CUBE_OBJ, None).unwrap();
+        let lines = mesh.lines(JsValue::UNDEFINED).unwrap();
+        let options = object(&[("topology", get(&lines, "topology")), ("sigma", 0.05.into())]);
+        let surface = JsSurface::new(lines.clone(), options).unwrap();
+        assert_eq!(surface.topology(), "sphere");
+        let (native_mesh, _) = read_mesh(CUBE_OBJ, None).unwrap();
+        let native_lines = MeshLines::new(&native_mesh, EdgeSelection::All, None).unwrap();
+        let native = Surface::new(native_lines.lines.clone(), Smoothness::new(0.05).unwrap()).unwrap();
+        let grid = surface.evaluate_grid(16.0, 9.0).unwrap();
+        let expected = native.evaluate_grid(16, 9).unwrap();
+        assert_eq!(js_sys::Float32Array::new(&get(&grid, "positions")).to_vec(), expected.positions);
+        let report = surface.distance_to_points(get(&lines, "vertexPositions"), get(&lines, "vertexUv")).unwrap();
+        let native_report = native.distance_to_points(&native_mesh.positions, &native_lines.vertex_uv).unwrap();
+        assert_eq!(get(&report, "rms").as_f64().unwrap(), native_report.rms);
+        assert_eq!(get(&report, "relativeMax").as_f64().unwrap(), native_report.relative_max());
+        assert_eq!(get(&report, "count").as_f64().unwrap(), 8.0);
+    }
+
+    fn bad_files_and_options_throw_errors_that_say_where() {
+        let truncated = &CUBE_STL[..CUBE_STL.len() - 7];
+        assert_error(JsInputMesh::read(truncated, Some("cube.stl".into())), &["STL file"]);
+        assert_error(JsInputMesh::read(b"v 0 0 0\nf 1 2 3\n", Some("bad.obj".into())), &["OBJ file, line 2"]);
+        let mesh = JsInputMesh::read(CUBE_OBJ, None).unwrap();
+        assert_error(mesh.lines(object(&[("parametrisation", "planar".into())])), &["options.parametrisation", "unknown option"]);
+        assert_error(mesh.lines(object(&[("parametrization", "conical".into())])), &["options.parametrization", "conical"]);
+        assert_error(mesh.lines(object(&[("edges", "some".into())])), &["options.edges"]);
+        assert_error(mesh.lines(object(&[("edges", object(&[("fraction", 2.0.into())]))])), &["fraction", "<= 1"]);
+        assert_error(mesh.lines(object(&[("parametrization", "texcoords".into())])), &["texture coordinates"]);
+        let lines = mesh.lines(JsValue::UNDEFINED).unwrap();
+        let surface = JsSurface::new(lines.clone(), object(&[("topology", "sphere".into()), ("sigma", 0.1.into())])).unwrap();
+        assert_error(surface.distance_to_points(plain(&[0.0, 0.0]), plain(&[0.0, 0.0])), &["positions", "multiple of 3"]);
+        assert_error(surface.distance_to_points(plain(&[0.0, 0.0, 0.0]), plain(&[])), &["different lengths"]);
+        // The instance keeps working after every error.
+        assert!(surface.distance_to_points(get(&lines, "vertexPositions"), get(&lines, "vertexUv")).is_ok());
+    }
+}
