@@ -63,7 +63,8 @@ pub(super) fn is_statement(keyword: &[u8]) -> bool {
 ///
 /// - `v x y z` (a fourth weight and trailing vertex colours are ignored), `vt u [v [w]]`
 ///   (`v` defaults to 0), and `f` with corners `v`, `v/vt`, `v//vn` or `v/vt/vn`; indices
-///   count from 1, negative ones back from the last vertex so far (`-1` is the last). Faces
+///   count from 1 and refer to the vertices above the face, negative ones back from the last
+///   of them (`-1` is the last). Faces
 ///   keep their polygons (a quad stays a quad).
 /// - `vn`, `o`, `g`, `s`, `usemtl`, `mtllib`, `l`, `p`, free-form statements and `#` comments
 ///   are skipped; a line ending in `\` continues on the next. Any other statement is an error.
