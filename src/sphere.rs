@@ -26,6 +26,7 @@ use crate::points::cells;
 use crate::sums::{OnlineSums, Term};
 use crate::{LineSet, Sample, Smoothness, Topology};
 use core::f64::consts::{PI, TAU};
+use core::ops::Range;
 use glam::{DVec2, DVec3};
 
 /// Radius of the parameter sphere: its equator has length 1.
@@ -143,12 +144,51 @@ pub struct SphereKernel {
     lines: Vec<SphereLine>,
 }
 
+/// Groups of points culled together in one run, in the first of the two culling levels.
+const GROUPS_PER_RUN: usize = 16;
+
 /// Buffers grid evaluation on the sphere reuses.
 #[derive(Debug, Default)]
 pub(crate) struct SphereScratch {
     bounds: Vec<f64>,
+    run_kept: Vec<u32>,
     kept: Vec<u32>,
+    /// Sample points and their tangents.
     points: Vec<(DVec3, [DVec3; 2])>,
+    /// Ranges of `points` culled together.
+    groups: Vec<Range<usize>>,
+    balls: Vec<Ball>,
+    /// `0..N`.
+    all: Vec<u32>,
+}
+
+/// A ball of 3-D space holding some sample points.
+#[derive(Clone, Copy, Debug)]
+struct Ball {
+    center: DVec3,
+    radius: f64,
+}
+
+impl Ball {
+    /// Around points: centred on their mean.
+    fn around(points: &[(DVec3, [DVec3; 2])]) -> Ball {
+        let center = points.iter().map(|p| p.0).sum::<DVec3>() / points.len() as f64;
+        let radius = points
+            .iter()
+            .map(|p| (p.0 - center).length())
+            .fold(0.0, f64::max);
+        Ball { center, radius }
+    }
+
+    /// A ball holding each of `balls` entirely (so its bounds are never tighter).
+    fn holding(balls: &[Ball]) -> Ball {
+        let center = balls.iter().map(|b| b.center).sum::<DVec3>() / balls.len() as f64;
+        let radius = balls
+            .iter()
+            .map(|b| (b.center - center).length() + b.radius)
+            .fold(0.0, f64::max);
+        Ball { center, radius }
+    }
 }
 
 impl SphereKernel {
@@ -174,8 +214,9 @@ impl SphereKernel {
     /// Evaluates the grid `us x vs` (longitudes and latitudes) tile by tile, each tile of
     /// [`SPHERE_TILE`]² samples summing only the lines whose weight can reach `tolerance` of
     /// the best line's there (0: every line), and calls `visit(i, j, sample)`. Returns the
-    /// number of (sample, line) pairs summed. Tiles start at row 0 of `vs`, so bands cut at
-    /// multiples of [`SPHERE_TILE`] rows give exactly the values of the whole grid.
+    /// number of (sample, line) pairs summed. Tiles start at row 0 of `vs` and a tile keeps
+    /// the same lines whatever else is evaluated, so bands cut at multiples of
+    /// [`SPHERE_TILE`] rows give exactly the values of the whole grid.
     pub(crate) fn for_each_sample(
         &self,
         scratch: &mut SphereScratch,
@@ -186,18 +227,30 @@ impl SphereKernel {
     ) -> u64 {
         let slack = self.slack(tolerance);
         let mut pairs = 0;
+        let mut at = Vec::new();
         for j0 in (0..vs.len()).step_by(SPHERE_TILE) {
+            // One row of tiles, tile after tile.
+            scratch.points.clear();
+            scratch.groups.clear();
+            at.clear();
             let rows = j0..(j0 + SPHERE_TILE).min(vs.len());
             for i0 in (0..us.len()).step_by(SPHERE_TILE) {
+                let start = scratch.points.len();
                 let cols = i0..(i0 + SPHERE_TILE).min(us.len());
-                let width = cols.len();
-                let tile = vs[rows.clone()]
-                    .iter()
-                    .flat_map(|&v| us[cols.clone()].iter().map(move |&u| DVec2::new(u, v)));
-                pairs += self.evaluate_group(scratch, tile, slack, |k, sample| {
-                    visit(i0 + k % width, j0 + k / width, sample)
-                });
+                for j in rows.clone() {
+                    for (i, &u) in us[cols.clone()].iter().enumerate() {
+                        let i = i0 + i;
+                        let uv = DVec2::new(u, vs[j]);
+                        scratch.points.push((sphere_point(uv), sphere_tangents(uv)));
+                        at.push((i, j));
+                    }
+                }
+                scratch.groups.push(start..scratch.points.len());
             }
+            pairs += self.evaluate_groups(scratch, slack, |k, sample| {
+                let (i, j) = at[k];
+                visit(i, j, sample)
+            });
         }
         pairs
     }
@@ -214,15 +267,14 @@ impl SphereKernel {
     ) -> u64 {
         let slack = self.slack(tolerance);
         let (order, starts) = cells(uv, Topology::Sphere);
-        let mut pairs = 0;
-        for cell in starts.windows(2) {
-            let members = &order[cell[0]..cell[1]];
-            let points = members.iter().map(|&k| uv[k as usize]);
-            pairs += self.evaluate_group(scratch, points, slack, |k, sample| {
-                visit(members[k] as usize, sample)
-            });
-        }
-        pairs
+        scratch.points.clear();
+        scratch.points.extend(order.iter().map(|&k| {
+            let q = uv[k as usize];
+            (sphere_point(q), sphere_tangents(q))
+        }));
+        scratch.groups.clear();
+        scratch.groups.extend(starts.windows(2).map(|w| w[0]..w[1]));
+        self.evaluate_groups(scratch, slack, |k, sample| visit(order[k] as usize, sample))
     }
 
     /// `ln(N / tolerance)`, or infinity (keep every line) for tolerance 0.
@@ -234,52 +286,82 @@ impl SphereKernel {
         }
     }
 
-    /// Evaluates one group of points with the lines culled for the whole group; calls
-    /// `visit(k, sample)` for its `k`-th point and returns the pairs summed.
-    fn evaluate_group(
+    /// Evaluates `scratch.points`, group by group (`scratch.groups`: ranges of points), and
+    /// calls `visit(k, sample)` for point `k`; returns the pairs summed.
+    ///
+    /// Two levels: each run of [`GROUPS_PER_RUN`] consecutive groups culls all lines against
+    /// a ball holding the balls of its groups, then each group culls the run's survivors
+    /// against its own ball. The bounds of a ball are never tighter than those of a ball it
+    /// holds, so every line a group would keep from all lines survives its run: a group keeps
+    /// the same lines whatever run it is in.
+    fn evaluate_groups(
         &self,
         scratch: &mut SphereScratch,
-        points: impl Iterator<Item = DVec2>,
         slack: f64,
         mut visit: impl FnMut(usize, Sample),
     ) -> u64 {
-        scratch.points.clear();
-        scratch
-            .points
-            .extend(points.map(|uv| (sphere_point(uv), sphere_tangents(uv))));
-        self.cull(scratch, slack);
-        for (k, (s, frame)) in scratch.points.iter().enumerate() {
-            let mut sums = OnlineSums::default();
-            for &line in &scratch.kept {
-                sums.add(&self.lines[line as usize].term(*s, frame));
-            }
-            visit(k, sums.finish());
+        let mut pairs = 0;
+        let SphereScratch {
+            bounds,
+            run_kept,
+            kept,
+            points,
+            groups,
+            balls,
+            all,
+        } = scratch;
+        if all.len() != self.lines.len() {
+            all.clear();
+            all.extend(0..self.lines.len() as u32);
         }
-        (scratch.points.len() * scratch.kept.len()) as u64
+        for run in groups.chunks(GROUPS_PER_RUN) {
+            balls.clear();
+            balls.extend(run.iter().map(|g| Ball::around(&points[g.clone()])));
+            let run_ball = Ball::holding(balls);
+            self.cull(all, run_ball, slack, bounds, run_kept);
+            for (group, ball) in run.iter().zip(balls.iter()) {
+                self.cull(run_kept, *ball, slack, bounds, kept);
+                for k in group.clone() {
+                    let (s, frame) = &points[k];
+                    let mut sums = OnlineSums::default();
+                    for &line in kept.iter() {
+                        sums.add(&self.lines[line as usize].term(*s, frame));
+                    }
+                    visit(k, sums.finish());
+                }
+                pairs += (group.len() * kept.len()) as u64;
+            }
+        }
+        pairs
     }
 
-    /// Keeps in `scratch.kept` the lines that can matter on the ball around `scratch.points`:
-    /// a line goes when its lower bound exceeds the best upper bound by more than `slack`
-    /// (`ln(N / tolerance)`), so what goes weighs less than `tolerance` of the best line at
-    /// every sample, all together.
-    fn cull(&self, scratch: &mut SphereScratch, slack: f64) {
-        let points = &scratch.points;
-        let center = points.iter().map(|p| p.0).sum::<DVec3>() / points.len() as f64;
-        let radius = points
-            .iter()
-            .map(|p| (p.0 - center).length())
-            .fold(0.0, f64::max);
-        scratch.bounds.clear();
+    /// Keeps in `kept` the lines of `candidates` that can matter on `ball`: a line goes when
+    /// its lower bound exceeds the best upper bound by more than `slack` (`ln(N /
+    /// tolerance)`), so what goes weighs less than `tolerance` of the best line at every
+    /// point of the ball, all together.
+    fn cull(
+        &self,
+        candidates: &[u32],
+        ball: Ball,
+        slack: f64,
+        bounds: &mut Vec<f64>,
+        kept: &mut Vec<u32>,
+    ) {
+        bounds.clear();
         let mut best_upper = f64::INFINITY;
-        for line in &self.lines {
-            let (lower, upper) = line.bounds(center, radius);
-            scratch.bounds.push(lower);
+        for &i in candidates {
+            let (lower, upper) = self.lines[i as usize].bounds(ball.center, ball.radius);
+            bounds.push(lower);
             best_upper = best_upper.min(upper);
         }
         let cutoff = best_upper + slack;
-        scratch.kept.clear();
-        scratch
-            .kept
-            .extend((0..self.lines.len() as u32).filter(|&i| scratch.bounds[i as usize] <= cutoff));
+        kept.clear();
+        kept.extend(
+            candidates
+                .iter()
+                .zip(bounds.iter())
+                .filter(|(_, &lower)| lower <= cutoff)
+                .map(|(&i, _)| i),
+        );
     }
 }

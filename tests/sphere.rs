@@ -177,3 +177,22 @@ tests! {
         }
     }
 }
+
+tests! {
+    fn sphere_bands_cut_at_tile_rows_give_the_whole_grid() {
+        let (_, lines) = bumpy_sphere(3, 0.05, 21);
+        let surface = Surface::new(lines, Smoothness::new(0.01).unwrap()).unwrap();
+        let (nu, nv) = (70, 37);
+        let whole = surface.evaluate_grid(nu, nv).unwrap();
+        let tile = raglines::sphere::SPHERE_TILE;
+        let mut pairs = 0;
+        for band in [0..tile, tile..4 * tile, 4 * tile..nv] {
+            let part = surface.evaluate_rows(nu, nv, band.clone()).unwrap();
+            let range = 3 * nu * band.start..3 * nu * band.end;
+            assert_eq!(part.positions, whole.positions[range.clone()], "band {band:?}");
+            assert_eq!(part.normals, whole.normals[range], "band {band:?}");
+            pairs += part.pairs;
+        }
+        assert_eq!(pairs, whole.pairs);
+    }
+}
