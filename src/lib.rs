@@ -21,7 +21,9 @@
 #![warn(missing_docs)]
 
 pub mod culling;
+mod depth;
 mod error;
+mod gray_image;
 pub mod grid;
 mod height_field;
 pub mod images;
@@ -34,6 +36,7 @@ mod sample;
 pub mod simd;
 mod smoothness;
 mod surface;
+mod terrain;
 pub mod tile_kernel;
 pub mod tiles;
 mod topology;
@@ -41,7 +44,9 @@ mod topology;
 #[cfg(target_arch = "wasm32")]
 pub mod bindings;
 
+pub use depth::{detect_depth_lines, DepthLineOptions, DepthMap};
 pub use error::Error;
+pub use gray_image::{GrayImage, MAX_PIXELS};
 pub use grid::{GridRows, Mesh};
 pub use height_field::HeightField;
 pub use lines::{Line, LineArrays, LineGeometry, LineSet};
@@ -50,4 +55,5 @@ pub use parametrize::PlanarDomain;
 pub use sample::Sample;
 pub use smoothness::{Smoothness, DEFAULT_STRETCH};
 pub use surface::{Surface, DEFAULT_TOLERANCE};
+pub use terrain::HeightGrid;
 pub use topology::Topology;
