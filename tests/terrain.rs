@@ -161,7 +161,7 @@ fn at_vertices(surface: &Surface) -> Vec<DVec3> {
 /// The slope dz/dx across the ridge of the row-averaged surface, at fine steps of u: pairs of
 /// (u at the step's middle, slope).
 fn ridge_profile(surface: &Surface) -> Vec<(f64, f64)> {
-    let steps = 400;
+    let steps = 160;
     let profile: Vec<DVec3> = (0..=steps)
         .map(|s| {
             let u = s as f64 / steps as f64;
@@ -184,6 +184,42 @@ fn ridge_profile(surface: &Surface) -> Vec<(f64, f64)> {
             )
         })
         .collect()
+}
+
+/// Where the row-averaged surface turns over the crest: from the last step left of it whose
+/// slope still has 3/4 of the analytic left slope's share of the change (from the mean of the
+/// two sides), to the first step right of it down by 3/4 towards the right slope. The analytic
+/// terrain turns at a point, u = 1/2.
+fn crest_turn(profile: &[(f64, f64)]) -> (f64, f64) {
+    let (left, right) = (
+        RIDGE_HEIGHT / RIDGE_HALF_WIDTH + 0.1,
+        -RIDGE_HEIGHT / RIDGE_HALF_WIDTH + 0.1,
+    );
+    let middle = 0.5 * (left + right);
+    let (high, low) = (
+        middle + 0.75 * (left - middle),
+        middle + 0.75 * (right - middle),
+    );
+    let crest = profile
+        .iter()
+        .filter(|(u, _)| (u - 0.5).abs() < 0.5 * RIDGE_HALF_WIDTH);
+    let first_low = crest.clone().find(|(_, s)| *s <= low).unwrap().0;
+    let last_high = crest
+        .filter(|(u, s)| *s >= high && *u < first_low)
+        .last()
+        .unwrap()
+        .0;
+    (last_high, first_low)
+}
+
+/// The mean slope of the profile over the u range, and the analytic one there.
+fn mean_slope(profile: &[(f64, f64)], from: f64, to: f64) -> f64 {
+    let inside: Vec<f64> = profile
+        .iter()
+        .filter(|(u, _)| (from..=to).contains(u))
+        .map(|p| p.1)
+        .collect();
+    inside.iter().sum::<f64>() / inside.len() as f64
 }
 
 tests! {
@@ -358,17 +394,19 @@ tests! {
         // Following the data: well below the noise itself, and a small part of the scene.
         assert!(error < 0.3 * NOISE, "rms {error}");
         assert!(error < 2e-3 * diagonal, "rms {error}, diagonal {diagonal}");
-        // The ridge: the analytic slope is +a/w left of the crest and -a/w right of it. The
-        // averaged rows must reach 3/4 of it within one sample of the crest (the kink is resolved
-        // in two samples) and keep it up to one sample from the feet.
+        // The ridge keeps its kink: the turn over the crest takes less than 1.5 sample spacings
+        // and sits within half a spacing of u = 1/2, and each flank keeps its analytic slope
+        // (+-a/w plus the terrain's 0.1) to 10 % between one spacing from the crest and the feet.
+        let profile = ridge_profile(&surface);
+        let (start, end) = crest_turn(&profile);
+        assert!(end - start < 1.5 * h, "turn from {start} to {end}, spacing {h}");
+        assert!((0.5 * (start + end) - 0.5).abs() <= 0.5 * h, "turn from {start} to {end}");
         let kink = RIDGE_HEIGHT / RIDGE_HALF_WIDTH;
-        for (u, slope) in ridge_profile(&surface) {
-            let side = u - 0.5;
-            if (h..=RIDGE_HALF_WIDTH - h).contains(&side.abs()) {
-                let analytic = -kink * side.signum() + 0.1;
-                assert!((slope - analytic).abs() < 0.25 * kink, "u {u}: slope {slope}, analytic {analytic}");
-            }
-        }
+        let (left, right) = (0.5 - RIDGE_HALF_WIDTH + h, 0.5 - h);
+        let flank = mean_slope(&profile, left, right);
+        assert!((flank - (kink + 0.1)).abs() < 0.1 * kink, "left flank {flank}");
+        let flank = mean_slope(&profile, 1.0 - right, 1.0 - left);
+        assert!((flank - (0.1 - kink)).abs() < 0.1 * kink, "right flank {flank}");
     }
 
     fn terrain_surface_at_larger_sigma_is_closer_to_the_clean_shape_than_the_data() {
@@ -381,14 +419,9 @@ tests! {
         let fitted = at_vertices(&surface);
         let smooth_error = rms(fitted.iter().map(|p| p.z - terrain(p.x, p.y)));
         assert!(smooth_error < 0.8 * noisy_error, "fitted {smooth_error}, data {noisy_error}");
-        // And the larger sigma does round the crest: the criterion above fails there, so it
-        // measures sharpness.
-        let near_crest = ridge_profile(&surface)
-            .into_iter()
-            .filter(|(u, _)| (u - (0.5 - h)).abs() < 0.5 / 400.0 + 1e-12)
-            .map(|(_, s)| s)
-            .next()
-            .unwrap();
-        assert!(near_crest < 0.75 * RIDGE_HEIGHT / RIDGE_HALF_WIDTH, "slope {near_crest}");
+        // And the larger sigma does round the crest (over more than two spacings): the
+        // criterion above measures sharpness.
+        let (start, end) = crest_turn(&ridge_profile(&surface));
+        assert!(end - start > 2.0 * h, "turn from {start} to {end}, spacing {h}");
     }
 }
