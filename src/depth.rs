@@ -184,6 +184,16 @@ pub struct DepthLineOptions {
     pub depth_tolerance: f64,
     /// Segments shorter than this, in pixels, are dropped. Default 3. Finite, >= 0.
     pub min_length: f64,
+    /// Segments longer than this, in pixels, are cut into equal parts no longer than it.
+    /// Default 8: a line's Gaussian reaches along it in proportion to its length
+    /// (`sigma + stretch L`), and a long line's reach past its ends would carry its depth
+    /// across neighbouring surfaces. At least 1; infinity cuts nothing.
+    pub max_length: f64,
+    /// Interior lines: every this many pixels, the rows and columns through each surface
+    /// give lines too (cut at discontinuities and depth kinks like any chain). Default 8;
+    /// 0 gives none (the features alone, to look at). Without them the surface inside a face
+    /// is whatever line is nearest across, often the extension of another surface's edge.
+    pub fill_spacing: usize,
     /// Lines on the far side of discontinuities too, not only on the occluding side.
     /// Default true (see the module documentation).
     pub far_side: bool,
@@ -200,6 +210,8 @@ impl Default for DepthLineOptions {
             straightness: 1.0,
             depth_tolerance: 0.01,
             min_length: 3.0,
+            max_length: 8.0,
+            fill_spacing: 8,
             far_side: true,
             border: true,
         }
@@ -233,6 +245,13 @@ impl DepthLineOptions {
                 0.0,
                 f64::MAX,
                 "a finite number >= 0",
+            ),
+            (
+                "max_length",
+                self.max_length,
+                1.0,
+                f64::INFINITY,
+                "a number >= 1 (infinity cuts nothing)",
             ),
         ];
         for (name, value, min, max, requirement) in ranges {
@@ -270,14 +289,24 @@ pub fn detect_depth_lines(
     if options.border {
         chains.extend(border_chains(&image, &surface));
     }
+    if options.fill_spacing > 0 {
+        chains.extend(fill_chains(&image, &surface, options.fill_spacing));
+    }
     let mut lines = Vec::new();
     for chain in &chains {
         let points: Vec<DVec3> = chain.iter().map(|&k| image.point(k)).collect();
         for (start, end) in split_straight(&points, options.straightness, options.depth_tolerance) {
-            if let Some((p0, p1)) = fit_segment(&points[start..=end]) {
-                if (p1 - p0).truncate().length() >= options.min_length {
-                    lines.push(image.line(p0, p1));
-                }
+            let Some((p0, p1)) = fit_segment(&points[start..=end]) else {
+                continue;
+            };
+            let length = (p1 - p0).truncate().length();
+            if length < options.min_length {
+                continue;
+            }
+            let parts = (length / options.max_length).ceil().max(1.0) as usize;
+            for part in 0..parts {
+                let at = |k: usize| p0 + (p1 - p0) * (k as f64 / parts as f64);
+                lines.push(image.line(at(part), at(part + 1)));
             }
         }
     }
@@ -701,21 +730,42 @@ fn border_chains(image: &Pixels<'_>, surface: &[usize]) -> Vec<Vec<usize>> {
         (0..w).rev().map(|c| (h - 1) * w + c).collect(),
         (0..h).rev().map(|r| r * w).collect(),
     ];
+    sides
+        .into_iter()
+        .flat_map(|side| runs(image, surface, side))
+        .collect()
+}
+
+/// Interior chains: every `spacing`-th row and column (starting half a spacing in), cut into
+/// runs of one surface each.
+fn fill_chains(image: &Pixels<'_>, surface: &[usize], spacing: usize) -> Vec<Vec<usize>> {
+    let (w, h) = (image.width, image.height);
+    let rows = (spacing / 2..h)
+        .step_by(spacing)
+        .map(|r| (r * w..(r + 1) * w).collect::<Vec<_>>());
+    let columns = (spacing / 2..w)
+        .step_by(spacing)
+        .map(|c| (0..h).map(|r| r * w + c).collect());
+    rows.chain(columns)
+        .flat_map(|pixels| runs(image, surface, pixels))
+        .collect()
+}
+
+/// Cuts a line of pixels into runs of consecutive pixels with data on one surface.
+fn runs(image: &Pixels<'_>, surface: &[usize], pixels: Vec<usize>) -> Vec<Vec<usize>> {
     let mut chains = Vec::new();
-    for side in sides {
-        let mut run: Vec<usize> = Vec::new();
-        for k in side {
-            let continues = run.last().is_some_and(|&last| surface[last] == surface[k]);
-            if !continues && !run.is_empty() {
-                chains.push(std::mem::take(&mut run));
-            }
-            if image.valid[k] {
-                run.push(k);
-            }
+    let mut run: Vec<usize> = Vec::new();
+    for k in pixels {
+        let continues = run.last().is_some_and(|&last| surface[last] == surface[k]);
+        if !continues && !run.is_empty() {
+            chains.push(std::mem::take(&mut run));
         }
-        if !run.is_empty() {
-            chains.push(run);
+        if image.valid[k] {
+            run.push(k);
         }
+    }
+    if !run.is_empty() {
+        chains.push(run);
     }
     chains
 }
