@@ -29,21 +29,32 @@
 //! 5. **Border.** With `border: true`, the pixels along the image border are chains too (cut
 //!    where a jump or missing data crosses the border), so the surface does not extrapolate
 //!    past the last interior line at the edges of the image.
-//! 6. **Straight pieces.** Each chain is split recursively at its farthest pixel from the chord
+//! 6. **Interior lines.** Every `fill_spacing` pixels, each row and column gives chains too,
+//!    one per run of pixels on one surface. Edges alone do not recover a face: at small sigma
+//!    each pixel takes the value of the line whose Gaussian is largest there, which far from
+//!    every line is the one whose *extension* passes nearest (a line's Gaussian reaches along
+//!    it in proportion to its length), often another surface's edge. Measured on the test
+//!    scene: 90th-percentile depth error 10 % to 80 % of the depth range with edges alone,
+//!    under 1 % with interior lines every 8 pixels.
+//! 7. **Straight pieces.** Each chain is split recursively at its farthest pixel from the chord
 //!    while that pixel is more than `straightness` pixels off in the image or more than
 //!    `depth_tolerance` times its depth off the chord's linear depth (a straight image line
 //!    across a crease bends in depth).
-//! 7. **Segments.** Each piece is fitted by least squares: the image line by orthogonal
+//! 8. **Segments.** Each piece is fitted by least squares: the image line by orthogonal
 //!    regression of its pixels' (x, y), the depth as a linear function of the position along
 //!    that line (the image positions are exact to a pixel, the depth is the measurement);
 //!    the segment spans its pixels' projections. Pieces shorter than `min_length` pixels are
-//!    dropped.
+//!    dropped, and longer than `max_length` cut into equal parts (so that no line reaches far
+//!    past its ends).
 //!
 //! Coordinates: a line's 3-D endpoints are `x = column`, `y = height - 1 - row` (y up) and
 //! `z = depth` (orthographic, in pixel units with depth as given), and its parameters are
 //! `uv = (x / (width - 1), y / (height - 1))`, proportional to the image coordinates as in the
 //! paper's Fig. 3. Fitting [`Surface`](crate::Surface) on [`Topology::Plane`](crate::Topology)
-//! to them and evaluating the grid `(width, height)` gives the surface at every pixel.
+//! to them and evaluating the grid `(width, height)` gives the surface at every pixel. Sigma
+//! about half a pixel (`0.5 / (width - 1)`) keeps the jumps sharp; a stretch of about 0.1
+//! rather than the default 0.5 keeps each line's reach past its ends short (tests/depth.rs
+//! uses both).
 
 use crate::error::check_positive;
 use crate::{Error, GrayImage, Line};
@@ -527,7 +538,8 @@ impl<'a> Pixels<'a> {
             )
             .normalize()
         };
-        let angle = |a: DVec3, b: DVec3| a.dot(b).clamp(-1.0, 1.0).acos().to_degrees();
+        // 1 - cos of the angle between the normals: it orders like the angle, without acos.
+        let angle = |a: DVec3, b: DVec3| 1.0 - a.dot(b);
         let mut across_columns = vec![0.0; self.len()];
         let mut across_rows = vec![0.0; self.len()];
         for row in r..h - r {
@@ -549,7 +561,7 @@ impl<'a> Pixels<'a> {
             }
         }
         // Non-maximum suppression along each axis; ties go to the first pixel.
-        let threshold = options.crease_angle;
+        let threshold = 1.0 - options.crease_angle.to_radians().cos();
         for row in r..h - r {
             for column in r..w - r {
                 let k = row * w + column;
@@ -736,7 +748,7 @@ fn border_chains(image: &Pixels<'_>, surface: &[usize]) -> Vec<Vec<usize>> {
         .collect()
 }
 
-/// Interior chains: every `spacing`-th row and column (starting half a spacing in), cut into
+/// Interior chains (step 6): every `spacing`-th row and column (starting half a spacing in), cut into
 /// runs of one surface each.
 fn fill_chains(image: &Pixels<'_>, surface: &[usize], spacing: usize) -> Vec<Vec<usize>> {
     let (w, h) = (image.width, image.height);
@@ -770,7 +782,7 @@ fn runs(image: &Pixels<'_>, surface: &[usize], pixels: Vec<usize>) -> Vec<Vec<us
     chains
 }
 
-/// Splits a chain into straight pieces (step 6): index ranges `start..=end` of `points`, in
+/// Splits a chain into straight pieces (step 7): index ranges `start..=end` of `points`, in
 /// order along the chain, consecutive pieces sharing their split point.
 fn split_straight(
     points: &[DVec3],
@@ -817,7 +829,7 @@ fn split_straight(
     pieces
 }
 
-/// The least-squares segment of a piece (step 7): orthogonal regression for the image line,
+/// The least-squares segment of a piece (step 8): orthogonal regression for the image line,
 /// depth linear along it; `None` when the pixels do not span a line.
 fn fit_segment(points: &[DVec3]) -> Option<(DVec3, DVec3)> {
     let n = points.len() as f64;

@@ -204,9 +204,9 @@ fn crest_turn(profile: &[(f64, f64)]) -> (f64, f64) {
         .iter()
         .filter(|(u, _)| (u - 0.5).abs() < 0.5 * RIDGE_HALF_WIDTH);
     let first_low = crest.clone().find(|(_, s)| *s <= low).unwrap().0;
+    let mut crest = crest;
     let last_high = crest
-        .filter(|(u, s)| *s >= high && *u < first_low)
-        .last()
+        .rfind(|(u, s)| *s >= high && *u < first_low)
         .unwrap()
         .0;
     (last_high, first_low)
