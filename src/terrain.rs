@@ -145,22 +145,18 @@ impl HeightGrid {
     }
 
     /// The terrain as a triangle mesh: vertex `j * nx + i` at [`HeightGrid::point`]`(i, j)`,
-    /// texture coordinates `(i / (nx - 1), j / (ny - 1))` (the grid mapped onto [0, 1]^2, the
-    /// planar parametrization), and two triangles per cell, split along the diagonal from
+    /// no texture coordinates (an open height field over xy, to which
+    /// [`Parametrization::auto`](crate::Parametrization::auto) gives the planar
+    /// parametrization: `(i / (nx - 1), j / (ny - 1))`), and two triangles per cell, split along the diagonal from
     /// `(i, j)` to `(i + 1, j + 1)`: `[(i, j), (i + 1, j), (i + 1, j + 1)]` and
     /// `[(i, j), (i + 1, j + 1), (i, j + 1)]`, counter-clockwise seen from +z (the same layout
     /// as the surface grids). `nx * ny` vertices, `2 (nx - 1) (ny - 1)` triangles.
     pub fn to_mesh(&self) -> PolygonMesh {
         let (nx, ny) = (self.nx, self.ny);
         let mut positions = Vec::with_capacity(nx * ny);
-        let mut texcoords = Vec::with_capacity(nx * ny);
         for j in 0..ny {
             for i in 0..nx {
                 positions.push(self.point(i, j));
-                texcoords.push(DVec2::new(
-                    i as f64 / (nx - 1) as f64,
-                    j as f64 / (ny - 1) as f64,
-                ));
             }
         }
         let indices = crate::grid::triangles(nx, ny, crate::Topology::Plane);
@@ -169,7 +165,7 @@ impl HeightGrid {
             positions,
             face_offsets,
             face_vertices: indices,
-            texcoords: Some(texcoords),
+            texcoords: None,
         }
     }
 }

@@ -6,7 +6,8 @@ mod common;
 use common::*;
 use glam::{DVec2, DVec3};
 use raglines::{
-    Error, GrayImage, HeightGrid, Line, LineSet, PolygonMesh, Smoothness, Surface, Topology,
+    EdgeSelection, Error, GrayImage, HeightGrid, LineSet, MeshLines, Parametrization, PolygonMesh,
+    Smoothness, Surface, Topology,
 };
 
 #[cfg(target_arch = "wasm32")]
@@ -88,18 +89,6 @@ fn with_declared_size(png: &[u8], width: u32, height: u32) -> Vec<u8> {
     bytes
 }
 
-/// The undirected edges of a mesh's faces, each once (what `mesh_edges` will list).
-fn face_edges(mesh: &PolygonMesh) -> Vec<(u32, u32)> {
-    let mut edges: Vec<(u32, u32)> = mesh
-        .faces()
-        .flat_map(|f| (0..f.len()).map(move |k| (f[k], f[(k + 1) % f.len()])))
-        .map(|(a, b)| (a.min(b), a.max(b)))
-        .collect();
-    edges.sort_unstable();
-    edges.dedup();
-    edges
-}
-
 /// The analytic terrain of the Fig. 4 test: a ridge along y with a sharp crest at x = 1/2
 /// and sharp feet at 1/2 +- RIDGE_HALF_WIDTH, on a smooth slope.
 const RIDGE_HEIGHT: f64 = 0.3;
@@ -131,17 +120,12 @@ fn noisy_terrain() -> (HeightGrid, LineSet, Vec<f64>) {
         .collect();
     let grid = HeightGrid::new(noisy, n, n, h, h).unwrap();
     let mesh = grid.to_mesh();
-    let uv = mesh.texcoords.as_ref().unwrap();
-    let lines = face_edges(&mesh)
-        .into_iter()
-        .map(|(a, b)| Line {
-            p0: mesh.positions[a as usize],
-            p1: mesh.positions[b as usize],
-            uv0: uv[a as usize],
-            uv1: uv[b as usize],
-        })
-        .collect();
-    (grid, LineSet::new(lines, Topology::Plane).unwrap(), clean)
+    // An open height field over xy: auto picks the planar parametrization, which maps the
+    // grid onto the unit square exactly.
+    let mesh_lines = MeshLines::new(&mesh, EdgeSelection::All, None).unwrap();
+    assert_eq!(mesh_lines.parametrization.name(), "planar");
+    assert_eq!(mesh_lines.lines.topology(), Topology::Plane);
+    (grid, mesh_lines.lines, clean)
 }
 
 fn rms(values: impl Iterator<Item = f64>) -> f64 {
@@ -231,13 +215,15 @@ tests! {
             .with_origin(DVec2::new(10.0, -3.0))
             .unwrap();
         let mesh = grid.to_mesh();
+        assert_eq!(mesh.texcoords, None);
+        let planar = Parametrization::Planar(None).apply(&mesh).unwrap();
         assert_eq!(mesh.positions.len(), nx * ny);
         assert_eq!(mesh.face_count(), 2 * (nx - 1) * (ny - 1));
         for j in 0..ny {
             for i in 0..nx {
                 let expected = DVec3::new(10.0 + 0.5 * i as f64, -3.0 + 2.0 * j as f64, heights[j * nx + i]);
                 assert_eq!(mesh.positions[j * nx + i], expected);
-                let uv = mesh.texcoords.as_ref().unwrap()[j * nx + i];
+                let uv = planar.uv[j * nx + i];
                 assert_eq!(uv, DVec2::new(i as f64 / 4.0, j as f64 / 3.0));
             }
         }
