@@ -5,6 +5,7 @@
 mod common;
 
 use common::js::*;
+use common::*;
 use glam::{DVec2, DVec3};
 use js_sys::Float64Array;
 use raglines::bindings::{JsInputMesh, JsSurface};
@@ -97,5 +98,68 @@ tests! {
         assert_error(surface.distance_to_points(plain(&[0.0, 0.0, 0.0]), plain(&[])), &["different lengths"]);
         // The instance keeps working after every error.
         assert!(surface.distance_to_points(get(&lines, "vertexPositions"), get(&lines, "vertexUv")).is_ok());
+    }
+}
+
+/// A 24 x 16 depth map: a plane at depth 100 with a box at depth 60 in its middle.
+fn box_scene() -> (Vec<f64>, usize, usize) {
+    let (w, h) = (24, 16);
+    let depth = (0..w * h)
+        .map(|k| {
+            let (c, r) = (k % w, k / w);
+            if (8..16).contains(&c) && (5..11).contains(&r) {
+                60.0
+            } else {
+                100.0 + 0.5 * c as f64
+            }
+        })
+        .collect();
+    (depth, w, h)
+}
+
+tests! {
+    fn height_grids_and_depth_maps_equal_the_core() {
+        let heights: Vec<f64> = (0..20).map(|k| (k * k % 7) as f64).collect();
+        let mesh = raglines::bindings::JsInputMesh::from_heights(plain(&heights), 5.0, 4.0, object(&[("dx", 0.5.into())])).unwrap();
+        assert_eq!((mesh.format().as_str(), mesh.vertex_count(), mesh.face_count()), ("heights", 20, 24));
+        assert_eq!(mesh.auto_parametrization(), "planar");
+        let native = raglines::HeightGrid::new(heights.clone(), 5, 4, 0.5, 1.0).unwrap().to_mesh();
+        let lines = mesh.lines(JsValue::UNDEFINED).unwrap();
+        let expected = MeshLines::new(&native, EdgeSelection::All, None).unwrap();
+        assert_eq!(floats(&get(&lines, "p1")), expected.lines.lines().iter().flat_map(|l| l.p1.to_array()).collect::<Vec<_>>());
+        // The same heights as a 16-bit PNG, scaled back by zScale.
+        let png = gray16(5, 4, &heights.iter().rev().collect::<Vec<_>>().chunks(5).flat_map(|row| row.iter().rev().map(|&&h| (h * 1000.0) as u16)).collect::<Vec<_>>());
+        let from_image = raglines::bindings::JsInputMesh::from_height_image(&png, object(&[("dx", 0.5.into()), ("zScale", 0.001.into())])).unwrap();
+        let image_lines = from_image.lines(JsValue::UNDEFINED).unwrap();
+        let (a, b) = (floats(&get(&lines, "p0")), floats(&get(&image_lines, "p0")));
+        assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).abs() < 1e-12, "{x} vs {y}");
+        }
+        // Depth maps: the binding's lines are the core's.
+        let (depth, w, h) = box_scene();
+        let found = raglines::bindings::depth_lines(plain(&depth), w as f64, h as f64, object(&[("fillSpacing", 4.0.into())])).unwrap();
+        let map = raglines::DepthMap::new(depth.clone(), w, h).unwrap();
+        let options = raglines::DepthLineOptions { fill_spacing: 4, ..Default::default() };
+        let native = raglines::detect_depth_lines(&map, &options).unwrap();
+        assert!(!native.is_empty());
+        assert_eq!(get(&found, "lineCount").as_f64().unwrap(), native.len() as f64);
+        assert_eq!(floats(&get(&found, "uv0")), native.iter().flat_map(|l| l.uv0.to_array()).collect::<Vec<_>>());
+        let image = raglines::bindings::read_depth_image(&gray16(3, 2, &[1, 2, 3, 4, 5, 0]), object(&[("scale", 2.0.into())])).unwrap();
+        assert_eq!(js_sys::Float32Array::new(&get(&image, "depth")).to_vec()[..5], [2.0, 4.0, 6.0, 8.0, 10.0]);
+        assert_eq!((get(&image, "width").as_f64(), get(&image, "height").as_f64()), (Some(3.0), Some(2.0)));
+    }
+
+    fn bad_grids_images_and_depth_options_say_what_is_wrong() {
+        use raglines::bindings::{depth_lines, read_depth_image, JsInputMesh};
+        assert_error(JsInputMesh::from_heights(plain(&[1.0, 2.0, 3.0]), 2.0, 2.0, JsValue::UNDEFINED), &["heights"]);
+        assert_error(JsInputMesh::from_heights(plain(&[1.0; 4]), 2.5, 2.0, JsValue::UNDEFINED), &["nx", "whole number"]);
+        assert_error(JsInputMesh::from_heights(plain(&[1.0; 4]), 2.0, 2.0, object(&[("dz", 1.0.into())])), &["options.dz", "unknown option"]);
+        assert_error(JsInputMesh::from_height_image(b"not a png", JsValue::UNDEFINED), &["PNG file"]);
+        assert_error(read_depth_image(&gray16(3, 2, &[1; 6])[..30], JsValue::UNDEFINED), &["PNG file"]);
+        let (depth, w, h) = box_scene();
+        assert_error(depth_lines(plain(&depth), (w + 1) as f64, h as f64, JsValue::UNDEFINED), &["depth"]);
+        assert_error(depth_lines(plain(&depth), w as f64, h as f64, object(&[("creaseAngle", 200.0.into())])), &["crease_angle"]);
+        assert_error(depth_lines(plain(&depth), w as f64, h as f64, object(&[("farside", true.into())])), &["options.farside", "unknown option"]);
     }
 }

@@ -13,40 +13,6 @@ use raglines::{
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-/// Encodes a PNG with the `png` crate: `data` holds the rows as the format packs them.
-fn encode_png(
-    width: u32,
-    height: u32,
-    color: png::ColorType,
-    depth: png::BitDepth,
-    trns: Option<Vec<u8>>,
-    data: &[u8],
-) -> Vec<u8> {
-    let mut bytes = Vec::new();
-    let mut encoder = png::Encoder::new(&mut bytes, width, height);
-    encoder.set_color(color);
-    encoder.set_depth(depth);
-    if let Some(t) = trns {
-        encoder.set_trns(t);
-    }
-    let mut writer = encoder.write_header().unwrap();
-    writer.write_image_data(data).unwrap();
-    writer.finish().unwrap();
-    bytes
-}
-
-fn gray16(width: u32, height: u32, values: &[u16]) -> Vec<u8> {
-    let data: Vec<u8> = values.iter().flat_map(|v| v.to_be_bytes()).collect();
-    encode_png(
-        width,
-        height,
-        png::ColorType::Grayscale,
-        png::BitDepth::Sixteen,
-        None,
-        &data,
-    )
-}
-
 /// Asserts a PNG parse error and returns its position and message.
 fn png_error(result: Result<GrayImage, Error>) -> (String, String) {
     match result {

@@ -1,9 +1,9 @@
-//! The JavaScript API for real data: mesh files and height grids in, lines with parameters out.
+//! The JavaScript API for real data: mesh files, height grids and depth maps in, lines out.
 
-use super::{check_keys, f32_array, js_error, named_option};
+use super::{check_keys, f32_array, js_error, named_option, numbers};
 use crate::{
-    mesh_edges, read_mesh, Axis, DistanceReport, EdgeSelection, Error, MeshLines, Parametrization,
-    PolygonMesh,
+    detect_depth_lines, mesh_edges, read_mesh, Axis, DepthLineOptions, DepthMap, DistanceReport,
+    EdgeSelection, Error, GrayImage, HeightGrid, Line, MeshLines, Parametrization, PolygonMesh,
 };
 use glam::{DVec2, DVec3};
 use js_sys::{Float64Array, Object, Reflect};
@@ -39,6 +39,50 @@ export interface MeshLines {
   vertexPositions: Float64Array;
   /** u, v per mesh vertex: with vertexPositions, what Surface.distanceToPoints takes. */
   vertexUv: Float64Array;
+}
+
+/** Grid spacing of a height grid: vertex (i, j) sits at (i dx, j dy). */
+export interface HeightGridOptions {
+  /** Default 1, > 0. */
+  dx?: number;
+  /** Default 1, > 0. */
+  dy?: number;
+  /** Images only: height = sample value * zScale. Default 1. */
+  zScale?: number;
+}
+
+/** The depth-map line detector's parameters (defaults in brackets). */
+export interface DepthLineOptions {
+  /** A jump beyond this fraction of the nearer depth is a discontinuity [0.02]. */
+  jumpThreshold?: number;
+  /** The least change of surface normal, in degrees, that makes a crease [20]. */
+  creaseAngle?: number;
+  /** Half the size of the windows normals are fitted on, pixels [3]. */
+  creaseRadius?: number;
+  /** How far a chain may stray from its straight segment, pixels [1]. */
+  straightness?: number;
+  /** How far a chain's depth may stray from the segment's, fraction of the depth [0.01]. */
+  depthTolerance?: number;
+  /** Shorter segments are dropped, pixels [3]. */
+  minLength?: number;
+  /** Longer segments are cut into parts no longer than this, pixels [8]. */
+  maxLength?: number;
+  /** Interior lines along rows and columns every this many pixels; 0 for none [8]. */
+  fillSpacing?: number;
+  /** Lines on the far side of discontinuities too [true]. */
+  farSide?: boolean;
+  /** Lines along the image border [true]. */
+  border?: boolean;
+}
+
+/** Lines found in a depth map, for new Surface(lines, { topology: "plane", sigma }). */
+export interface DepthLines {
+  p0: Float64Array;
+  p1: Float64Array;
+  uv0: Float64Array;
+  uv1: Float64Array;
+  topology: "plane";
+  lineCount: number;
 }
 
 /** Distances from data points to a surface, measured at each point's own parameters. */
@@ -127,6 +171,41 @@ impl JsInputMesh {
         })
     }
 
+    /// A regular height grid as a triangle mesh: `heights` holds `nx * ny` values, row-major
+    /// with y outer; vertex (i, j) sits at (i dx, j dy, height), two triangles per cell.
+    #[wasm_bindgen(js_name = fromHeights)]
+    pub fn from_heights(
+        #[wasm_bindgen(unchecked_param_type = "Coordinates")] heights: JsValue,
+        nx: f64,
+        ny: f64,
+        #[wasm_bindgen(unchecked_param_type = "HeightGridOptions | undefined")] options: JsValue,
+    ) -> Result<JsInputMesh, JsError> {
+        let heights = numbers("heights", &heights)?;
+        let (dx, dy, _) = grid_options(&options, false)?;
+        let (nx, ny) = (count("nx", nx)?, count("ny", ny)?);
+        let grid = HeightGrid::new(heights, nx, ny, dx, dy).map_err(js_error)?;
+        Ok(JsInputMesh {
+            mesh: grid.to_mesh(),
+            format: "heights",
+        })
+    }
+
+    /// An 8- or 16-bit grayscale PNG as a height grid: height = sample value * zScale, the
+    /// image's top row at the largest y.
+    #[wasm_bindgen(js_name = fromHeightImage)]
+    pub fn from_height_image(
+        png: &[u8],
+        #[wasm_bindgen(unchecked_param_type = "HeightGridOptions | undefined")] options: JsValue,
+    ) -> Result<JsInputMesh, JsError> {
+        let (dx, dy, z_scale) = grid_options(&options, true)?;
+        let image = GrayImage::from_png(png).map_err(js_error)?;
+        let grid = HeightGrid::from_image(&image, dx, dy, z_scale).map_err(js_error)?;
+        Ok(JsInputMesh {
+            mesh: grid.to_mesh(),
+            format: "heights",
+        })
+    }
+
     /// "OBJ", "PLY", "OFF", "STL" or "heights".
     #[wasm_bindgen(getter)]
     pub fn format(&self) -> String {
@@ -192,24 +271,21 @@ impl JsInputMesh {
     ) -> Result<JsValue, JsError> {
         let (selection, parametrization) = line_options(&options)?;
         let result = MeshLines::new(&self.mesh, selection, parametrization).map_err(js_error)?;
-        let lines = result.lines.lines();
-        Ok(object(&[
-            ("p0", f64_array(lines, |l| l.p0.to_array().to_vec())),
-            ("p1", f64_array(lines, |l| l.p1.to_array().to_vec())),
-            ("uv0", f64_array(lines, |l| l.uv0.to_array().to_vec())),
-            ("uv1", f64_array(lines, |l| l.uv1.to_array().to_vec())),
-            ("topology", result.lines.topology().name().into()),
-            ("parametrization", result.parametrization.name().into()),
-            ("lineCount", (lines.len() as f64).into()),
-            (
-                "vertexPositions",
-                f64_array(&self.mesh.positions, |p| p.to_array().to_vec()),
-            ),
-            (
-                "vertexUv",
-                f64_array(&result.vertex_uv, |q| q.to_array().to_vec()),
-            ),
-        ]))
+        Ok(line_arrays(
+            result.lines.lines(),
+            &[
+                ("topology", result.lines.topology().name().into()),
+                ("parametrization", result.parametrization.name().into()),
+                (
+                    "vertexPositions",
+                    f64_array(&self.mesh.positions, |p| p.to_array().to_vec()),
+                ),
+                (
+                    "vertexUv",
+                    f64_array(&result.vertex_uv, |q| q.to_array().to_vec()),
+                ),
+            ],
+        ))
     }
 }
 
@@ -282,4 +358,131 @@ fn line_options(options: &JsValue) -> Result<(EdgeSelection, Option<Parametrizat
         }
     };
     Ok((selection, parametrization))
+}
+
+/// Reads a count (grid size) from a JS number: a whole number from 0 up.
+fn count(argument: &'static str, value: f64) -> Result<usize, JsError> {
+    if value.fract() == 0.0 && (0.0..=u32::MAX as f64).contains(&value) {
+        Ok(value as usize)
+    } else {
+        Err(JsError::new(&format!(
+            "{argument}: must be a whole number, got {value}"
+        )))
+    }
+}
+
+/// Reads HeightGridOptions: `(dx, dy, zScale)`, each 1 unless given.
+fn grid_options(options: &JsValue, image: bool) -> Result<(f64, f64, f64), JsError> {
+    if options.is_undefined() || options.is_null() {
+        return Ok((1.0, 1.0, 1.0));
+    }
+    let known: &[&str] = if image {
+        &["dx", "dy", "zScale"]
+    } else {
+        &["dx", "dy"]
+    };
+    check_keys(options, "options", known, "{ dx: 1, dy: 1 }")?;
+    let get = |key| named_option::<f64>(options, "options", key).map(|v| v.unwrap_or(1.0));
+    Ok((get("dx")?, get("dy")?, get("zScale")?))
+}
+
+/// Linear features of a depth map (the paper's Fig. 3) as 3-D lines: depth discontinuities
+/// and creases fitted as straight segments, with interior and border lines (see
+/// DepthLineOptions). `depth` holds `width * height` depths, row-major from the top row; NaN
+/// or <= 0 means no data. Endpoints are (column, height - 1 - row, depth); uv the pixel
+/// coordinates scaled to [0, 1].
+#[wasm_bindgen(js_name = depthLines, unchecked_return_type = "DepthLines")]
+pub fn depth_lines(
+    #[wasm_bindgen(unchecked_param_type = "Coordinates")] depth: JsValue,
+    width: f64,
+    height: f64,
+    #[wasm_bindgen(unchecked_param_type = "DepthLineOptions | undefined")] options: JsValue,
+) -> Result<JsValue, JsError> {
+    let depth = numbers("depth", &depth)?;
+    let map =
+        DepthMap::new(depth, count("width", width)?, count("height", height)?).map_err(js_error)?;
+    let options = depth_options(&options)?;
+    let lines = detect_depth_lines(&map, &options).map_err(js_error)?;
+    Ok(line_arrays(&lines, &[("topology", "plane".into())]))
+}
+
+/// An 8- or 16-bit grayscale PNG as a depth map: `{ depth, width, height }` with depth =
+/// sample value * scale (default 1); NaN where the image has no data.
+#[wasm_bindgen(js_name = readDepthImage)]
+pub fn read_depth_image(
+    png: &[u8],
+    #[wasm_bindgen(unchecked_param_type = "{ scale?: number } | undefined")] options: JsValue,
+) -> Result<JsValue, JsError> {
+    let scale = if options.is_undefined() || options.is_null() {
+        1.0
+    } else {
+        check_keys(&options, "options", &["scale"], "{ scale: 1 }")?;
+        named_option::<f64>(&options, "options", "scale")?.unwrap_or(1.0)
+    };
+    let image = GrayImage::from_png(png).map_err(js_error)?;
+    let map = DepthMap::from_image(&image, scale).map_err(js_error)?;
+    let depth: Vec<f32> = map.depth().iter().map(|&d| d as f32).collect();
+    Ok(object(&[
+        ("depth", f32_array(&depth).into()),
+        ("width", (map.width() as f64).into()),
+        ("height", (map.height() as f64).into()),
+    ]))
+}
+
+fn depth_options(options: &JsValue) -> Result<DepthLineOptions, JsError> {
+    let mut o = DepthLineOptions::default();
+    if options.is_undefined() || options.is_null() {
+        return Ok(o);
+    }
+    let keys = [
+        "jumpThreshold",
+        "creaseAngle",
+        "creaseRadius",
+        "straightness",
+        "depthTolerance",
+        "minLength",
+        "maxLength",
+        "fillSpacing",
+        "farSide",
+        "border",
+    ];
+    check_keys(options, "options", &keys, "{ jumpThreshold: 0.02 }")?;
+    let number = |key, into: &mut f64| -> Result<(), JsError> {
+        if let Some(v) = named_option::<f64>(options, "options", key)? {
+            *into = v;
+        }
+        Ok(())
+    };
+    number("jumpThreshold", &mut o.jump_threshold)?;
+    number("creaseAngle", &mut o.crease_angle)?;
+    number("straightness", &mut o.straightness)?;
+    number("depthTolerance", &mut o.depth_tolerance)?;
+    number("minLength", &mut o.min_length)?;
+    number("maxLength", &mut o.max_length)?;
+    if let Some(v) = named_option::<f64>(options, "options", "creaseRadius")? {
+        o.crease_radius = count("options.creaseRadius", v)?;
+    }
+    if let Some(v) = named_option::<f64>(options, "options", "fillSpacing")? {
+        o.fill_spacing = count("options.fillSpacing", v)?;
+    }
+    if let Some(v) = named_option::<bool>(options, "options", "farSide")? {
+        o.far_side = v;
+    }
+    if let Some(v) = named_option::<bool>(options, "options", "border")? {
+        o.border = v;
+    }
+    o.validated().map_err(js_error)
+}
+
+/// `{ p0, p1, uv0, uv1, lineCount }` of lines, plus `extra` entries.
+fn line_arrays(lines: &[Line], extra: &[(&str, JsValue)]) -> JsValue {
+    let mut entries = vec![
+        ("p0", f64_array(lines, |l| l.p0.to_array().to_vec())),
+        ("p1", f64_array(lines, |l| l.p1.to_array().to_vec())),
+        ("uv0", f64_array(lines, |l| l.uv0.to_array().to_vec())),
+        ("uv1", f64_array(lines, |l| l.uv1.to_array().to_vec())),
+        ("lineCount", (lines.len() as f64).into()),
+    ];
+    entries.extend(extra.iter().cloned());
+    object(&entries)
 }

@@ -3,7 +3,7 @@
 
 mod data;
 
-pub use data::JsInputMesh;
+pub use data::{depth_lines, read_depth_image, JsInputMesh};
 
 use crate::{
     grid, Error, HeightField, LineArrays, LineSet, PlanarDomain, Smoothness, Surface, Topology,

@@ -372,3 +372,38 @@ pub fn edge_lines(
         .collect();
     LineSet::new(lines, topology).unwrap()
 }
+
+/// Encodes a PNG with the `png` crate: `data` holds the rows as the format packs them.
+pub fn encode_png(
+    width: u32,
+    height: u32,
+    color: png::ColorType,
+    depth: png::BitDepth,
+    trns: Option<Vec<u8>>,
+    data: &[u8],
+) -> Vec<u8> {
+    let mut bytes = Vec::new();
+    let mut encoder = png::Encoder::new(&mut bytes, width, height);
+    encoder.set_color(color);
+    encoder.set_depth(depth);
+    if let Some(t) = trns {
+        encoder.set_trns(t);
+    }
+    let mut writer = encoder.write_header().unwrap();
+    writer.write_image_data(data).unwrap();
+    writer.finish().unwrap();
+    bytes
+}
+
+/// A 16-bit grayscale PNG of `values`, row by row.
+pub fn gray16(width: u32, height: u32, values: &[u16]) -> Vec<u8> {
+    let data: Vec<u8> = values.iter().flat_map(|v| v.to_be_bytes()).collect();
+    encode_png(
+        width,
+        height,
+        png::ColorType::Grayscale,
+        png::BitDepth::Sixteen,
+        None,
+        &data,
+    )
+}
