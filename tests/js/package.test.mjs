@@ -89,7 +89,7 @@ attempt(() => new Surface({ p0, p1: [1, 2, 3] }, { sigma: 0.1 }));
 attempt(() => new Surface({ p0: [], p1: [] }, { sigma: 0.1 }));
 attempt(() => new Surface({ p0: [0, NaN, 0, 1, 0, 1], p1 }, { sigma: 0.1 }));
 attempt(() => new Surface({ p0, p1 }, { sigma: 0 }));
-attempt(() => new Surface({ p0, p1 }, { sigma: 0.1, topology: "sphere" }));
+attempt(() => new Surface({ p0, p1 }, { sigma: 0.1, topology: "cone" }));
 const s = new Surface({ p0, p1 }, { sigma: 0.1 });
 const before = [...s.evaluateAt([0.3], [0.6])];
 attempt(() => s.evaluateGrid(1, 10));
@@ -98,7 +98,7 @@ attempt(() => { s.sigma = -1; });
 attempt(() => new HeightField({ p0, p1 }, {}));
 console.log(JSON.stringify({ messages, same: JSON.stringify(before) === JSON.stringify([...s.evaluateAt([0.3], [0.6])]), sigma: s.sigma }));`);
   const r = JSON.parse(out);
-  const expected = [["p1", "does not match p0"], ["N = 0"], ["p0[1]", "NaN"], ["sigma", "> 0"], ["topology", "sphere"], ["nu", "from 2 to 4096"], ["nv", "99999"], ["sigma", "-1"], ["options.sigma", "required"]];
+  const expected = [["p1", "does not match p0"], ["N = 0"], ["p0[1]", "NaN"], ["sigma", "> 0"], ["topology", "cone", "sphere"], ["nu", "from 2 to 4096"], ["nv", "99999"], ["sigma", "-1"], ["options.sigma", "required"]];
   assert.equal(r.messages.length, expected.length);
   r.messages.forEach((m, k) => {
     assert.ok(m, `case ${k} did not throw`);
@@ -113,4 +113,15 @@ test("the README's Node example works as written", () => {
   const node = readmeBlocks("js").find((b) => b.includes("initSync"));
   assert.ok(node, "README has a Node example");
   assert.match(run(node), /Float32Array\(1\) \[ 2\.5 \]/);
+});
+
+test("the README's mesh example works as written", () => {
+  const example = readmeBlocks("js").find((b) => b.includes("InputMesh.read"));
+  assert.ok(example, "README has a mesh example");
+  const out = run(example);
+  const match = /^planar 7 lines; rms (\S+)$/m.exec(out);
+  assert.ok(match, out);
+  // The tent's vertices are its lines' endpoints: at sigma 0.05 the surface passes near them.
+  const rms = Number(match[1]);
+  assert.ok(rms >= 0 && rms < 0.05, out);
 });
