@@ -15,29 +15,6 @@ fn points_only(positions: Vec<DVec3>) -> PolygonMesh {
     PolygonMesh::new(positions, vec![0], vec![], None).unwrap()
 }
 
-/// A quad mesh of `rows x cols` vertices at `point(i, j)`; `wrap` closes each row.
-fn quad_grid(
-    rows: usize,
-    cols: usize,
-    wrap: bool,
-    point: impl Fn(usize, usize) -> DVec3,
-) -> PolygonMesh {
-    let positions = (0..rows)
-        .flat_map(|j| (0..cols).map(move |i| (i, j)))
-        .map(|(i, j)| point(i, j))
-        .collect();
-    let mut vertices = Vec::new();
-    let quads_i = if wrap { cols } else { cols - 1 };
-    for j in 0..rows - 1 {
-        for i in 0..quads_i {
-            let v = |i: usize, j: usize| (j * cols + i % cols) as u32;
-            vertices.extend([v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)]);
-        }
-    }
-    let offsets = (0..=vertices.len() as u32 / 4).map(|f| 4 * f).collect();
-    PolygonMesh::new(positions, offsets, vertices, None).unwrap()
-}
-
 fn tilt() -> DMat3 {
     DMat3::from_rotation_z(0.4) * DMat3::from_rotation_x(0.9) * DMat3::from_rotation_y(-0.3)
 }
@@ -73,7 +50,7 @@ tests! {
         let axis = tilt() * DVec3::Z;
         let (e1, e2) = (tilt() * DVec3::X, tilt() * DVec3::Y);
         let origin = DVec3::new(1.0, 2.0, 3.0);
-        let mesh = quad_grid(rows, n, true, |i, j| {
+        let mesh = grid_mesh(rows, n, true, Faces::Quads, |i, j| {
             let angle = TAU * i as f64 / n as f64;
             origin + (e1 * angle.cos() + e2 * angle.sin()) * 2.0 + axis * (j as f64 / (rows - 1) as f64)
         });

@@ -11,36 +11,6 @@ use raglines::{EdgeSelection, MeshLines, Parametrization, PolygonMesh, Smoothnes
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-/// A triangulated grid of `rows x cols` vertices at `point(i, j)`; `wrap` closes each row
-/// into a ring.
-fn triangle_grid(
-    rows: usize,
-    cols: usize,
-    wrap: bool,
-    point: impl Fn(usize, usize) -> DVec3,
-) -> PolygonMesh {
-    let positions = (0..rows)
-        .flat_map(|j| (0..cols).map(move |i| (i, j)))
-        .map(|(i, j)| point(i, j))
-        .collect();
-    let v = |i: usize, j: usize| (j * cols + i % cols) as u32;
-    let mut vertices = Vec::new();
-    for j in 0..rows - 1 {
-        for i in 0..if wrap { cols } else { cols - 1 } {
-            vertices.extend([
-                v(i, j),
-                v(i + 1, j),
-                v(i + 1, j + 1),
-                v(i, j),
-                v(i + 1, j + 1),
-                v(i, j + 1),
-            ]);
-        }
-    }
-    let offsets = (0..=vertices.len() as u32 / 3).map(|f| 3 * f).collect();
-    PolygonMesh::new(positions, offsets, vertices, None).unwrap()
-}
-
 /// A knee-like tube: radius varying slowly with height and angle, and the same tube with
 /// seeded radial noise of RMS `noise`.
 fn noisy_tube(noise: f64) -> (PolygonMesh, PolygonMesh) {
@@ -51,7 +21,7 @@ fn noisy_tube(noise: f64) -> (PolygonMesh, PolygonMesh) {
         let radius = 1.0 + 0.2 * (TAU * h / 3.0).cos() + 0.1 * (2.0 * angle).cos();
         DVec3::new(radius * angle.cos(), radius * angle.sin(), h)
     };
-    let clean = triangle_grid(rows, cols, true, clean_point);
+    let clean = grid_mesh(rows, cols, true, Faces::Triangles, clean_point);
     let mut rng = Rng::new(17);
     let mut noisy = clean.clone();
     for p in &mut noisy.positions {
@@ -81,10 +51,10 @@ tests! {
         let (_, tube) = noisy_tube(0.01);
         assert_eq!(Parametrization::auto(&tube).name(), "cylindrical");
         assert_eq!(Parametrization::auto(&icosphere(1)).name(), "spherical");
-        let terrain = triangle_grid(10, 12, false, |i, j| DVec3::new(i as f64, j as f64, (i * j) as f64 * 0.1));
+        let terrain = grid_mesh(10, 12, false, Faces::Triangles, |i, j| DVec3::new(i as f64, j as f64, (i * j) as f64 * 0.1));
         assert_eq!(Parametrization::auto(&terrain).name(), "planar");
         // The same terrain stood on its side: single-valued over its best-fit plane only.
-        let standing = triangle_grid(10, 12, false, |i, j| DVec3::new(i as f64, (i * j) as f64 * 0.1, j as f64));
+        let standing = grid_mesh(10, 12, false, Faces::Triangles, |i, j| DVec3::new(i as f64, (i * j) as f64 * 0.1, j as f64));
         assert_eq!(Parametrization::auto(&standing).name(), "best-fit");
     }
 

@@ -407,3 +407,42 @@ pub fn gray16(width: u32, height: u32, values: &[u16]) -> Vec<u8> {
         &data,
     )
 }
+
+/// How [`grid_mesh`] fills each cell.
+#[derive(Clone, Copy, PartialEq)]
+pub enum Faces {
+    Quads,
+    /// Two triangles, split from `(i, j)` to `(i + 1, j + 1)`.
+    Triangles,
+}
+
+/// A mesh of `rows x cols` vertices at `point(i, j)` (vertex `j * cols + i`), one quad or two
+/// triangles per cell, counter-clockwise in (i, j); `wrap` closes each row into a ring.
+pub fn grid_mesh(
+    rows: usize,
+    cols: usize,
+    wrap: bool,
+    faces: Faces,
+    point: impl Fn(usize, usize) -> DVec3,
+) -> raglines::PolygonMesh {
+    let positions = (0..rows)
+        .flat_map(|j| (0..cols).map(move |i| (i, j)))
+        .map(|(i, j)| point(i, j))
+        .collect();
+    let v = |i: usize, j: usize| (j * cols + i % cols) as u32;
+    let (mut vertices, mut offsets) = (Vec::new(), vec![0]);
+    for j in 0..rows - 1 {
+        for i in 0..if wrap { cols } else { cols - 1 } {
+            let (a, b, c, d) = (v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1));
+            let cell: &[&[u32]] = match faces {
+                Faces::Quads => &[&[a, b, c, d]],
+                Faces::Triangles => &[&[a, b, c], &[a, c, d]],
+            };
+            for face in cell {
+                vertices.extend_from_slice(face);
+                offsets.push(vertices.len() as u32);
+            }
+        }
+    }
+    raglines::PolygonMesh::new(positions, offsets, vertices, None).unwrap()
+}
