@@ -223,9 +223,9 @@ fn every_bad_input_throws_an_error_naming_the_argument_and_the_instance_keeps_wo
     assert_error(
         JsSurface::new(
             good(),
-            object(&[("sigma", 0.1.into()), ("topology", "sphere".into())]),
+            object(&[("sigma", 0.1.into()), ("topology", "cone".into())]),
         ),
-        &["topology", "sphere"],
+        &["topology", "cone", "sphere"],
     );
     assert_error(
         JsSurface::new(

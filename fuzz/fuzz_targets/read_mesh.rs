@@ -3,7 +3,9 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use raglines::{mesh_edges, read_mesh, read_obj, read_off, read_ply, read_stl, EdgeSelection};
+use raglines::{
+    mesh_edges, read_mesh, read_obj, read_off, read_ply, read_stl, EdgeSelection, MeshLines,
+};
 
 fuzz_target!(|data: &[u8]| {
     let Some((&selector, bytes)) = data.split_first() else {
@@ -23,5 +25,7 @@ fuzz_target!(|data: &[u8]| {
         let creases = mesh_edges(&mesh, EdgeSelection::MinDihedral { degrees: 30.0 }).unwrap();
         assert!(creases.len() <= all.len());
         let _ = mesh.is_closed();
+        // Lines with the automatic parametrization: Ok, or an error for data it cannot fit.
+        let _ = MeshLines::new(&mesh, EdgeSelection::All, None);
     }
 });
