@@ -170,10 +170,12 @@ impl Parametrization {
     }
 }
 
-/// The axis of a tube-like mesh: through the vertices' centroid, along the direction the
-/// face normals vary least in (the smallest principal axis of the area-weighted normals: a
-/// cylinder's normals are all square to its axis), which holds for short, wide tubes too.
-/// Without faces, the vertices' largest principal axis.
+/// The axis of a tube-like mesh, through the vertices' centroid. Two estimates compete: the
+/// direction the face normals vary least in (the smallest principal axis of the area-weighted
+/// normals; a cylinder's normals are all square to its axis, which finds the axis of short,
+/// wide tubes too) and each principal axis of the vertices (robust where noise swamps the
+/// normals of a finely meshed scan). The one around which the vertices' distances vary least,
+/// relative to their mean, wins: that is the axis the data is most nearly round about.
 pub fn cylinder_axis(mesh: &PolygonMesh) -> Axis {
     let frame = principal_frame(&mesh.positions);
     let mut normals = DMat3::ZERO;
@@ -185,11 +187,34 @@ pub fn cylinder_axis(mesh: &PolygonMesh) -> Axis {
             normals += outer(n, n) * (1.0 / length);
         }
     }
-    let direction = if normals == DMat3::ZERO {
-        frame.axes.0
-    } else {
-        symmetric_eigen(normals).1[2]
+    let (e1, e2, e3) = frame.axes;
+    let mut candidates = vec![e1, e2, e3];
+    if normals != DMat3::ZERO {
+        candidates.insert(0, symmetric_eigen(normals).1[2]);
+    }
+    // Relative spread of the distances from a candidate axis through the centroid.
+    let spread = |w: DVec3| {
+        let (mut sum, mut sum2) = (0.0, 0.0);
+        for &p in &mesh.positions {
+            let r = p - frame.centroid;
+            let d = (r - w * r.dot(w)).length();
+            sum += d;
+            sum2 += d * d;
+        }
+        let n = mesh.positions.len() as f64;
+        let mean = sum / n;
+        let variance = (sum2 / n - mean * mean).max(0.0);
+        if mean > 0.0 {
+            variance.sqrt() / mean
+        } else {
+            f64::INFINITY
+        }
     };
+    let direction = candidates
+        .into_iter()
+        .map(|w| (spread(w), w))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map_or(e1, |(_, w)| w);
     Axis {
         origin: frame.centroid,
         direction,

@@ -121,3 +121,24 @@ tests! {
         assert!(err.to_string().contains("no extent along the cylinder's axis"), "{err}");
     }
 }
+
+tests! {
+    fn the_axis_of_a_finely_meshed_noisy_scan_is_found() {
+        // 134 rings 0.03 apart with radial noise 0.02: the face normals are mostly noise, the
+        // vertices still lie round the axis.
+        let (n, rows) = (125, 134);
+        let mut rng = Rng::new(12);
+        let axis = tilt() * DVec3::Z;
+        let (e1, e2) = (tilt() * DVec3::X, tilt() * DVec3::Y);
+        let noise: Vec<f64> = (0..n * rows).map(|_| rng.range(-0.02, 0.02) * 3f64.sqrt()).collect();
+        let mesh = grid_mesh(rows, n, true, Faces::Triangles, |i, j| {
+            let angle = TAU * i as f64 / n as f64;
+            let h = 0.03 * j as f64;
+            let radius = 1.0 + 0.2 * (h * 2.0).cos() + noise[j * n + i];
+            (e1 * angle.cos() + e2 * angle.sin()) * radius + axis * h
+        });
+        let found = cylinder_axis(&mesh).direction;
+        let degrees = found.angle_between(axis).min(found.angle_between(-axis)).to_degrees();
+        assert!(degrees < 0.5, "axis {found} is {degrees} degrees off {axis}");
+    }
+}
