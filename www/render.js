@@ -201,7 +201,8 @@ void main() {
   vec3 c = texture(u_maps, vec2(t, ${mapRow(2)})).rgb;
   float a = abs(v_across);
   float px = 1.0 / u_halfWidth;             // one pixel, in units of the half-width
-  c = mix(c, c * 0.28, smoothstep(1.0 - 2.4 * px, 1.0 - 1.2 * px, a));   // dark rim: reads on any background
+  // a dark rim reads on any background; hairlines (a mesh's many edges) have no room for one
+  if (u_halfWidth >= 1.6) c = mix(c, c * 0.28, smoothstep(1.0 - 2.4 * px, 1.0 - 1.2 * px, a));
   float coverage = 1.0 - smoothstep(1.0 - px, 1.0, a);
   colour = vec4(c, coverage * u_alpha);
 }`;
@@ -347,7 +348,8 @@ export class Renderer {
 
   /**
    * Draws a frame. `view`: { eye, target, up, fovy, near, far }; `options`: { colourBy,
-   * range: [lo, hi] for the surface, lineRange, wireframe, lines, through, dpr }.
+   * range: [lo, hi] for the surface, lineRange, lineHalfWidth (CSS pixels, default 2.1), wireframe,
+   * lines, through, dpr }.
    */
   draw(view, options) {
     const gl = this.gl, canvas = this.canvas;
@@ -423,7 +425,7 @@ export class Renderer {
       gl.useProgram(l.program);
       gl.uniformMatrix4fv(l.uniforms.u_mvp, false, mvp);
       gl.uniform2f(l.uniforms.u_viewport, width, height);
-      const halfWidth = 2.1 * (options.dpr ?? 1);
+      const halfWidth = (options.lineHalfWidth ?? 2.1) * (options.dpr ?? 1);
       gl.uniform3fv(l.uniforms.u_eye, view.eye);
       gl.uniform1f(l.uniforms.u_bias, options.lineBias ?? 0);
       gl.uniform1f(l.uniforms.u_halfWidth, halfWidth);

@@ -1,9 +1,12 @@
 // The raglines viewer: state, controls, evaluation in workers (newest request wins), camera,
-// import and export. Drawing is in render.js, file formats in io.js, the figures in presets.js.
+// import and export. Drawing is in render.js, line files in io.js, meshes and images in
+// meshes.js (read in mesh-worker.js), the figures in presets.js, the real-data samples in samples.js.
 import init, * as raglines from "/pkg/raglines.js";
 import { SurfaceWorkers } from "/pkg/workers.js";
-import { distanceToLines, fillMissingNormals, linesToJson, meshToObj, meshToStl, parseLineFile } from "./io.js";
+import { distanceToLines, fillMissingNormals, LineData, linesToJson, meshToObj, meshToStl, parseLineFile } from "./io.js";
+import { fileKind, lineOptions, MeshInput, suggestedSigma } from "./meshes.js";
 import { DEFAULT_PRESET, PRESETS } from "./presets.js";
+import { SAMPLES, sampleOf } from "./samples.js";
 import { MAP_DISTANCE, MAP_HEIGHT, MAP_LINES, mapColour, Renderer } from "./render.js";
 
 const $ = (id) => document.getElementById(id);
@@ -15,8 +18,9 @@ const REFINE_AFTER_MS = 250; // the hand has stopped when no input came for this
 // ---- state -------------------------------------------------------------------------------
 
 const state = {
-  preset: DEFAULT_PRESET, // a preset id, or "import"
+  preset: DEFAULT_PRESET, // a preset id, a sample id, or "import"
   data: null, // LineData
+  input: null, // the mesh or image the lines come from (see openInput), or null for line files
   mode: "parametric", // "parametric" | "height"
   topology: "plane",
   sigma: 0.05, // uv units (parametric) or data units (height)
@@ -43,18 +47,25 @@ const hook = {
   lastMs: null,
   error: null,
   simd: false,
+  progress: [], // every load stage shown: { name, stage, ms } since the load began
+  loads: [], // per mesh or image load: { name, lineCount, readMs, parseMs, linesMs, firstSurfaceMs, fullMs }
+  distance: null, // the vertex distance on screen: { sigma, stretch, rms, max, relativeRms, relativeMax, ... }
+  parametrization: null, // what the lines on screen use ("auto" resolved)
   get state() {
-    const { data, camera, ...rest } = state;
-    return { ...rest, camera: { ...camera, target: [...camera.target] }, lineCount: data?.count ?? 0 };
+    const { data, camera, input, ...rest } = state;
+    const source = input && { name: input.name, kind: input.kind, parametrization: input.parametrization, edges: input.edges, summary: input.summary };
+    return { ...rest, camera: { ...camera, target: [...camera.target] }, lineCount: data?.count ?? 0, input: source };
   },
   /** Resolves when no evaluation is queued or running and the last mesh has been drawn. */
   idle: () => idle(),
   loadPreset: (id) => loadPreset(id),
+  loadSample: (id) => loadSample(id),
 };
 window.raglinesViewer = hook;
 
 let renderer = null;
 let pool = null;
+let meshes = null; // the MeshInput worker
 let mesh = null; // the mesh on screen, with { topology, sigma, stretch, key }
 let lastGood = null; // what the pool holds: { key, data, preset, mode, topology, sigma, stretch }
 let poolSmoothness = null;
@@ -104,7 +115,7 @@ async function pump() {
     const { coarse } = pending;
     pending = null;
     const job = {
-      key: surfaceKey(), data: state.data, preset: state.preset, mode: state.mode, topology: state.topology,
+      key: surfaceKey(), data: state.data, input: state.input, preset: state.preset, mode: state.mode, topology: state.topology,
       sigma: state.sigma, stretch: state.stretch,
     };
     job.resolution = coarse ? coarseResolution(state.resolution) : state.resolution;
@@ -146,7 +157,10 @@ async function pump() {
       clearMessage("surface");
     } catch (error) {
       showMessage(`Evaluation failed: ${error.message}`, "surface");
+      continue;
     }
+    // 4. how close the surface comes to the input vertices, once the hand has stopped
+    if (!job.coarse && !pending) await measureDistance(job);
   }
   running = false;
   settleIdle();
@@ -154,7 +168,7 @@ async function pump() {
 
 /** Puts the controls back to what the pool holds (after a failed change). */
 function restore(good) {
-  Object.assign(state, { data: good.data, preset: good.preset, mode: good.mode, topology: good.topology, sigma: good.sigma, stretch: good.stretch });
+  Object.assign(state, { data: good.data, input: good.input, preset: good.preset, mode: good.mode, topology: good.topology, sigma: good.sigma, stretch: good.stretch });
   syncControls();
   writeHash();
 }
@@ -190,6 +204,38 @@ function show(result, job, ms, coarse) {
   hook.lastMs = ms;
   updateReadout();
   invalidate();
+}
+
+/**
+ * The distance from the input mesh's vertices to the surface at their u, v (RMS and max,
+ * relative to the bounding-box diagonal), for a mesh input in the parametric form.
+ */
+async function measureDistance(job) {
+  const points = job.data.points;
+  if (!points || job.mode !== "parametric") {
+    if (hook.distance !== null) { hook.distance = null; updateReadout(); }
+    return;
+  }
+  const key = `${job.key}|${job.sigma}|${job.stretch}`;
+  if (hook.distance?.key === key) return;
+  $("r-distance-row").classList.add("stale");
+  try {
+    const t0 = performance.now();
+    const report = await pool.distanceToPoints(points.positions, points.uv);
+    if (surfaceKey() !== job.key) return;
+    hook.distance = { key, sigma: job.sigma, stretch: job.stretch, ms: performance.now() - t0, ...plainReport(report) };
+  } catch (error) {
+    showMessage(`Vertex distance failed: ${error.message}`, "surface");
+    hook.distance = null;
+  }
+  updateReadout();
+}
+
+/** A DistanceReport's fields as a plain object (whether it is one already or a wasm class). */
+function plainReport(report) {
+  const out = {};
+  for (const k of ["rms", "max", "maxVertex", "diagonal", "count", "relativeRms", "relativeMax"]) out[k] = report[k];
+  return out;
 }
 
 /** Whether most normals point towards the mesh's centroid (so its outside is the back side). */
@@ -287,6 +333,8 @@ function frame() {
     range: state.colourBy === "distance" ? [0, mesh?.distance?.max || 1] : heightRange(),
     lineRange: valueRange(),
     lineBias: 0.006 * (mesh?.data ?? state.data ?? { diagonal: 1 }).diagonal,
+    // a mesh's thousands of edges as hairlines, so the surface between them shows
+    lineHalfWidth: (mesh?.data ?? state.data)?.count > 400 ? 1.0 : 2.1,
     wireframe: state.wireframe,
     lines: state.lines,
     through: state.through,
@@ -331,7 +379,7 @@ function framing(yaw, pitch, zoom = 1) {
 }
 
 function defaultCamera() {
-  const c = presetOf(state.preset)?.camera ?? { yaw: -58, pitch: 30, zoom: 0.95 };
+  const c = presetOf(state.preset)?.camera ?? sampleOf(state.preset)?.camera ?? { yaw: -58, pitch: 30, zoom: 0.95 };
   return framing(c.yaw, c.pitch, c.zoom);
 }
 
@@ -416,6 +464,10 @@ function writeHash() {
   if (state.wireframe) params.set("wire", "1");
   if (!state.lines) params.set("lines", "0");
   if (state.through) params.set("through", "1");
+  if (state.input?.summary.kind === "mesh") {
+    if (state.input.parametrization !== "auto") params.set("param", state.input.parametrization);
+    if (state.input.edges !== "all") params.set("edges", `${state.input.edges}:${state.input.edges === "creases" ? state.input.angle : state.input.fraction}`);
+  }
   const hash = "#" + params.toString().replace(/%2C/g, ",");
   if (location.hash !== hash) {
     writtenHash = hash;
@@ -438,7 +490,9 @@ function readHash() {
   return {
     preset: params.get("preset") ?? undefined,
     mode: ["parametric", "height"].includes(params.get("mode")) ? params.get("mode") : undefined,
-    topology: ["plane", "cylinder", "torus"].includes(params.get("topology")) ? params.get("topology") : undefined,
+    topology: ["plane", "cylinder", "torus", "sphere"].includes(params.get("topology")) ? params.get("topology") : undefined,
+    parametrization: ["planar", "best-fit", "cylindrical", "spherical", "texcoords"].includes(params.get("param")) ? params.get("param") : undefined,
+    ...edgesParam(params.get("edges")),
     sigma: number("sigma", (x) => x > 0),
     stretch: number("stretch", (x) => x >= 0),
     resolution: number("res", (x) => Number.isInteger(x) && x >= RES_MIN && x <= RES_MAX),
@@ -452,8 +506,17 @@ function readHash() {
   };
 }
 
+/** `edges=creases:30` or `edges=fraction:0.5` from a link. */
+function edgesParam(text) {
+  const [edges, value] = (text ?? "").split(":"), x = Number(value);
+  if (edges === "creases" && x >= 0 && x <= 180) return { edges, angle: x };
+  if (edges === "fraction" && x > 0 && x <= 1) return { edges, fraction: x };
+  return {};
+}
+
 async function applyHash() {
   const h = readHash();
+  if (sampleOf(h.preset) && (await loadSample(h.preset, h))) return;
   const id = presetOf(h.preset) ? h.preset : DEFAULT_PRESET;
   if (h.preset && h.preset !== id) {
     showMessage(h.preset === "import" ? "The link was to an imported file, which links cannot carry: showing Table 1." : `No preset "${h.preset}": showing Table 1.`, "info");
@@ -491,9 +554,11 @@ async function loadPreset(id, overrides = {}) {
   }
   const mode = overrides.mode ?? preset.mode;
   const list = data.sigmas[mode === "height" ? "height_field" : "parametric"] ?? [];
+  if (state.input) meshes.release(state.input.id);
   Object.assign(state, {
     preset: id,
     data,
+    input: null,
     mode,
     topology: mode === "height" ? "plane" : overrides.topology ?? data.topology,
     sigma: overrides.sigma ?? list[0] ?? (mode === "height" ? 0.05 * data.size : 0.05),
@@ -513,6 +578,27 @@ async function loadPreset(id, overrides = {}) {
 }
 
 async function importFile(file) {
+  const kind = fileKind(file.name);
+  if (kind === "mesh" || kind === "image") {
+    const started = performance.now();
+    progress(file.name, "reading", started);
+    let bytes;
+    try {
+      bytes = await file.arrayBuffer();
+    } catch (error) {
+      endProgress();
+      showMessage(`${file.name}: could not be read (${error.message}). The surface was not changed.`, "import");
+      return;
+    }
+    // a PNG is a height grid (a terrain) unless its name says it is a depth map
+    const as = kind === "mesh" ? "mesh" : /depth/i.test(file.name) ? "depth" : "height";
+    await openInput({ name: file.name, bytes, kind: as, started, readMs: performance.now() - started });
+    return;
+  }
+  if (kind === null) {
+    showMessage(`${file.name}: not a file the viewer reads (lines: .json, .csv; meshes: .obj, .ply, .off, .stl; images: .png). The surface was not changed.`, "import");
+    return;
+  }
   let data;
   try {
     const text = await file.text();
@@ -527,6 +613,7 @@ async function importFile(file) {
   Object.assign(state, {
     preset: "import",
     data,
+    input: null,
     mode: "parametric",
     topology: data.topology,
     sigma: data.sigmas.parametric?.[0] ?? 0.05,
@@ -549,6 +636,199 @@ async function importFile(file) {
   }
 }
 
+// ---- meshes and images: read in the input worker, in stages with a progress indication ---
+
+const STAGES = ["reading", "parsing", "lines", "first surface", "refining"];
+let progressStart = 0, progressName = "";
+function progress(name, stage, started) {
+  if (started !== undefined) progressStart = started;
+  progressName = name;
+  const k = STAGES.indexOf(stage);
+  $("progress-text").textContent = `${name}: ${stage}…`;
+  $("progress-bar").value = k;
+  $("progress").hidden = false;
+  hook.progress.push({ name, stage, ms: performance.now() - progressStart });
+}
+function endProgress() {
+  $("progress").hidden = true;
+}
+
+let loadCounter = 0; // a newer load wins over one still running
+
+/** LineData for lines from the input worker, with the mesh's vertices for the distance. */
+function lineDataOf(lines, input) {
+  const data = new LineData({
+    p0: lines.p0, p1: lines.p1, uv0: lines.uv0, uv1: lines.uv1, topology: lines.topology,
+    name: input.name.replace(/\.[^.]*$/, ""), description: describeInput(input, lines),
+  });
+  data.id = ++datasetCounter;
+  data.parametrization = lines.parametrization;
+  data.points = lines.vertexPositions && lines.vertexUv ? { positions: lines.vertexPositions, uv: lines.vertexUv } : null;
+  return data;
+}
+
+function describeInput(input, lines) {
+  const s = input.summary;
+  if (s.kind === "depth") return `${input.name}: a ${s.width} × ${s.height} depth map, ${lines.lineCount} lines along its edges and creases, u, v from the pixels.`;
+  const what = s.format === "heights" ? `a ${s.vertexCount}-vertex height grid` : `${s.format}, ${s.vertexCount} vertices, ${s.faceCount} faces`;
+  return `${input.name}: ${what}, ${s.edgeCount} edges${s.closed ? ", closed" : ""}${s.hasTexcoords ? ", with texture coordinates" : ""}.`;
+}
+
+/**
+ * Opens a mesh or image: parse (in the input worker), lines, a coarse first surface, then the
+ * full grid. `spec`: { name, bytes, kind: "mesh" | "height" | "depth", scale?, sample?, sigma?,
+ * parametrization?, edges?, started?, readMs?, overrides? }. Resolves to whether it is on screen;
+ * on failure the previous surface stays and a message says why.
+ */
+async function openInput(spec) {
+  const load = ++loadCounter;
+  const started = spec.started ?? performance.now();
+  const times = { name: spec.name, readMs: spec.readMs ?? 0 };
+  const failed = (error) => {
+    if (load === loadCounter) endProgress();
+    showMessage(`${spec.name}: ${error.message}. The surface was not changed.`, "import");
+    return false;
+  };
+  progress(spec.name, "parsing", started);
+  const keep = spec.kind === "mesh" ? null : spec.bytes.slice(0); // a PNG can be re-read as the other kind
+  let opened;
+  try {
+    opened = await meshes.open(spec.bytes, spec.name, { kind: spec.kind, scale: spec.scale });
+  } catch (error) {
+    return failed(error);
+  }
+  times.parseMs = opened.parseMs;
+  const input = {
+    id: opened.id, name: spec.name, kind: spec.kind, bytes: keep, summary: opened.summary,
+    scale: spec.scale ?? null, sample: spec.sample ?? null,
+    parametrization: spec.parametrization ?? "auto", edges: spec.edges ?? "all", angle: spec.angle ?? 30, fraction: spec.fraction ?? 0.5,
+  };
+  let lines = opened.lines;
+  if (!lines) {
+    if (load !== loadCounter) return meshes.release(input.id), false;
+    progress(spec.name, "lines");
+    try {
+      const result = await meshes.lines(input.id, lineOptions(input));
+      lines = result.lines;
+      times.linesMs = result.linesMs;
+    } catch (error) {
+      meshes.release(input.id);
+      return failed(error);
+    }
+  } else {
+    times.linesMs = opened.linesMs;
+  }
+  if (load !== loadCounter) return meshes.release(input.id), false;
+  const data = lineDataOf(lines, input);
+  progress(spec.name, "first surface");
+  const previous = { input: state.input, camera: state.camera };
+  const o = spec.overrides ?? {};
+  Object.assign(state, {
+    preset: spec.sample ?? "import",
+    data,
+    input,
+    mode: o.mode === "height" && data.topology === "plane" ? "height" : "parametric",
+    topology: data.topology,
+    sigma: o.sigma ?? spec.sigma ?? suggestedSigma(lines),
+    stretch: o.stretch ?? state.stretch,
+    resolution: o.resolution ?? state.resolution,
+    lines: o.lines ?? true,
+    through: o.through ?? false,
+  });
+  for (const key of ["colourBy", "wireframe"]) if (o[key] !== undefined) state[key] = o[key];
+  hook.distance = null;
+  costPerVertex = null; // a new data set: its first grid is the coarse default
+  state.camera = o.camera ?? defaultCamera();
+  autoFrame = !o.camera;
+  clearMessage();
+  syncControls();
+  writeHash();
+  request({ coarse: true });
+  await idle();
+  if (state.data !== data) {
+    if (state.input !== input) meshes.release(input.id);
+    if (state.input === previous.input) {
+      // the package refused the lines: pump() restored the previous surface and said why
+      state.camera = previous.camera;
+      autoFrame = false;
+      invalidate();
+      writeHash();
+      return failed(new Error(hook.error?.replace(/^Could not build the surface: /, "") ?? "not accepted"));
+    }
+    return false; // something newer is on screen
+  }
+  if (previous.input && previous.input.id !== input.id) meshes.release(previous.input.id);
+  times.firstSurfaceMs = performance.now() - started;
+  times.lineCount = data.count;
+  progress(spec.name, "refining");
+  request();
+  await idle();
+  times.fullMs = performance.now() - started;
+  hook.loads.push(times);
+  if (load === loadCounter) endProgress();
+  return true;
+}
+
+/** New lines from the open mesh after a parametrization or edge-subset change. */
+async function rederive(previous) {
+  const input = state.input;
+  progress(input.name, "lines", performance.now());
+  let lines;
+  try {
+    lines = (await meshes.lines(input.id, lineOptions(input))).lines;
+  } catch (error) {
+    Object.assign(input, previous);
+    endProgress();
+    syncControls();
+    showMessage(`${input.name}: ${error.message}. The lines were not changed.`, "input");
+    return;
+  }
+  clearMessage("input");
+  const data = lineDataOf(lines, input);
+  state.data = data;
+  state.topology = data.topology;
+  if (state.topology !== "plane") state.mode = "parametric";
+  syncControls();
+  writeHash();
+  progress(input.name, "first surface");
+  request();
+  await idle();
+  endProgress();
+}
+
+/** Re-reads the open PNG (as the other kind, or with another z scale). */
+async function reopenImage(changes) {
+  const input = state.input;
+  await openInput({
+    name: input.name, bytes: input.bytes.slice(0), kind: input.kind, scale: input.scale, sample: input.sample,
+    ...changes, overrides: { sigma: state.sigma, camera: state.camera, resolution: state.resolution },
+  });
+}
+
+const sampleBytes = new Map();
+/** Opens a sample like a dropped file; `overrides` (from a link) replace its defaults. */
+async function loadSample(id, overrides = {}) {
+  const sample = sampleOf(id);
+  const started = performance.now();
+  progress(sample.file, "reading", started);
+  try {
+    if (!sampleBytes.has(id)) {
+      const response = await fetch(`samples/${sample.file}`);
+      if (!response.ok) throw new Error(`${response.status} ${response.statusText}`);
+      sampleBytes.set(id, await response.arrayBuffer());
+    }
+  } catch (error) {
+    endProgress();
+    showMessage(`Could not load samples/${sample.file}: ${error.message}`);
+    return false;
+  }
+  return openInput({
+    name: sample.file, bytes: sampleBytes.get(id).slice(0), kind: sample.kind, scale: sample.scale ?? undefined,
+    sample: id, sigma: sample.sigma, parametrization: overrides.parametrization, edges: overrides.edges,
+    angle: overrides.angle, fraction: overrides.fraction, started, readMs: performance.now() - started, overrides,
+  });
+}
+
 // ---- controls ------------------------------------------------------------------------------
 
 function sigmaRange() {
@@ -559,10 +839,12 @@ function sigmaRange() {
 
 function syncControls() {
   const preset = presetOf(state.preset);
+  const sample = sampleOf(state.preset);
   $("preset").value = state.preset;
   $("preset-import").hidden = state.preset !== "import";
   $("preset-import").textContent = state.preset === "import" ? `Imported: ${state.data?.name ?? ""}` : "";
-  $("note").textContent = preset ? preset.note : state.data?.description || `${state.data?.count} lines from ${state.data?.name}${state.data?.hasUV ? ", with u, v" : ", u, v from x, y"}.`;
+  $("note").textContent = preset ? preset.note : sample ? sample.note : state.data?.description || `${state.data?.count} lines from ${state.data?.name}${state.data?.hasUV ? ", with u, v" : ", u, v from x, y"}.`;
+  syncInputControls();
   // figure chips
   const chips = $("figures");
   chips.replaceChildren();
@@ -595,7 +877,8 @@ function syncControls() {
   }
   $("mode-height-label").classList.toggle("disabled", !canHeight);
   $("topology").value = state.topology;
-  $("topology").disabled = state.mode === "height";
+  // a mesh's topology follows its parametrization
+  $("topology").disabled = state.mode === "height" || Boolean(state.input);
   // sigma
   const [lo, hi] = sigmaRange();
   const slider = $("sigma");
@@ -617,6 +900,37 @@ function syncControls() {
   updateReadout();
 }
 
+/** The Input section: what the mesh or image is, and how its lines are made. */
+function syncInputControls() {
+  const input = state.input;
+  $("input-section").hidden = !input;
+  if (!input) return;
+  const s = input.summary;
+  $("input-summary").textContent = sampleOf(state.preset) ? describeInput(input, { lineCount: state.data.count }) : "";
+  const isImage = input.kind !== "mesh";
+  $("png-row").hidden = !isImage;
+  for (const radio of document.querySelectorAll("input[name=png-as]")) radio.checked = radio.value === input.kind;
+  if (isImage && document.activeElement !== $("zscale")) {
+    const used = input.kind === "height" ? s.zScale : s.scale;
+    $("zscale").value = input.scale === null ? "" : fmt(input.scale, 4);
+    $("zscale").placeholder = used ? `auto (${fmt(used, 3)})` : "auto";
+  }
+  $("mesh-row").hidden = s.kind !== "mesh";
+  if (s.kind !== "mesh") return;
+  $("parametrization").value = input.parametrization;
+  $("parametrization").querySelector("option[value=texcoords]").disabled = !s.hasTexcoords;
+  const used = state.data.parametrization;
+  $("param-used").textContent = input.parametrization === "auto" ? `auto: ${used} (${topologyName(state.data.topology)})` : topologyName(state.data.topology);
+  $("edges").value = input.edges;
+  const box = $("edges-value");
+  box.hidden = input.edges === "all";
+  if (input.edges === "creases") Object.assign(box.dataset, { rule: "an angle from 0 to 180 degrees" });
+  if (input.edges === "fraction") Object.assign(box.dataset, { rule: "a fraction above 0, at most 1" });
+  if (document.activeElement !== box) box.value = input.edges === "creases" ? fmt(input.angle, 4) : input.edges === "fraction" ? fmt(input.fraction, 4) : "";
+}
+
+const topologyName = (t) => ({ plane: "plane", cylinder: "cylinder: u wraps", torus: "torus", sphere: "sphere: closed" })[t] ?? t;
+
 function updateReadout() {
   const d = state.data;
   const cells = {
@@ -627,6 +941,17 @@ function updateReadout() {
     "r-workers": pool ? String(pool.size) : "–",
   };
   for (const [id, text] of Object.entries(cells)) $(id).textContent = text;
+  // the vertex distance: RMS and max over the input mesh's vertices, relative to its diagonal
+  const points = state.data?.points, dist = hook.distance;
+  $("r-distance-row").hidden = !points;
+  if (points) {
+    const current = dist && dist.sigma === state.sigma && dist.stretch === state.stretch && state.mode === "parametric";
+    $("r-distance-row").classList.toggle("stale", !current);
+    const pct = (x) => `${(100 * x).toPrecision(2)}%`;
+    $("r-distance").textContent = state.mode !== "parametric" ? "parametric form only"
+      : dist ? `RMS ${pct(dist.relativeRms)} · max ${pct(dist.relativeMax)} of diagonal` : "…";
+  }
+  hook.parametrization = state.data?.parametrization ?? null;
   $("r-form").textContent = state.mode === "height" ? "z = f(x, y)" : `F(u, v) · ${state.topology}`;
 }
 
@@ -668,9 +993,52 @@ function bindNumber(slider, box, { parse, apply, live }) {
 
 function installControls() {
   const select = $("preset");
-  for (const p of PRESETS) select.append(new Option(`${p.label} (${p.figure})`, p.id));
+  const figures = Object.assign(document.createElement("optgroup"), { label: "The paper's figures" });
+  for (const p of PRESETS) figures.append(new Option(`${p.label} (${p.figure})`, p.id));
+  const samples = Object.assign(document.createElement("optgroup"), { label: "Samples" });
+  for (const p of SAMPLES) samples.append(new Option(p.label, p.id));
+  select.append(figures, samples);
   select.append(Object.assign(new Option("Imported file", "import"), { disabled: true, id: "preset-import" }));
-  select.addEventListener("change", () => loadPreset(select.value));
+  select.addEventListener("change", () => (sampleOf(select.value) ? loadSample(select.value) : loadPreset(select.value)));
+
+  // the input: how a PNG is read, and how a mesh's lines are made
+  for (const radio of document.querySelectorAll("input[name=png-as]")) {
+    radio.addEventListener("change", () => {
+      if (radio.checked && state.input && radio.value !== state.input.kind) reopenImage({ kind: radio.value, scale: undefined });
+    });
+  }
+  $("zscale").addEventListener("change", () => {
+    const text = $("zscale").value.trim(), x = Number(text);
+    if (text !== "" && !(Number.isFinite(x) && x > 0)) {
+      showMessage(`z scale: "${text}" is not a valid value (${$("zscale").dataset.rule}).`, "input");
+      $("zscale").value = state.input.scale === null ? "" : fmt(state.input.scale, 4);
+      return;
+    }
+    clearMessage("input");
+    reopenImage({ scale: text === "" ? undefined : x });
+  });
+  $("parametrization").addEventListener("change", () => {
+    const input = state.input, previous = { parametrization: input.parametrization };
+    input.parametrization = $("parametrization").value;
+    rederive(previous);
+  });
+  $("edges").addEventListener("change", () => {
+    const input = state.input, previous = { edges: input.edges };
+    input.edges = $("edges").value;
+    rederive(previous);
+  });
+  $("edges-value").addEventListener("change", () => {
+    const input = state.input, box = $("edges-value"), x = Number(box.value.trim());
+    const ok = box.value.trim() !== "" && Number.isFinite(x) && (input.edges === "creases" ? x >= 0 && x <= 180 : x > 0 && x <= 1);
+    if (!ok) {
+      showMessage(`${input.edges === "creases" ? "crease angle" : "edge fraction"}: "${box.value}" is not a valid value (${box.dataset.rule}).`, "input");
+      syncControls();
+      return;
+    }
+    const key = input.edges === "creases" ? "angle" : "fraction", previous = { [key]: input[key] };
+    input[key] = x;
+    rederive(previous);
+  });
 
   bindNumber($("sigma"), $("sigma-value"), {
     parse: (x, from) => (from === "slider" ? Number((10 ** x).toPrecision(4)) : x > 0 ? x : null),
@@ -745,7 +1113,7 @@ function installControls() {
     stage.classList.remove("dropping");
     const file = e.dataTransfer.files[0];
     if (file) importFile(file);
-    else showMessage("Drop a .json or .csv line file.", "import");
+    else showMessage("Drop a line file (.json, .csv), a mesh (.obj, .ply, .off, .stl) or a grayscale .png.", "import");
   });
 
   // export
@@ -835,6 +1203,7 @@ async function start() {
     const workers = Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2));
     pool = await SurfaceWorkers.create({ workers, wasm: module });
     hook.simd = pool.simd;
+    meshes = await MeshInput.create(module);
   } catch (error) {
     showMessage(`Could not start the package: ${error.message}`);
     document.body.dataset.ready = "error";

@@ -1,0 +1,116 @@
+// The viewer's input worker: reads meshes, height images and depth images with the package
+// and turns them into lines, off the main thread, so a large file never freezes the page.
+// It holds the open meshes by id until the viewer releases them; messages run one at a time.
+import init, { depthLines, InputMesh, readDepthImage } from "/pkg/raglines.js";
+
+const meshes = new Map(); // id -> InputMesh
+let nextId = 1;
+let queue = Promise.resolve();
+
+/** The largest minus the smallest sample of an image (1 for a flat one). */
+function sampleRange(depth) {
+  let lo = Infinity, hi = -Infinity;
+  for (const x of depth) {
+    if (x < lo) lo = x;
+    if (x > hi) hi = x;
+  }
+  return hi > lo ? hi - lo : 1;
+}
+
+/**
+ * `relief`: when no scale is given, the height (or depth) range is this fraction of the image's
+ * larger side, so an image of any bit depth opens with a sensible shape.
+ */
+function autoScale(png, relief) {
+  const { depth, width, height } = readDepthImage(png);
+  return (relief * (Math.max(width, height) - 1)) / sampleRange(depth);
+}
+
+function summary(mesh) {
+  return {
+    kind: "mesh",
+    format: mesh.format,
+    vertexCount: mesh.vertexCount,
+    faceCount: mesh.faceCount,
+    edgeCount: mesh.edgeCount,
+    closed: mesh.closed,
+    hasTexcoords: mesh.hasTexcoords,
+    autoParametrization: mesh.autoParametrization,
+  };
+}
+
+/** The lines as a plain object of typed arrays, to be transferred. */
+function plain(lines) {
+  return {
+    p0: lines.p0, p1: lines.p1, uv0: lines.uv0, uv1: lines.uv1,
+    topology: lines.topology, parametrization: lines.parametrization ?? null, lineCount: lines.lineCount,
+    vertexPositions: lines.vertexPositions ?? null, vertexUv: lines.vertexUv ?? null,
+  };
+}
+
+const handlers = {
+  async init({ module }) {
+    await init({ module_or_path: module });
+    return {};
+  },
+
+  /** kind "mesh": a mesh file; "height": a PNG as a height grid; "depth": a PNG as a depth map. */
+  open({ bytes, name, kind, scale, relief = 0.25 }) {
+    const t0 = performance.now();
+    const png = new Uint8Array(bytes);
+    if (kind === "depth") {
+      const factor = scale ?? autoScale(png, relief);
+      const { depth, width, height } = readDepthImage(png, { scale: factor });
+      const t1 = performance.now();
+      const lines = depthLines(depth, width, height);
+      return {
+        id: null,
+        summary: { kind: "depth", format: "depth PNG", width, height, scale: factor, lineCount: lines.lineCount },
+        lines: plain(lines),
+        parseMs: t1 - t0, linesMs: performance.now() - t1,
+      };
+    }
+    let mesh, zScale = null;
+    if (kind === "height") {
+      zScale = scale ?? autoScale(png, relief);
+      mesh = InputMesh.fromHeightImage(png, { zScale });
+    } else {
+      mesh = InputMesh.read(png, name);
+    }
+    const id = nextId++;
+    meshes.set(id, mesh);
+    return { id, summary: { ...summary(mesh), zScale }, parseMs: performance.now() - t0 };
+  },
+
+  /** The lines of open mesh `id` for MeshLineOptions. */
+  lines({ id, options }) {
+    const mesh = meshes.get(id);
+    if (!mesh) throw new Error(`mesh ${id} is not open`);
+    const t0 = performance.now();
+    const lines = mesh.lines(options);
+    return { lines: plain(lines), linesMs: performance.now() - t0 };
+  },
+
+  /** Frees open mesh `id` (nothing when it is not open). */
+  release({ id }) {
+    meshes.get(id)?.free();
+    meshes.delete(id);
+    return {};
+  },
+};
+
+self.onmessage = ({ data }) => {
+  queue = queue.then(async () => {
+    try {
+      const result = await handlers[data.type](data);
+      const transfer = [];
+      for (const part of [result, result.lines ?? {}]) {
+        // only arrays that own their whole buffer: never a view into the wasm memory
+        for (const v of Object.values(part)) if (ArrayBuffer.isView(v) && v.byteLength === v.buffer.byteLength) transfer.push(v.buffer);
+      }
+      self.postMessage({ id: data.id, result }, transfer);
+    } catch (error) {
+      self.postMessage({ id: data.id, error: String(error?.message ?? error) });
+    }
+  });
+};
