@@ -1,11 +1,18 @@
 // The viewer's input worker: reads meshes, height images and depth images with the package
 // and turns them into lines, off the main thread, so a large file never freezes the page.
 // It holds the open meshes by id until the viewer releases them; messages run one at a time.
-import init, { depthLines, InputMesh, readDepthImage } from "/pkg/raglines.js";
+import init, * as raglines from "/pkg/raglines.js";
 
 const meshes = new Map(); // id -> InputMesh
 let nextId = 1;
 let queue = Promise.resolve();
+
+/** A function of the package, or an error saying this build does not have it. */
+function need(name) {
+  const f = name.split(".").reduce((o, k) => o?.[k], raglines);
+  if (typeof f !== "function") throw new Error(`this build of the package has no ${name}`);
+  return f;
+}
 
 /** The largest minus the smallest sample of an image (1 for a flat one). */
 function sampleRange(depth) {
@@ -22,7 +29,7 @@ function sampleRange(depth) {
  * larger side, so an image of any bit depth opens with a sensible shape.
  */
 function autoScale(png, relief) {
-  const { depth, width, height } = readDepthImage(png);
+  const { depth, width, height } = need("readDepthImage")(png);
   return (relief * (Math.max(width, height) - 1)) / sampleRange(depth);
 }
 
@@ -60,11 +67,11 @@ const handlers = {
     const png = new Uint8Array(bytes);
     if (kind === "depth") {
       const factor = scale ?? autoScale(png, relief);
-      const { depth, width, height } = readDepthImage(png, { scale: factor });
+      const { depth, width, height } = need("readDepthImage")(png, { scale: factor });
       const t1 = performance.now();
-      const lines = depthLines(depth, width, height);
+      const lines = need("depthLines")(depth, width, height);
       return {
-        id: null,
+        mesh: null,
         summary: { kind: "depth", format: "depth PNG", width, height, scale: factor, lineCount: lines.lineCount },
         lines: plain(lines),
         parseMs: t1 - t0, linesMs: performance.now() - t1,
@@ -73,17 +80,18 @@ const handlers = {
     let mesh, zScale = null;
     if (kind === "height") {
       zScale = scale ?? autoScale(png, relief);
-      mesh = InputMesh.fromHeightImage(png, { zScale });
+      need("InputMesh.fromHeightImage");
+      mesh = raglines.InputMesh.fromHeightImage(png, { zScale });
     } else {
-      mesh = InputMesh.read(png, name);
+      mesh = raglines.InputMesh.read(png, name);
     }
     const id = nextId++;
     meshes.set(id, mesh);
-    return { id, summary: { ...summary(mesh), zScale }, parseMs: performance.now() - t0 };
+    return { mesh: id, summary: { ...summary(mesh), zScale }, parseMs: performance.now() - t0 };
   },
 
-  /** The lines of open mesh `id` for MeshLineOptions. */
-  lines({ id, options }) {
+  /** The lines of open mesh `mesh` (its id) for MeshLineOptions. */
+  lines({ mesh: id, options }) {
     const mesh = meshes.get(id);
     if (!mesh) throw new Error(`mesh ${id} is not open`);
     const t0 = performance.now();
@@ -91,8 +99,8 @@ const handlers = {
     return { lines: plain(lines), linesMs: performance.now() - t0 };
   },
 
-  /** Frees open mesh `id` (nothing when it is not open). */
-  release({ id }) {
+  /** Frees open mesh `mesh` (nothing when it is not open). */
+  release({ mesh: id }) {
     meshes.get(id)?.free();
     meshes.delete(id);
     return {};

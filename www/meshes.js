@@ -12,7 +12,7 @@ export function fileKind(name) {
 }
 
 /** MeshLineOptions from the viewer's edge and parametrization controls. */
-export function lineOptions({ parametrization = "auto", edges = "all", angle = 30, fraction = 0.5, seed = 1 }) {
+export function lineOptions({ parametrization = "auto", edges = "all", angle = 15, fraction = 0.5, seed = 1 }) {
   const options = { parametrization };
   if (edges === "creases") options.edges = { minDihedral: angle };
   else if (edges === "fraction") options.edges = { fraction, seed };
@@ -59,8 +59,8 @@ export class MeshInput {
   /**
    * Opens `bytes` (an ArrayBuffer, transferred) as `kind`: "mesh", "height" (a PNG height grid)
    * or "depth" (a PNG depth map). `scale`: z per sample value for images (default: the relief
-   * is a quarter of the image's larger side). Resolves to { id, summary, parseMs }, and for a
-   * depth map (which is no mesh: id null) also { lines, linesMs }.
+   * is a quarter of the image's larger side). Resolves to { mesh (its id), summary, parseMs }, and for
+   * a depth map (which is no mesh: mesh null) also { lines, linesMs }.
    */
   open(bytes, name, { kind, scale } = {}) {
     return this.#call({ type: "open", bytes, name, kind, scale: scale ?? undefined }, [bytes]);
@@ -68,12 +68,12 @@ export class MeshInput {
 
   /** The lines of open mesh `id` for MeshLineOptions; resolves to { lines, linesMs }. */
   lines(id, options) {
-    return this.#call({ type: "lines", id, options });
+    return this.#call({ type: "lines", mesh: id, options });
   }
 
   /** Frees open mesh `id` in the worker. */
   release(id) {
-    if (id !== null && id !== undefined) this.#call({ type: "release", id }).catch(() => {});
+    if (id !== null && id !== undefined) this.#call({ type: "release", mesh: id }).catch(() => {});
   }
 
   #call(message, transfer = []) {

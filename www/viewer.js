@@ -47,13 +47,17 @@ const hook = {
   lastMs: null,
   error: null,
   simd: false,
+  fullShownAt: 0, // performance.now() when the last full (not coarse) grid was drawn
   progress: [], // every load stage shown: { name, stage, ms } since the load began
   loads: [], // per mesh or image load: { name, lineCount, readMs, parseMs, linesMs, firstSurfaceMs, fullMs }
   distance: null, // the vertex distance on screen: { sigma, stretch, rms, max, relativeRms, relativeMax, ... }
   parametrization: null, // what the lines on screen use ("auto" resolved)
   get state() {
     const { data, camera, input, ...rest } = state;
-    const source = input && { name: input.name, kind: input.kind, parametrization: input.parametrization, edges: input.edges, summary: input.summary };
+    const source = input && {
+      name: input.name, kind: input.kind, parametrization: input.parametrization, edges: input.edges,
+      angle: input.angle, fraction: input.fraction, scale: input.scale, summary: input.summary,
+    };
     return { ...rest, camera: { ...camera, target: [...camera.target] }, lineCount: data?.count ?? 0, input: source };
   },
   /** Resolves when no evaluation is queued or running and the last mesh has been drawn. */
@@ -202,13 +206,20 @@ function show(result, job, ms, coarse) {
   hook.lineCount = job.data.count;
   hook.coarse = coarse;
   hook.lastMs = ms;
+  if (!coarse) hook.fullShownAt = performance.now();
   updateReadout();
   invalidate();
 }
 
+// The vertex distance is computed on one worker, in pieces so that a newer request waits for
+// at most one piece. Its cost grows with vertices x lines; past DISTANCE_WORK it is measured on
+// an even sample of the vertices (the readout says so), so a huge mesh gets an estimate soon.
+const DISTANCE_WORK = 5e7, PIECE_WORK = 1e7;
+let distanceProgress = null; // { key, done } while a measurement runs
+
 /**
  * The distance from the input mesh's vertices to the surface at their u, v (RMS and max,
- * relative to the bounding-box diagonal), for a mesh input in the parametric form.
+ * relative to the vertices' bounding-box diagonal), for a mesh input in the parametric form.
  */
 async function measureDistance(job) {
   const points = job.data.points;
@@ -218,24 +229,52 @@ async function measureDistance(job) {
   }
   const key = `${job.key}|${job.sigma}|${job.stretch}`;
   if (hook.distance?.key === key) return;
-  $("r-distance-row").classList.add("stale");
+  const sample = distanceSample(points, job.data.count);
+  const piece = Math.max(64, Math.floor(PIECE_WORK / job.data.count));
+  const t0 = performance.now();
+  let sumSquares = 0, count = 0, max = 0, maxVertex = -1;
   try {
-    const t0 = performance.now();
-    const report = await pool.distanceToPoints(points.positions, points.uv);
-    if (surfaceKey() !== job.key) return;
-    hook.distance = { key, sigma: job.sigma, stretch: job.stretch, ms: performance.now() - t0, ...plainReport(report) };
+    for (let a = 0; a < sample.count; a += piece) {
+      if (pending || surfaceKey() !== job.key) return; // a newer request: measured again after it
+      distanceProgress = { key, done: a / sample.count };
+      updateReadout();
+      const b = Math.min(sample.count, a + piece);
+      const r = await pool.distanceToPoints(sample.positions.subarray(3 * a, 3 * b), sample.uv.subarray(2 * a, 2 * b));
+      sumSquares += r.rms * r.rms * r.count;
+      count += r.count;
+      if (r.max >= max) { max = r.max; maxVertex = sample.index(a + r.maxVertex); }
+    }
   } catch (error) {
     showMessage(`Vertex distance failed: ${error.message}`, "surface");
     hook.distance = null;
+    return;
+  } finally {
+    distanceProgress = null;
+    updateReadout();
   }
+  if (surfaceKey() !== job.key) return;
+  const rms = Math.sqrt(sumSquares / count), diagonal = points.diagonal;
+  hook.distance = {
+    key, sigma: job.sigma, stretch: job.stretch, ms: performance.now() - t0,
+    rms, max, maxVertex, diagonal, count, vertexCount: sample.total, sampled: count < sample.total,
+    relativeRms: rms / diagonal, relativeMax: max / diagonal,
+  };
   updateReadout();
 }
 
-/** A DistanceReport's fields as a plain object (whether it is one already or a wasm class). */
-function plainReport(report) {
-  const out = {};
-  for (const k of ["rms", "max", "maxVertex", "diagonal", "count", "relativeRms", "relativeMax"]) out[k] = report[k];
-  return out;
+/** All the vertices, or an even sample of them when vertices x lines is past DISTANCE_WORK. */
+function distanceSample(points, lineCount) {
+  const total = points.positions.length / 3;
+  const count = Math.min(total, Math.max(256, Math.floor(DISTANCE_WORK / lineCount)));
+  if (count === total) return { positions: points.positions, uv: points.uv, count, total, index: (k) => k };
+  const step = total / count, pick = (k) => Math.floor(k * step);
+  const positions = new Float64Array(3 * count), uv = new Float64Array(2 * count);
+  for (let k = 0; k < count; k++) {
+    const v = pick(k);
+    positions.set(points.positions.subarray(3 * v, 3 * v + 3), 3 * k);
+    uv.set(points.uv.subarray(2 * v, 2 * v + 2), 2 * k);
+  }
+  return { positions, uv, count, total, index: pick };
 }
 
 /** Whether most normals point towards the mesh's centroid (so its outside is the back side). */
@@ -468,7 +507,7 @@ function writeHash() {
     if (state.input.parametrization !== "auto") params.set("param", state.input.parametrization);
     if (state.input.edges !== "all") params.set("edges", `${state.input.edges}:${state.input.edges === "creases" ? state.input.angle : state.input.fraction}`);
   }
-  const hash = "#" + params.toString().replace(/%2C/g, ",");
+  const hash = "#" + params.toString().replace(/%2C/g, ",").replace(/%3A/g, ":");
   if (location.hash !== hash) {
     writtenHash = hash;
     history.replaceState(null, "", hash);
@@ -663,8 +702,21 @@ function lineDataOf(lines, input) {
   });
   data.id = ++datasetCounter;
   data.parametrization = lines.parametrization;
-  data.points = lines.vertexPositions && lines.vertexUv ? { positions: lines.vertexPositions, uv: lines.vertexUv } : null;
+  data.points = lines.vertexPositions && lines.vertexUv
+    ? { positions: lines.vertexPositions, uv: lines.vertexUv, diagonal: boxDiagonal(lines.vertexPositions) }
+    : null;
   return data;
+}
+
+/** The diagonal of the bounding box of x, y, z triples. */
+function boxDiagonal(positions) {
+  const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+  for (let k = 0; k < positions.length; k++) {
+    const c = k % 3;
+    if (positions[k] < lo[c]) lo[c] = positions[k];
+    if (positions[k] > hi[c]) hi[c] = positions[k];
+  }
+  return Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
 }
 
 function describeInput(input, lines) {
@@ -699,9 +751,9 @@ async function openInput(spec) {
   }
   times.parseMs = opened.parseMs;
   const input = {
-    id: opened.id, name: spec.name, kind: spec.kind, bytes: keep, summary: opened.summary,
+    id: opened.mesh, name: spec.name, kind: spec.kind, bytes: keep, summary: opened.summary,
     scale: spec.scale ?? null, sample: spec.sample ?? null,
-    parametrization: spec.parametrization ?? "auto", edges: spec.edges ?? "all", angle: spec.angle ?? 30, fraction: spec.fraction ?? 0.5,
+    parametrization: spec.parametrization ?? "auto", edges: spec.edges ?? "all", angle: spec.angle ?? 15, fraction: spec.fraction ?? 0.5,
   };
   let lines = opened.lines;
   if (!lines) {
@@ -763,7 +815,8 @@ async function openInput(spec) {
   progress(spec.name, "refining");
   request();
   await idle();
-  times.fullMs = performance.now() - started;
+  times.fullMs = hook.fullShownAt - started;
+  times.distanceMs = hook.distance?.ms ?? null;
   hook.loads.push(times);
   if (load === loadCounter) endProgress();
   return true;
@@ -948,8 +1001,11 @@ function updateReadout() {
     const current = dist && dist.sigma === state.sigma && dist.stretch === state.stretch && state.mode === "parametric";
     $("r-distance-row").classList.toggle("stale", !current);
     const pct = (x) => `${(100 * x).toPrecision(2)}%`;
+    const measuring = distanceProgress ? ` · measuring ${Math.round(100 * distanceProgress.done)}%` : "";
     $("r-distance").textContent = state.mode !== "parametric" ? "parametric form only"
-      : dist ? `RMS ${pct(dist.relativeRms)} · max ${pct(dist.relativeMax)} of diagonal` : "…";
+      : !dist ? `…${measuring}`
+      : dist.sampled ? `RMS ≈ ${pct(dist.relativeRms)} · max ≥ ${pct(dist.relativeMax)} of diagonal (${dist.count} of ${dist.vertexCount} vertices)${measuring}`
+      : `RMS ${pct(dist.relativeRms)} · max ${pct(dist.relativeMax)} of diagonal${measuring}`;
   }
   hook.parametrization = state.data?.parametrization ?? null;
   $("r-form").textContent = state.mode === "height" ? "z = f(x, y)" : `F(u, v) · ${state.topology}`;
@@ -1020,11 +1076,13 @@ function installControls() {
   $("parametrization").addEventListener("change", () => {
     const input = state.input, previous = { parametrization: input.parametrization };
     input.parametrization = $("parametrization").value;
+    syncControls();
     rederive(previous);
   });
   $("edges").addEventListener("change", () => {
     const input = state.input, previous = { edges: input.edges };
     input.edges = $("edges").value;
+    syncControls();
     rederive(previous);
   });
   $("edges-value").addEventListener("change", () => {
@@ -1037,6 +1095,7 @@ function installControls() {
     }
     const key = input.edges === "creases" ? "angle" : "fraction", previous = { [key]: input[key] };
     input[key] = x;
+    syncControls();
     rederive(previous);
   });
 

@@ -4,7 +4,9 @@ import assert from "node:assert/strict";
 import { mkdirSync, readFileSync } from "node:fs";
 import { join } from "node:path";
 import { after, before, test } from "node:test";
+import { initSync as initPackage, InputMesh, Surface } from "../../pkg/raglines.js";
 import { formatNumber, parseLineFile } from "../../www/io.js";
+import { bumpySphere, edgeKeys, gridEdgeCount, kneeTube, ridgeHeights, samples, toObj, toOff, toPly, toStl } from "../../www/samples/make-samples.mjs";
 import { demoMounts, serve } from "../../www/serve.mjs";
 import { fixture, launchChromium, top } from "./helpers.mjs";
 
@@ -132,8 +134,10 @@ test("every preset of the paper's figures loads with its lines, topology and sig
     table4: { lines: 16, mode: "parametric", topology: "torus", sigma: fixture("table4").sigmas.parametric[0] },
   };
   try {
-    const options = await page.locator("#preset option:not([disabled])").evaluateAll((o) => o.map((x) => x.value));
+    const options = await page.locator("#preset optgroup:first-of-type option").evaluateAll((o) => o.map((x) => x.value));
     assert.deepEqual(options.sort(), Object.keys(expected).sort());
+    const samples = await page.locator("#preset optgroup[label=Samples] option").evaluateAll((o) => o.map((x) => x.value));
+    assert.deepEqual(samples, ["sample-knee", "sample-ridge", "sample-sphere", "sample-boxes"]);
     let previous = null;
     for (const [id, want] of Object.entries(expected)) {
       await page.selectOption("#preset", id);
@@ -449,4 +453,324 @@ test("OBJ numbers round-trip, tiny and large ones included", () => {
     assert.ok(Math.abs(Number(text) - x) <= 1e-6 * Math.abs(x), `${x} written as ${text}`);
   }
   assert.equal(formatNumber(-2.5e-10), "-2.5e-10");
+});
+
+// ---- real data: meshes, height grids and depth maps ---------------------------------------
+
+let packageLoaded = false;
+/** The package in Node, for reference numbers computed apart from the viewer. */
+function nodePackage() {
+  if (!packageLoaded) initPackage({ module: readFileSync(join(top, "pkg", "raglines_bg.wasm")) });
+  packageLoaded = true;
+}
+
+const sampleFile = (name) => readFileSync(join(top, "www", "samples", name));
+
+/** Opens a file through the file button; resolves, idle, once it is on screen or refused. */
+async function openFile(page, name, buffer) {
+  if (await page.locator("#message").isVisible()) await page.click("#message-close");
+  const loads = await page.evaluate(() => window.raglinesViewer.loads.length);
+  await page.setInputFiles("#file", { name, mimeType: "application/octet-stream", buffer });
+  await page.waitForFunction((n) => window.raglinesViewer.loads.length > n || window.raglinesViewer.error !== null, loads, { timeout: 30000 });
+  await idle(page);
+  return viewer(page);
+}
+
+/** Types sigma into its box; resolves once the surface and its vertex distance are updated. */
+async function setSigma(page, sigma) {
+  await page.fill("#sigma-value", String(sigma));
+  await page.press("#sigma-value", "Enter");
+  await page.waitForFunction((s) => window.raglinesViewer.distance?.sigma === s, sigma, { timeout: 30000 });
+  await idle(page);
+  return viewer(page);
+}
+
+/** The distance readout's two percentages, as numbers. */
+async function distanceReadout(page) {
+  const text = await page.textContent("#r-distance");
+  const m = /^RMS ([\d.e+-]+)% · max ([\d.e+-]+)% of diagonal$/.exec(text);
+  assert.ok(m, `the distance readout: "${text}"`);
+  return { rms: Number(m[1]) / 100, max: Number(m[2]) / 100 };
+}
+
+/** The distance the package computes in Node for the same file, lines and smoothness. */
+function referenceDistance(bytes, name, { sigma, stretch }) {
+  nodePackage();
+  const mesh = InputMesh.read(bytes, name);
+  const lines = mesh.lines();
+  const surface = new Surface(lines, { topology: lines.topology, sigma, stretch });
+  const report = surface.distanceToPoints(lines.vertexPositions, lines.vertexUv);
+  surface.free();
+  mesh.free();
+  return report;
+}
+
+/** The ridge terrain as a mesh: vertex (i, j) at (i, j, 16 h), two triangles per cell. */
+function ridgeMesh() {
+  const { heights, width: n } = ridgeHeights();
+  const positions = [], faces = [];
+  for (let j = 0; j < n; j++) for (let i = 0; i < n; i++) positions.push(i, j, 16 * heights[j * n + i]);
+  for (let j = 0; j + 1 < n; j++) {
+    for (let i = 0; i + 1 < n; i++) {
+      const a = j * n + i;
+      faces.push([a, a + 1, a + n + 1], [a, a + n + 1, a + n]);
+    }
+  }
+  return { positions, faces };
+}
+
+test("the committed samples are what make-samples.mjs makes, and small", () => {
+  let total = 0;
+  for (const [name, bytes] of Object.entries(samples())) {
+    assert.ok(sampleFile(name).equals(bytes), `www/samples/${name} is stale: run node www/samples/make-samples.mjs`);
+    total += bytes.length;
+  }
+  assert.ok(total < 1e6, `${total} bytes of samples`);
+  // the edge counts the tests below expect, from the shapes' construction
+  assert.equal(edgeKeys(kneeTube().faces).size, 48 * 32 + 2 * 48 * 31);
+  assert.equal(edgeKeys(bumpySphere().faces).size, 30 * 4 ** 3);
+  assert.equal(edgeKeys(ridgeMesh().faces).size, gridEdgeCount(49, 49));
+});
+
+test("meshes in OBJ, PLY, OFF and STL: one line per edge, the parametrization auto picks, the vertex distance", async () => {
+  const { page, errors } = await openViewer("preset=table1&res=48");
+  try {
+    const sphere = bumpySphere();
+    const cases = [
+      { name: "knee-tube.obj", bytes: sampleFile("knee-tube.obj"), format: "OBJ", edges: 48 * 32 + 2 * 48 * 31, param: "cylindrical", topology: "cylinder" },
+      { name: "sphere.ply", bytes: toPly(sphere, { binary: true }), format: "PLY", edges: 30 * 4 ** 3, param: "spherical", topology: "sphere" },
+      { name: "terrain.off", bytes: toOff(ridgeMesh()), format: "OFF", edges: gridEdgeCount(49, 49), param: "planar", topology: "plane" },
+      { name: "bumpy-sphere.stl", bytes: sampleFile("bumpy-sphere.stl"), format: "STL", edges: 30 * 4 ** 3, param: "spherical", topology: "sphere" },
+    ];
+    let previous = null;
+    for (const c of cases) {
+      const v = await openFile(page, c.name, c.bytes);
+      assert.equal(v.error, null, c.name);
+      assert.equal(v.lineCount, c.edges, `${c.name}: a line per undirected edge`);
+      assert.equal(await page.textContent("#r-lines"), String(c.edges));
+      assert.equal(v.state.input.summary.format, c.format);
+      assert.equal(v.state.input.summary.edgeCount, c.edges);
+      assert.equal(v.state.preset, "import");
+      assert.equal(v.parametrization, c.param, c.name);
+      assert.equal(await page.textContent("#param-used"), `auto: ${c.param} (${{ cylinder: "cylinder: u wraps", sphere: "sphere: closed", plane: "plane" }[c.topology]})`);
+      assert.equal(v.state.topology, c.topology);
+      assert.equal(await page.inputValue("#topology"), c.topology);
+      assert.deepEqual(v.grid, [48, 48]);
+      assert.equal(v.coarse, false);
+      // the readout: finite, what the package computes for this file and sigma, shown as percentages
+      const d = v.distance;
+      assert.ok(d && d.sigma === v.state.sigma, `${c.name}: a distance for the sigma on screen`);
+      for (const k of ["rms", "max", "relativeRms", "relativeMax"]) assert.ok(Number.isFinite(d[k]) && d[k] > 0, `${c.name}: ${k} = ${d[k]}`);
+      assert.ok(d.max >= d.rms);
+      const want = referenceDistance(c.bytes, c.name, v.state);
+      assert.equal(d.count, want.count);
+      assert.ok(Math.abs(d.relativeRms - want.relativeRms) <= 1e-5 * want.relativeRms, `${c.name}: ${d.relativeRms} vs ${want.relativeRms}`);
+      assert.ok(Math.abs(d.relativeMax - want.relativeMax) <= 1e-5 * want.relativeMax);
+      const shown = await distanceReadout(page);
+      assert.equal(shown.rms, Number((d.relativeRms * 100).toPrecision(2)) / 100);
+      assert.equal(shown.max, Number((d.relativeMax * 100).toPrecision(2)) / 100);
+      const p = await pixels(page);
+      assertSurface(p, c.name);
+      if (previous) assert.ok(difference(previous, p) > 2, `${c.name} looks different from the file before`);
+      previous = p;
+    }
+    assert.deepEqual(errors, []);
+  } finally {
+    await page.close();
+  }
+});
+
+test("the vertex distance falls as sigma shrinks: smoothing the tube's noise, then following it", async () => {
+  const noise = 0.02; // kneeTube's radial noise, data units
+  const { page, errors } = await openViewer("preset=sample-knee&res=40");
+  try {
+    let v = await viewer(page);
+    assert.equal(v.state.preset, "sample-knee");
+    assert.equal(v.parametrization, "cylindrical");
+    const rms = [];
+    for (const sigma of [0.04, 0.01, 0.003]) {
+      v = await setSigma(page, sigma);
+      const d = v.distance;
+      rms.push(d.rms);
+      assert.deepEqual(await distanceReadout(page), { rms: Number((d.relativeRms * 100).toPrecision(2)) / 100, max: Number((d.relativeMax * 100).toPrecision(2)) / 100 });
+      assert.equal(await page.locator("#r-distance-row.stale").count(), 0, "the readout is for the sigma on screen");
+    }
+    assert.ok(rms[0] > rms[1] && rms[1] > rms[2], `RMS distance at sigma 0.04, 0.01, 0.003: ${rms}`);
+    // at 0.04 the surface runs through the noise (the vertices are about one noise deviation off);
+    // at 0.003 it follows every vertex
+    assert.ok(rms[0] > 0.8 * noise, `sigma 0.04 smooths the noise: RMS ${rms[0]}`);
+    assert.ok(rms[2] < 0.25 * noise, `sigma 0.003 follows the vertices: RMS ${rms[2]}`);
+    // while sigma moves, the readout is marked stale until it is measured again
+    await page.fill("#sigma-value", "0.02");
+    await page.press("#sigma-value", "Enter");
+    await page.waitForFunction(() => window.raglinesViewer.state.sigma === 0.02);
+    assert.equal(await page.locator("#r-distance-row.stale").count(), 1);
+    await page.waitForFunction(() => window.raglinesViewer.distance?.sigma === 0.02);
+    await idle(page);
+    assert.equal(await page.locator("#r-distance-row.stale").count(), 0);
+    assert.deepEqual(errors, []);
+  } finally {
+    await page.close();
+  }
+});
+
+test("the parametrization and edge controls re-derive the lines", async () => {
+  const { page, errors } = await openViewer("preset=sample-sphere&res=32");
+  try {
+    let v = await viewer(page);
+    assert.equal(v.parametrization, "spherical");
+    assert.equal(v.lineCount, 1920);
+    // creases only: fewer lines, all from the same mesh
+    await page.selectOption("#edges", "creases");
+    await page.waitForFunction(() => window.raglinesViewer.state.input.edges === "creases");
+    await idle(page);
+    assert.equal(await page.inputValue("#edges-value"), "15", "creases from 15 degrees by default");
+    await page.waitForFunction(() => window.raglinesViewer.lineCount < 1920);
+    await page.fill("#edges-value", "8");
+    await page.press("#edges-value", "Enter");
+    await page.waitForFunction(() => window.raglinesViewer.state.input.angle === 8);
+    await idle(page);
+    v = await viewer(page);
+    nodePackage();
+    const mesh = InputMesh.read(sampleFile("bumpy-sphere.stl"), "bumpy-sphere.stl");
+    assert.equal(v.lineCount, mesh.lines({ edges: { minDihedral: 8 } }).lineCount);
+    assert.ok(v.lineCount > 0);
+    assert.match(new URL(page.url()).hash, /edges=creases:8/);
+    // a random half
+    await page.selectOption("#edges", "fraction");
+    await page.waitForFunction(() => window.raglinesViewer.state.input.edges === "fraction");
+    await idle(page);
+    v = await viewer(page);
+    assert.equal(v.lineCount, mesh.lines({ edges: { fraction: 0.5, seed: 1 } }).lineCount);
+    assert.ok(Math.abs(v.lineCount - 960) <= 1, `${v.lineCount} of 1920 edges`);
+    await page.selectOption("#edges", "all");
+    await page.waitForFunction(() => window.raglinesViewer.lineCount === 1920);
+    // by hand: cylindrical on the closed sphere
+    await page.selectOption("#parametrization", "cylindrical");
+    await page.waitForFunction(() => window.raglinesViewer.parametrization === "cylindrical");
+    await idle(page);
+    v = await viewer(page);
+    assert.equal(v.state.topology, "cylinder");
+    assert.equal(await page.textContent("#param-used"), "cylinder: u wraps");
+    assert.ok(Number.isFinite(v.distance.relativeRms));
+    // texture coordinates: the STL has none, so the choice is off
+    assert.equal(await page.locator("#parametrization option[value=texcoords]").isDisabled(), true);
+    mesh.free();
+    assert.deepEqual(errors, []);
+  } finally {
+    await page.close();
+  }
+});
+
+test("a truncated OBJ, PLY or STL names the position and keeps the surface on screen", async () => {
+  const { page, errors } = await openViewer("preset=table1&res=40");
+  try {
+    let v = await openFile(page, "knee-tube.obj", sampleFile("knee-tube.obj"));
+    assert.equal(v.lineCount, 4512);
+    const good = await pixels(page);
+    const sphere = bumpySphere();
+    const ply = toPly(sphere, { binary: true }), stl = toStl(sphere), obj = toObj(kneeTube());
+    const objCut = Math.floor(0.8 * obj.length), plyCut = Math.floor(0.7 * ply.length), stlCut = Math.floor(0.6 * stl.length);
+    const headerEnd = ply.indexOf("end_header\n") + "end_header\n".length;
+    const cases = [
+      // the reader stops on the line that the cut leaves incomplete
+      { name: "cut.obj", bytes: obj.subarray(0, objCut), message: `cut.obj: OBJ file, line ${obj.subarray(0, objCut).toString().split("\n").length}:` },
+      // faces are 13 bytes (a count and three ints) after 12 bytes per vertex
+      { name: "cut.ply", bytes: ply.subarray(0, plyCut), message: `cut.ply: PLY file, end of file: the data ends inside face ${Math.floor((plyCut - headerEnd - 12 * 642) / 13)} (1280 declared)` },
+      { name: "cut.stl", bytes: stl.subarray(0, stlCut), message: `cut.stl: STL file, byte 80: binary STL declares 1280 triangles, which take ${stl.length} bytes, but the file has ${stlCut}` },
+    ];
+    for (const c of cases) {
+      v = await openFile(page, c.name, c.bytes);
+      const message = await page.textContent("#message-text");
+      assert.ok(message.startsWith(c.message), `${c.name}: "${message}"`);
+      assert.match(message, /The surface was not changed\.$/);
+      assert.equal(v.lineCount, 4512, `${c.name}: the previous lines stay`);
+      assert.equal(v.state.input.name, "knee-tube.obj");
+      assert.equal(await page.textContent("#r-lines"), "4512");
+      assert.equal(await page.locator("#progress").isHidden(), true);
+      assert.ok(difference(good, await pixels(page)) < 0.5, `${c.name}: the previous surface stays on screen`);
+    }
+    // and the previous mesh still answers its controls
+    await page.selectOption("#edges", "fraction");
+    await page.waitForFunction(() => window.raglinesViewer.lineCount < 4512 && window.raglinesViewer.lineCount > 2000);
+    assert.deepEqual(errors, []);
+  } finally {
+    await page.close();
+  }
+});
+
+test("a 50,000-edge mesh loads in stages with a progress indication while the page keeps answering", async (t) => {
+  // a tube of 125 x 134 vertices: 125 * 134 rings + 2 * 125 * 133 along and diagonal = 50,000 edges
+  const tube = kneeTube({ around: 125, rows: 134, seed: 3 });
+  const bytes = toObj(tube);
+  assert.equal(edgeKeys(tube.faces).size, 50000);
+  const { page, errors } = await openViewer("preset=table1&res=96");
+  try {
+    await page.evaluate(() => {
+      // what a person would see: every progress text shown, frames and a click handled meanwhile
+      const seen = (window.progressSeen = []);
+      const el = document.getElementById("progress");
+      new MutationObserver(() => {
+        if (!el.hidden && seen.at(-1) !== el.textContent) seen.push(el.textContent);
+      }).observe(el, { attributes: true, childList: true, subtree: true, characterData: true });
+      // frames drawn, and how late a 20 ms timer fires: the main thread's longest stall
+      window.frames = [];
+      const tick = (t) => {
+        window.frames.push(t);
+        requestAnimationFrame(tick);
+      };
+      requestAnimationFrame(tick);
+      window.lateness = [];
+      let due = performance.now() + 20;
+      const probe = () => {
+        const now = performance.now();
+        window.lateness.push([now, now - due]);
+        due = now + 20;
+        setTimeout(probe, 20);
+      };
+      setTimeout(probe, 20);
+      window.clicks = [];
+      document.getElementById("wireframe").addEventListener("click", () => window.clicks.push(performance.now()));
+    });
+    const start = await page.evaluate(() => performance.now());
+    await page.setInputFiles("#file", { name: "big-tube.obj", mimeType: "model/obj", buffer: bytes });
+    // a click while the surface is still being made
+    await page.waitForFunction(() => window.progressSeen.length > 0);
+    await page.click("#wireframe");
+    await page.waitForFunction(() => window.raglinesViewer.loads.length > 0 || window.raglinesViewer.error, null, { timeout: 60000 });
+    await idle(page);
+    const v = await viewer(page);
+    assert.equal(v.error, null);
+    assert.equal(v.lineCount, 50000);
+    assert.equal(v.parametrization, "cylindrical");
+    const seen = await page.evaluate(() => window.progressSeen);
+    for (const stage of ["parsing", "lines", "first surface"]) {
+      assert.ok(seen.includes(`big-tube.obj: ${stage}…`), `the progress showed ${stage}: ${JSON.stringify(seen)}`);
+    }
+    assert.equal(await page.locator("#progress").isHidden(), true, "the progress is gone once the surface is there");
+    const [load] = v.loads;
+    const probe = await page.evaluate((start) => {
+      const within = (t) => t >= start && t <= start + window.raglinesViewer.loads[0].fullMs;
+      return {
+        frames: window.frames.filter(within).length,
+        stall: Math.max(...window.lateness.filter(([t]) => within(t)).map(([, late]) => late)),
+        clicks: window.clicks.map((c) => c - start),
+      };
+    }, start);
+    t.diagnostic(`50k edges: read ${load.readMs.toFixed(0)} ms, parse ${load.parseMs.toFixed(0)} ms, lines ${load.linesMs.toFixed(0)} ms, ` +
+      `first (coarse) surface at ${load.firstSurfaceMs.toFixed(0)} ms, full grid at ${load.fullMs.toFixed(0)} ms, vertex distance ${load.distanceMs?.toFixed(0)} ms ` +
+      `(${v.distance.count} of ${v.distance.vertexCount} vertices); ${probe.frames} frames, longest main-thread stall ${probe.stall.toFixed(0)} ms, click handled at ${probe.clicks[0]?.toFixed(0)} ms`);
+    assert.equal(probe.clicks.length, 1, "the click was handled");
+    assert.ok(probe.clicks[0] < load.firstSurfaceMs, "the click was handled before the first surface was there");
+    assert.equal(v.state.wireframe, true, "the click took effect");
+    assert.ok(load.parseMs > 0 && load.linesMs > 0 && load.firstSurfaceMs < load.fullMs, "a coarse grid first, then the full one");
+    assert.ok(probe.frames >= 10, `${probe.frames} frames during the load`);
+    assert.ok(probe.stall < 300, `the main thread stalled for ${probe.stall.toFixed(0)} ms`);
+    // a large mesh's distance is measured on an even sample of its vertices, and says so
+    assert.ok(v.distance.sampled && v.distance.count >= 256 && v.distance.vertexCount === 125 * 134);
+    assert.match(await page.textContent("#r-distance"), new RegExp(`^RMS ≈ [\\d.]+% · max ≥ [\\d.]+% of diagonal \\(${v.distance.count} of 16750 vertices\\)$`));
+    assert.deepEqual(errors, []);
+  } finally {
+    await page.close();
+  }
 });
