@@ -601,12 +601,19 @@ test("the vertex distance falls as sigma shrinks: smoothing the tube's noise, th
     assert.ok(rms[0] > 0.8 * noise, `sigma 0.04 smooths the noise: RMS ${rms[0]}`);
     assert.ok(rms[2] < 0.25 * noise, `sigma 0.003 follows the vertices: RMS ${rms[2]}`);
     // while sigma moves, the readout is marked stale until it is measured again
+    await page.evaluate(() => {
+      const row = document.getElementById("r-distance-row");
+      window.staleSeen = [];
+      new MutationObserver(() => window.staleSeen.push([row.classList.contains("stale"), window.raglinesViewer.distance?.sigma]))
+        .observe(row, { attributes: true, attributeFilter: ["class"] });
+    });
     await page.fill("#sigma-value", "0.02");
     await page.press("#sigma-value", "Enter");
-    await page.waitForFunction(() => window.raglinesViewer.state.sigma === 0.02);
-    assert.equal(await page.locator("#r-distance-row.stale").count(), 1);
     await page.waitForFunction(() => window.raglinesViewer.distance?.sigma === 0.02);
     await idle(page);
+    const seen = await page.evaluate(() => window.staleSeen);
+    assert.deepEqual(seen[0], [true, 0.003], `marked stale while the old distance shows: ${JSON.stringify(seen)}`);
+    assert.deepEqual(seen.at(-1), [false, 0.02]);
     assert.equal(await page.locator("#r-distance-row.stale").count(), 0);
     assert.deepEqual(errors, []);
   } finally {
