@@ -46,6 +46,25 @@ function summary(mesh) {
   };
 }
 
+/**
+ * The pixels with data as points, in depthLines' coordinates (x = column, y = height - 1 - row,
+ * z = depth; u, v = x, y over width - 1, height - 1): the viewer measures how far the fitted
+ * surface is from them as it does for a mesh's vertices.
+ */
+function depthPoints(depth, width, height) {
+  const positions = [], uv = [];
+  for (let row = 0; row < height; row++) {
+    for (let column = 0; column < width; column++) {
+      const d = depth[row * width + column];
+      if (!(d > 0) || !Number.isFinite(d)) continue; // no data
+      const y = height - 1 - row;
+      positions.push(column, y, d);
+      uv.push(column / (width - 1), y / (height - 1));
+    }
+  }
+  return { vertexPositions: Float64Array.from(positions), vertexUv: Float64Array.from(uv) };
+}
+
 /** The lines as a plain object of typed arrays, to be transferred. */
 function plain(lines) {
   return {
@@ -70,6 +89,7 @@ const handlers = {
       const { depth, width, height } = need("readDepthImage")(png, { scale: factor });
       const t1 = performance.now();
       const lines = need("depthLines")(depth, width, height);
+      Object.assign(lines, depthPoints(depth, width, height));
       return {
         mesh: null,
         summary: { kind: "depth", format: "depth PNG", width, height, scale: factor, lineCount: lines.lineCount },

@@ -1,7 +1,8 @@
 // Real-data samples (files in samples/, made by samples/make-samples.mjs): each opens like a
 // dropped file, as `kind` ("mesh", or a PNG read as "height" grid or "depth" map), at a sigma
 // that smooths the noise while it keeps the shape's sharp features.
-// `scale`: z per 16-bit sample value of an image (null: the automatic relief).
+// `scale`: z per 16-bit sample value of an image (null: the automatic relief); `stretch`: the
+// stretch to open with (default: the one on screen).
 
 export const SAMPLES = [
   {
@@ -37,10 +38,11 @@ export const SAMPLES = [
     label: "Depth map of boxes · 16-bit PNG",
     file: "boxes-depth.png",
     kind: "depth",
-    scale: null,
-    sigma: 0.02,
+    scale: 64 / 65535,
+    sigma: 0.004,
+    stretch: 0.1,
     camera: { yaw: -90, pitch: 60, zoom: 0.9 },
-    note: "A synthetic 128 × 96 depth image of two boxes on a floor, as in Fig. 3: its depth discontinuities and creases become straight 3-D lines, u, v from the pixel coordinates.",
+    note: "A synthetic 128 × 96 depth image of two boxes on a floor, as in Fig. 3: its depth discontinuities and creases become straight 3-D lines, u, v from the pixel coordinates; sigma about half a pixel keeps the jumps sharp. The distance is from every pixel to the surface.",
   },
 ];
 

@@ -708,6 +708,9 @@ function lineDataOf(lines, input) {
   return data;
 }
 
+/** About half a pixel keeps a depth map's jumps sharp (and a stretch of 0.1 its lines short). */
+const depthSigma = ({ width }) => Number((0.5 / (width - 1)).toPrecision(2));
+
 /** The diagonal of the bounding box of x, y, z triples. */
 function boxDiagonal(positions) {
   const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
@@ -781,8 +784,8 @@ async function openInput(spec) {
     input,
     mode: o.mode === "height" && data.topology === "plane" ? "height" : "parametric",
     topology: data.topology,
-    sigma: o.sigma ?? spec.sigma ?? suggestedSigma(lines),
-    stretch: o.stretch ?? state.stretch,
+    sigma: o.sigma ?? spec.sigma ?? (spec.kind === "depth" ? depthSigma(opened.summary) : suggestedSigma(lines)),
+    stretch: o.stretch ?? spec.stretch ?? (spec.kind === "depth" ? 0.1 : state.stretch),
     resolution: o.resolution ?? state.resolution,
     lines: o.lines ?? true,
     through: o.through ?? false,
@@ -851,10 +854,14 @@ async function rederive(previous) {
 
 /** Re-reads the open PNG (as the other kind, or with another z scale). */
 async function reopenImage(changes) {
-  const input = state.input;
+  const input = state.input, sample = sampleOf(input.sample);
+  const sameKind = (changes.kind ?? input.kind) === input.kind;
+  // the other kind is another data set: its own sigma and view; a new z scale keeps them
   await openInput({
-    name: input.name, bytes: input.bytes.slice(0), kind: input.kind, scale: input.scale, sample: input.sample,
-    ...changes, overrides: { sigma: state.sigma, camera: state.camera, resolution: state.resolution },
+    name: input.name, bytes: input.bytes.slice(0), kind: input.kind, scale: input.scale,
+    sample: sample?.kind === (changes.kind ?? input.kind) ? input.sample : null,
+    ...changes,
+    overrides: sameKind ? { sigma: state.sigma, stretch: state.stretch, camera: state.camera, resolution: state.resolution } : { resolution: state.resolution },
   });
 }
 
@@ -877,7 +884,7 @@ async function loadSample(id, overrides = {}) {
   }
   return openInput({
     name: sample.file, bytes: sampleBytes.get(id).slice(0), kind: sample.kind, scale: sample.scale ?? undefined,
-    sample: id, sigma: sample.sigma, parametrization: overrides.parametrization, edges: overrides.edges,
+    sample: id, sigma: sample.sigma, stretch: sample.stretch, parametrization: overrides.parametrization, edges: overrides.edges,
     angle: overrides.angle, fraction: overrides.fraction, started, readMs: performance.now() - started, overrides,
   });
 }
@@ -997,6 +1004,7 @@ function updateReadout() {
   // the vertex distance: RMS and max over the input mesh's vertices, relative to its diagonal
   const points = state.data?.points, dist = hook.distance;
   $("r-distance-row").hidden = !points;
+  $("r-distance-label").textContent = state.input?.kind === "depth" ? "pixel distance" : "vertex distance";
   if (points) {
     const current = dist && dist.sigma === state.sigma && dist.stretch === state.stretch && state.mode === "parametric";
     $("r-distance-row").classList.toggle("stale", !current);

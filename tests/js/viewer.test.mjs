@@ -580,7 +580,7 @@ test("meshes in OBJ, PLY, OFF and STL: one line per edge, the parametrization au
   }
 });
 
-test("the vertex distance falls as sigma shrinks: smoothing the tube's noise, then following it", async () => {
+test("the tube's vertex distance falls as sigma shrinks; a truncated OBJ, PLY or STL names the position and keeps the tube", async () => {
   const noise = 0.02; // kneeTube's radial noise, data units
   const { page, errors } = await openViewer("preset=sample-knee&res=40");
   try {
@@ -615,6 +615,37 @@ test("the vertex distance falls as sigma shrinks: smoothing the tube's noise, th
     assert.deepEqual(seen[0], [true, 0.003], `marked stale while the old distance shows: ${JSON.stringify(seen)}`);
     assert.deepEqual(seen.at(-1), [false, 0.02]);
     assert.equal(await page.locator("#r-distance-row.stale").count(), 0);
+
+    // truncated files: the reader's message names the position, and the tube stays
+    v = await viewer(page);
+    assert.equal(v.lineCount, 4512);
+    const good = await pixels(page);
+    const sphere = bumpySphere();
+    const ply = toPly(sphere, { binary: true }), stl = toStl(sphere), obj = toObj(kneeTube());
+    const objCut = Math.floor(0.8 * obj.length), plyCut = Math.floor(0.7 * ply.length), stlCut = Math.floor(0.6 * stl.length);
+    const headerEnd = ply.indexOf("end_header\n") + "end_header\n".length;
+    const cases = [
+      // the reader stops on the line that the cut leaves incomplete
+      { name: "cut.obj", bytes: obj.subarray(0, objCut), message: `cut.obj: OBJ file, line ${obj.subarray(0, objCut).toString().split("\n").length}:` },
+      // faces are 13 bytes (a count and three ints) after 12 bytes per vertex
+      { name: "cut.ply", bytes: ply.subarray(0, plyCut), message: `cut.ply: PLY file, end of file: the data ends inside face ${Math.floor((plyCut - headerEnd - 12 * 642) / 13)} (1280 declared)` },
+      { name: "cut.stl", bytes: stl.subarray(0, stlCut), message: `cut.stl: STL file, byte 80: binary STL declares 1280 triangles, which take ${stl.length} bytes, but the file has ${stlCut}` },
+    ];
+    for (const c of cases) {
+      v = await openFile(page, c.name, c.bytes);
+      const message = await page.textContent("#message-text");
+      assert.ok(message.startsWith(c.message), `${c.name}: "${message}"`);
+      assert.match(message, /The surface was not changed\.$/);
+      assert.equal(v.lineCount, 4512, `${c.name}: the previous lines stay`);
+      assert.equal(v.state.input.name, "knee-tube.obj");
+      assert.equal(v.state.preset, "sample-knee");
+      assert.equal(await page.textContent("#r-lines"), "4512");
+      assert.equal(await page.locator("#progress").isHidden(), true);
+      assert.ok(difference(good, await pixels(page)) < 0.5, `${c.name}: the previous surface stays on screen`);
+    }
+    // and the previous mesh still answers its controls
+    await page.selectOption("#edges", "fraction");
+    await page.waitForFunction(() => window.raglinesViewer.lineCount < 4512 && window.raglinesViewer.lineCount > 2000);
     assert.deepEqual(errors, []);
   } finally {
     await page.close();
@@ -669,49 +700,12 @@ test("the parametrization and edge controls re-derive the lines", async () => {
   }
 });
 
-test("a truncated OBJ, PLY or STL names the position and keeps the surface on screen", async () => {
-  const { page, errors } = await openViewer("preset=table1&res=40");
-  try {
-    let v = await openFile(page, "knee-tube.obj", sampleFile("knee-tube.obj"));
-    assert.equal(v.lineCount, 4512);
-    const good = await pixels(page);
-    const sphere = bumpySphere();
-    const ply = toPly(sphere, { binary: true }), stl = toStl(sphere), obj = toObj(kneeTube());
-    const objCut = Math.floor(0.8 * obj.length), plyCut = Math.floor(0.7 * ply.length), stlCut = Math.floor(0.6 * stl.length);
-    const headerEnd = ply.indexOf("end_header\n") + "end_header\n".length;
-    const cases = [
-      // the reader stops on the line that the cut leaves incomplete
-      { name: "cut.obj", bytes: obj.subarray(0, objCut), message: `cut.obj: OBJ file, line ${obj.subarray(0, objCut).toString().split("\n").length}:` },
-      // faces are 13 bytes (a count and three ints) after 12 bytes per vertex
-      { name: "cut.ply", bytes: ply.subarray(0, plyCut), message: `cut.ply: PLY file, end of file: the data ends inside face ${Math.floor((plyCut - headerEnd - 12 * 642) / 13)} (1280 declared)` },
-      { name: "cut.stl", bytes: stl.subarray(0, stlCut), message: `cut.stl: STL file, byte 80: binary STL declares 1280 triangles, which take ${stl.length} bytes, but the file has ${stlCut}` },
-    ];
-    for (const c of cases) {
-      v = await openFile(page, c.name, c.bytes);
-      const message = await page.textContent("#message-text");
-      assert.ok(message.startsWith(c.message), `${c.name}: "${message}"`);
-      assert.match(message, /The surface was not changed\.$/);
-      assert.equal(v.lineCount, 4512, `${c.name}: the previous lines stay`);
-      assert.equal(v.state.input.name, "knee-tube.obj");
-      assert.equal(await page.textContent("#r-lines"), "4512");
-      assert.equal(await page.locator("#progress").isHidden(), true);
-      assert.ok(difference(good, await pixels(page)) < 0.5, `${c.name}: the previous surface stays on screen`);
-    }
-    // and the previous mesh still answers its controls
-    await page.selectOption("#edges", "fraction");
-    await page.waitForFunction(() => window.raglinesViewer.lineCount < 4512 && window.raglinesViewer.lineCount > 2000);
-    assert.deepEqual(errors, []);
-  } finally {
-    await page.close();
-  }
-});
-
 test("a 50,000-edge mesh loads in stages with a progress indication while the page keeps answering", async (t) => {
   // a tube of 125 x 134 vertices: 125 * 134 rings + 2 * 125 * 133 along and diagonal = 50,000 edges
   const tube = kneeTube({ around: 125, rows: 134, seed: 3 });
   const bytes = toObj(tube);
   assert.equal(edgeKeys(tube.faces).size, 50000);
-  const { page, errors } = await openViewer("preset=table1&res=96");
+  const { page, errors } = await openViewer("preset=table1&res=64");
   try {
     await page.evaluate(() => {
       // what a person would see: every progress text shown, frames and a click handled meanwhile
