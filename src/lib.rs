@@ -21,9 +21,11 @@
 #![warn(missing_docs)]
 
 pub mod culling;
+mod depth;
 mod distance;
 mod edges;
 mod error;
+mod gray_image;
 pub mod grid;
 mod height_field;
 pub mod images;
@@ -42,6 +44,7 @@ mod smoothness;
 pub mod sphere;
 mod sums;
 mod surface;
+mod terrain;
 pub mod tile_kernel;
 pub mod tiles;
 mod topology;
@@ -49,9 +52,11 @@ mod topology;
 #[cfg(target_arch = "wasm32")]
 pub mod bindings;
 
+pub use depth::{detect_depth_lines, DepthLineOptions, DepthMap};
 pub use distance::DistanceReport;
 pub use edges::{mesh_edges, EdgeSelection};
 pub use error::Error;
+pub use gray_image::{GrayImage, MAX_PIXELS};
 pub use grid::{GridRows, Mesh};
 pub use height_field::HeightField;
 pub use lines::{Line, LineArrays, LineGeometry, LineSet};
@@ -63,4 +68,5 @@ pub use parametrize::PlanarDomain;
 pub use sample::Sample;
 pub use smoothness::{Smoothness, DEFAULT_STRETCH};
 pub use surface::{Surface, DEFAULT_TOLERANCE};
+pub use terrain::HeightGrid;
 pub use topology::Topology;
