@@ -28,8 +28,7 @@ function sampleRange(depth) {
  * `relief`: when no scale is given, the height (or depth) range is this fraction of the image's
  * larger side, so an image of any bit depth opens with a sensible shape.
  */
-function autoScale(png, relief) {
-  const { depth, width, height } = need("readDepthImage")(png);
+function autoScale({ depth, width, height }, relief) {
   return (relief * (Math.max(width, height) - 1)) / sampleRange(depth);
 }
 
@@ -84,8 +83,10 @@ const handlers = {
   open({ bytes, name, kind, scale, relief = 0.25 }) {
     const t0 = performance.now();
     const png = new Uint8Array(bytes);
+    // the image's samples (scale 1): its size, and the range the automatic scale spans
+    const image = kind === "mesh" ? null : need("readDepthImage")(png);
     if (kind === "depth") {
-      const factor = scale ?? autoScale(png, relief);
+      const factor = scale ?? autoScale(image, relief);
       const { depth, width, height } = need("readDepthImage")(png, { scale: factor });
       const t1 = performance.now();
       const lines = need("depthLines")(depth, width, height);
@@ -99,7 +100,7 @@ const handlers = {
     }
     let mesh, zScale = null;
     if (kind === "height") {
-      zScale = scale ?? autoScale(png, relief);
+      zScale = scale ?? autoScale(image, relief);
       need("InputMesh.fromHeightImage");
       mesh = raglines.InputMesh.fromHeightImage(png, { zScale });
     } else {
@@ -107,7 +108,8 @@ const handlers = {
     }
     const id = nextId++;
     meshes.set(id, mesh);
-    return { mesh: id, summary: { ...summary(mesh), zScale }, parseMs: performance.now() - t0 };
+    const size = image ? { width: image.width, height: image.height } : {};
+    return { mesh: id, summary: { ...summary(mesh), zScale, ...size }, parseMs: performance.now() - t0 };
   },
 
   /** The lines of open mesh `mesh` (its id) for MeshLineOptions. */

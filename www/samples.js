@@ -41,7 +41,7 @@ export const SAMPLES = [
     scale: 64 / 65535,
     sigma: 0.004,
     stretch: 0.1,
-    camera: { yaw: -90, pitch: 60, zoom: 0.9 },
+    camera: { yaw: 75, pitch: -40, zoom: 0.85 }, // from the sensor's side (depth grows away from it)
     note: "A synthetic 128 × 96 depth image of two boxes on a floor, as in Fig. 3: its depth discontinuities and creases become straight 3-D lines, u, v from the pixel coordinates; sigma about half a pixel keeps the jumps sharp. The distance is from every pixel to the surface.",
   },
 ];

@@ -725,7 +725,7 @@ function boxDiagonal(positions) {
 function describeInput(input, lines) {
   const s = input.summary;
   if (s.kind === "depth") return `${input.name}: a ${s.width} × ${s.height} depth map, ${lines.lineCount} lines along its edges and creases, u, v from the pixels.`;
-  const what = s.format === "heights" ? `a ${s.vertexCount}-vertex height grid` : `${s.format}, ${s.vertexCount} vertices, ${s.faceCount} faces`;
+  const what = s.format === "heights" ? `a ${s.width} × ${s.height} height grid (z ${fmt(s.zScale, 3)} per sample value)` : `${s.format}, ${s.vertexCount} vertices, ${s.faceCount} faces`;
   return `${input.name}: ${what}, ${s.edgeCount} edges${s.closed ? ", closed" : ""}${s.hasTexcoords ? ", with texture coordinates" : ""}.`;
 }
 

@@ -4,7 +4,7 @@ import assert from "node:assert/strict";
 import { mkdirSync, readFileSync } from "node:fs";
 import { join } from "node:path";
 import { after, before, test } from "node:test";
-import { initSync as initPackage, InputMesh, Surface } from "../../pkg/raglines.js";
+import { depthLines, initSync as initPackage, InputMesh, readDepthImage, Surface } from "../../pkg/raglines.js";
 import { formatNumber, parseLineFile } from "../../www/io.js";
 import { bumpySphere, edgeKeys, gridEdgeCount, kneeTube, ridgeHeights, samples, toObj, toOff, toPly, toStl } from "../../www/samples/make-samples.mjs";
 import { demoMounts, serve } from "../../www/serve.mjs";
@@ -494,9 +494,9 @@ async function distanceReadout(page) {
 }
 
 /** The distance the package computes in Node for the same file, lines and smoothness. */
-function referenceDistance(bytes, name, { sigma, stretch }) {
+function referenceDistance(bytes, name, { sigma, stretch }, open = () => InputMesh.read(bytes, name)) {
   nodePackage();
-  const mesh = InputMesh.read(bytes, name);
+  const mesh = open();
   const lines = mesh.lines();
   const surface = new Surface(lines, { topology: lines.topology, sigma, stretch });
   const report = surface.distanceToPoints(lines.vertexPositions, lines.vertexUv);
@@ -573,6 +573,87 @@ test("meshes in OBJ, PLY, OFF and STL: one line per edge, the parametrization au
       assertSurface(p, c.name);
       if (previous) assert.ok(difference(previous, p) > 2, `${c.name} looks different from the file before`);
       previous = p;
+    }
+    assert.deepEqual(errors, []);
+  } finally {
+    await page.close();
+  }
+});
+
+test("a PNG opens as a height grid, or as a depth map by its name or by the switch", async () => {
+  nodePackage();
+  const ridge = sampleFile("ridge.png"), boxes = sampleFile("boxes-depth.png");
+  const { page, errors } = await openViewer("preset=table1&res=48");
+  try {
+    // a height grid: two triangles per pixel cell, planar; z scale automatic (a quarter of the side)
+    let v = await openFile(page, "ridge.png", ridge);
+    assert.equal(v.error, null);
+    assert.equal(v.state.input.kind, "height");
+    assert.equal(await page.locator("input[name=png-as][value=height]").isChecked(), true);
+    assert.equal(v.lineCount, gridEdgeCount(49, 49));
+    assert.equal(v.parametrization, "planar");
+    assert.equal(v.state.topology, "plane");
+    const { depth } = readDepthImage(ridge);
+    const samples = [...depth].filter(Number.isFinite);
+    const autoScale = (0.25 * 48) / (Math.max(...samples) - Math.min(...samples));
+    assert.ok(Math.abs(v.state.input.summary.zScale - autoScale) <= 1e-12 * autoScale);
+    const want = referenceDistance(null, null, v.state, () => InputMesh.fromHeightImage(ridge, { zScale: v.state.input.summary.zScale }));
+    assert.ok(Math.abs(v.distance.relativeRms - want.relativeRms) <= 1e-5 * want.relativeRms, `${v.distance.relativeRms} vs ${want.relativeRms}`);
+    assertSurface(await pixels(page), "ridge.png");
+    // a z scale typed in: the heights follow it
+    await page.fill("#zscale", String(16 / 65535));
+    await page.press("#zscale", "Enter");
+    await page.waitForFunction((z) => window.raglinesViewer.state.input.summary.zScale === z, 16 / 65535);
+    await idle(page);
+    v = await viewer(page);
+    assert.ok(Math.abs(v.state.input.summary.zScale - 16 / 65535) < 1e-15);
+    // the same file as a depth map, by the switch: depthLines' lines, pixel distance
+    await page.check("input[name=png-as][value=depth]");
+    await page.waitForFunction(() => window.raglinesViewer.state.input?.kind === "depth");
+    await idle(page);
+    v = await viewer(page);
+    const ridgeDepth = readDepthImage(ridge, { scale: v.state.input.summary.scale });
+    assert.equal(v.lineCount, depthLines(ridgeDepth.depth, 49, 49).lineCount);
+    assert.equal(await page.textContent("#r-distance-label"), "pixel distance");
+    // a depth map by its name: the boxes, at half a pixel's sigma and stretch 0.1
+    v = await openFile(page, "boxes-depth.png", boxes);
+    assert.equal(v.error, null);
+    assert.equal(v.state.input.kind, "depth");
+    assert.equal(await page.locator("input[name=png-as][value=depth]").isChecked(), true);
+    const map = readDepthImage(boxes, { scale: v.state.input.summary.scale });
+    assert.deepEqual([map.width, map.height], [128, 96]);
+    const lines = depthLines(map.depth, 128, 96);
+    assert.equal(v.lineCount, lines.lineCount);
+    assert.equal(v.state.sigma, Number((0.5 / 127).toPrecision(2)));
+    assert.equal(v.state.stretch, 0.1);
+    assert.equal(v.state.topology, "plane");
+    // every pixel is a data point: the readout is the package's distance over all of them
+    assert.equal(v.distance.count, 128 * 96);
+    const surface = new Surface(lines, { topology: "plane", sigma: v.state.sigma, stretch: 0.1 });
+    const positions = [], uv = [];
+    for (let row = 0; row < 96; row++) {
+      for (let column = 0; column < 128; column++) {
+        positions.push(column, 95 - row, map.depth[row * 128 + column]);
+        uv.push(column / 127, (95 - row) / 95);
+      }
+    }
+    const truth = surface.distanceToPoints(positions, uv);
+    surface.free();
+    assert.ok(Math.abs(v.distance.relativeRms - truth.relativeRms) <= 1e-5 * truth.relativeRms, `${v.distance.relativeRms} vs ${truth.relativeRms}`);
+    assertSurface(await pixels(page), "boxes-depth.png");
+    // a PNG that is not one
+    v = await openFile(page, "broken.png", Buffer.from("not a png at all"));
+    assert.match(await page.textContent("#message-text"), /^broken\.png: .*PNG.*The surface was not changed\.$/);
+    assert.equal(v.lineCount, lines.lineCount);
+    // the samples of both kinds from the menu, at their own sigma, in the link
+    for (const [id, count, sigma] of [["sample-ridge", gridEdgeCount(49, 49), 0.02], ["sample-boxes", lines.lineCount, 0.004]]) {
+      await page.selectOption("#preset", id);
+      await page.waitForFunction((id) => window.raglinesViewer.state.preset === id && window.raglinesViewer.loads.at(-1)?.name.startsWith(id.slice(7)), id);
+      await idle(page);
+      v = await viewer(page);
+      assert.equal(v.lineCount, count, id);
+      assert.equal(v.state.sigma, sigma, id);
+      assert.match(new URL(page.url()).hash, new RegExp(`^#preset=${id}&`));
     }
     assert.deepEqual(errors, []);
   } finally {
