@@ -61,9 +61,10 @@ const hook = {
     return { ...rest, camera: { ...camera, target: [...camera.target] }, lineCount: data?.count ?? 0, input: source };
   },
   /** Resolves when no evaluation is queued or running and the last mesh has been drawn. */
-  idle: () => idle(),
+  /** Resolves when no file, sample or mesh option is being opened or re-derived, and the pump is idle. */
+  idle: () => quiet(),
   loadPreset: (id) => loadPreset(id),
-  loadSample: (id) => loadSample(id),
+  loadSample: (id) => track(loadSample(id)),
 };
 window.raglinesViewer = hook;
 
@@ -300,6 +301,22 @@ function idle() {
     idleWaiters.push(resolve);
     settleIdle();
   });
+}
+
+// Input work (opening a file or sample, re-deriving a mesh's lines) runs before it requests a
+// surface; the test hook's idle waits for it too.
+let inputWork = Promise.resolve();
+function track(promise) {
+  inputWork = Promise.allSettled([inputWork, promise]);
+  return promise;
+}
+async function quiet() {
+  for (;;) {
+    const work = inputWork;
+    await work;
+    await idle();
+    if (work === inputWork && !running && !pending) return;
+  }
 }
 
 /** A slider moved: a coarse grid now, the full one when the hand stops. */
@@ -693,6 +710,7 @@ function endProgress() {
 }
 
 let loadCounter = 0; // a newer load wins over one still running
+const LINES_SHOWN_UP_TO = 20000; // more edges than this hide the surface: they open hidden (L shows them)
 
 /** LineData for lines from the input worker, with the mesh's vertices for the distance. */
 function lineDataOf(lines, input) {
@@ -787,7 +805,7 @@ async function openInput(spec) {
     sigma: o.sigma ?? spec.sigma ?? (spec.kind === "depth" ? depthSigma(opened.summary) : suggestedSigma(lines)),
     stretch: o.stretch ?? spec.stretch ?? (spec.kind === "depth" ? 0.1 : state.stretch),
     resolution: o.resolution ?? state.resolution,
-    lines: o.lines ?? true,
+    lines: o.lines ?? data.count <= LINES_SHOWN_UP_TO,
     through: o.through ?? false,
   });
   for (const key of ["colourBy", "wireframe"]) if (o[key] !== undefined) state[key] = o[key];
@@ -1063,12 +1081,12 @@ function installControls() {
   for (const p of SAMPLES) samples.append(new Option(p.label, p.id));
   select.append(figures, samples);
   select.append(Object.assign(new Option("Imported file", "import"), { disabled: true, id: "preset-import" }));
-  select.addEventListener("change", () => (sampleOf(select.value) ? loadSample(select.value) : loadPreset(select.value)));
+  select.addEventListener("change", () => (sampleOf(select.value) ? track(loadSample(select.value)) : loadPreset(select.value)));
 
   // the input: how a PNG is read, and how a mesh's lines are made
   for (const radio of document.querySelectorAll("input[name=png-as]")) {
     radio.addEventListener("change", () => {
-      if (radio.checked && state.input && radio.value !== state.input.kind) reopenImage({ kind: radio.value, scale: undefined });
+      if (radio.checked && state.input && radio.value !== state.input.kind) track(reopenImage({ kind: radio.value, scale: undefined }));
     });
   }
   $("zscale").addEventListener("change", () => {
@@ -1079,19 +1097,19 @@ function installControls() {
       return;
     }
     clearMessage("input");
-    reopenImage({ scale: text === "" ? undefined : x });
+    track(reopenImage({ scale: text === "" ? undefined : x }));
   });
   $("parametrization").addEventListener("change", () => {
     const input = state.input, previous = { parametrization: input.parametrization };
     input.parametrization = $("parametrization").value;
     syncControls();
-    rederive(previous);
+    track(rederive(previous));
   });
   $("edges").addEventListener("change", () => {
     const input = state.input, previous = { edges: input.edges };
     input.edges = $("edges").value;
     syncControls();
-    rederive(previous);
+    track(rederive(previous));
   });
   $("edges-value").addEventListener("change", () => {
     const input = state.input, box = $("edges-value"), x = Number(box.value.trim());
@@ -1104,7 +1122,7 @@ function installControls() {
     const key = input.edges === "creases" ? "angle" : "fraction", previous = { [key]: input[key] };
     input[key] = x;
     syncControls();
-    rederive(previous);
+    track(rederive(previous));
   });
 
   bindNumber($("sigma"), $("sigma-value"), {
@@ -1167,7 +1185,7 @@ function installControls() {
   $("file").addEventListener("change", async () => {
     const file = $("file").files[0];
     $("file").value = "";
-    if (file) await importFile(file);
+    if (file) await track(importFile(file));
   });
   const stage = $("stage");
   let depth = 0;
@@ -1179,7 +1197,7 @@ function installControls() {
     depth = 0;
     stage.classList.remove("dropping");
     const file = e.dataTransfer.files[0];
-    if (file) importFile(file);
+    if (file) track(importFile(file));
     else showMessage("Drop a line file (.json, .csv), a mesh (.obj, .ply, .off, .stl) or a grayscale .png.", "import");
   });
 

@@ -782,8 +782,10 @@ test("the parametrization and edge controls re-derive the lines", async () => {
 });
 
 test("a 50,000-edge mesh loads in stages with a progress indication while the page keeps answering", async (t) => {
-  // a tube of 125 x 134 vertices: 125 * 134 rings + 2 * 125 * 133 along and diagonal = 50,000 edges
-  const tube = kneeTube({ around: 125, rows: 134, seed: 3 });
+  // a tube of 125 x 134 vertices: 125 * 134 rings + 2 * 125 * 133 along and diagonal = 50,000 edges;
+  // noise 0.005, a sixth of the ring spacing (the sample's is two thirds of its spacing)
+  const noise = 0.005;
+  const tube = kneeTube({ around: 125, rows: 134, noise, seed: 3 });
   const bytes = toObj(tube);
   assert.equal(edgeKeys(tube.faces).size, 50000);
   const { page, errors } = await openViewer("preset=table1&res=64");
@@ -825,6 +827,7 @@ test("a 50,000-edge mesh loads in stages with a progress indication while the pa
     assert.equal(v.error, null);
     assert.equal(v.lineCount, 50000);
     assert.equal(v.parametrization, "cylindrical");
+    assert.equal(v.state.lines, false, "50,000 edges would hide the surface: they open hidden");
     const seen = await page.evaluate(() => window.progressSeen);
     for (const stage of ["parsing", "lines", "first surface"]) {
       assert.ok(seen.includes(`big-tube.obj: ${stage}…`), `the progress showed ${stage}: ${JSON.stringify(seen)}`);
@@ -841,13 +844,15 @@ test("a 50,000-edge mesh loads in stages with a progress indication while the pa
     }, start);
     t.diagnostic(`50k edges: read ${load.readMs.toFixed(0)} ms, parse ${load.parseMs.toFixed(0)} ms, lines ${load.linesMs.toFixed(0)} ms, ` +
       `first (coarse) surface at ${load.firstSurfaceMs.toFixed(0)} ms, full grid at ${load.fullMs.toFixed(0)} ms, vertex distance ${load.distanceMs?.toFixed(0)} ms ` +
-      `(${v.distance.count} of ${v.distance.vertexCount} vertices); ${probe.frames} frames, longest main-thread stall ${probe.stall.toFixed(0)} ms, click handled at ${probe.clicks[0]?.toFixed(0)} ms`);
+      `(${v.distance.count} of ${v.distance.vertexCount} vertices, RMS ${v.distance.rms.toFixed(4)}); ${probe.frames} frames, longest main-thread stall ${probe.stall.toFixed(0)} ms, click handled at ${probe.clicks[0]?.toFixed(0)} ms`);
     assert.equal(probe.clicks.length, 1, "the click was handled");
     assert.ok(probe.clicks[0] < load.firstSurfaceMs, "the click was handled before the first surface was there");
     assert.equal(v.state.wireframe, true, "the click took effect");
     assert.ok(load.parseMs > 0 && load.linesMs > 0 && load.firstSurfaceMs < load.fullMs, "a coarse grid first, then the full one");
     assert.ok(probe.frames >= 10, `${probe.frames} frames during the load`);
     assert.ok(probe.stall < 300, `the main thread stalled for ${probe.stall.toFixed(0)} ms`);
+    // the surface follows the tube: the sampled vertices are within a few noise deviations
+    assert.ok(v.distance.rms < 3 * noise, `vertex distance RMS ${v.distance.rms}`);
     // a large mesh's distance is measured on an even sample of its vertices, and says so
     assert.ok(v.distance.sampled && v.distance.count >= 256 && v.distance.vertexCount === 125 * 134);
     assert.match(await page.textContent("#r-distance"), new RegExp(`^RMS ≈ [\\d.]+% · max ≥ [\\d.]+% of diagonal \\(${v.distance.count} of 16750 vertices\\)$`));
