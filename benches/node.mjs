@@ -1,0 +1,27 @@
+// The browser bench's scenarios in Node (the same V8 as Chromium, without a browser): a quick
+// check between changes. `node benches/node.mjs [name filter] [simd|baseline] [runs]`; reads
+// target/bench/scenarios.json and the package in pkg/ (`make pkg`).
+import { readFileSync } from "node:fs";
+import { join } from "node:path";
+import { fileURLToPath } from "node:url";
+import { initSync, Surface, simdBuild } from "../pkg/raglines_glue.js";
+
+const top = join(fileURLToPath(import.meta.url), "..", "..");
+const [only = "", build = "simd", runs = "10"] = process.argv.slice(2);
+const wasm = build === "simd" ? "raglines_simd_bg.wasm" : "raglines_bg.wasm";
+initSync({ module: readFileSync(join(top, "pkg", wasm)) });
+const scenarios = JSON.parse(readFileSync(join(top, "target", "bench", "scenarios.json"), "utf8"));
+for (const s of scenarios.filter((s) => `${s.name}/${s.sigma}`.includes(only))) {
+  const surface = new Surface({ p0: s.p0, p1: s.p1, uv0: s.uv0, uv1: s.uv1 }, { topology: s.topology, sigma: s.sigma });
+  const first = surface.evaluateGrid(...s.grid);
+  const times = [];
+  for (let k = 0; k < Number(runs); k++) {
+    const t0 = performance.now();
+    surface.evaluateGrid(...s.grid);
+    times.push(performance.now() - t0);
+  }
+  surface.free();
+  times.sort((a, b) => a - b);
+  const ms = times[Math.floor(times.length / 2)];
+  console.log(`${s.name} sigma=${s.sigma.toPrecision(3)} simd=${simdBuild()}: median ${ms.toFixed(2)} ms, min ${times[0].toFixed(2)}, pairs ${first.pairs}`);
+}
