@@ -48,9 +48,31 @@ pub struct Rect {
     pub half: DVec2,
 }
 
+/// The smaller of two numbers that are not NaN. A compare and select: Rust's `f64::min` has
+/// NaN rules wasm's `f64.min` lacks, so in wasm it is a call to a library function.
+#[inline(always)]
+pub(crate) fn lesser(a: f64, b: f64) -> f64 {
+    if b < a {
+        b
+    } else {
+        a
+    }
+}
+
+/// The larger of two numbers that are not NaN (see [`lesser`]).
+#[inline(always)]
+pub(crate) fn greater(a: f64, b: f64) -> f64 {
+    if b > a {
+        b
+    } else {
+        a
+    }
+}
+
 /// Squared distance from 0 to the interval `[c - h, c + h]`.
+#[inline(always)]
 fn gap2(c: f64, h: f64) -> f64 {
-    let d = (c.abs() - h).max(0.0);
+    let d = greater(c.abs() - h, 0.0);
     d * d
 }
 
@@ -69,6 +91,7 @@ impl Rect {
     /// or 9 of them) get the exact bound of the rectangle turned into the line's frame, and all
     /// farther images, at least one period minus the half-size away along a periodic axis, get
     /// a round-Gaussian bound. The upper bound is that of the nearest image.
+    #[inline(always)]
     pub fn bounds(&self, topology: Topology, line: &CullLine) -> (f64, f64) {
         let r = topology.wrap_delta(self.center - line.mid);
         let d = line.dir;
@@ -87,20 +110,20 @@ impl Rect {
         if pu || pv {
             for ku in if pu { -1..=1 } else { 0..=0 } {
                 for kv in if pv { -1..=1 } else { 0..=0 } {
-                    lower = lower.min(near(DVec2::new(ku as f64, kv as f64)));
+                    lower = lesser(lower, near(DVec2::new(ku as f64, kv as f64)));
                 }
             }
             // Every farther image is at least 1.5 periods from the centre along some periodic
             // axis, so at least 1.5 - half away, and E >= distance^2 / (2 sigma_along^2).
             let reach = |periodic: bool, half: f64| {
                 if periodic {
-                    (1.5 - half).max(0.0)
+                    greater(1.5 - half, 0.0)
                 } else {
                     f64::INFINITY
                 }
             };
-            let far = reach(pu, self.half.x).min(reach(pv, self.half.y));
-            lower = lower.min(far * far * line.along.min(line.across));
+            let far = lesser(reach(pu, self.half.x), reach(pv, self.half.y));
+            lower = lesser(lower, far * far * lesser(line.along, line.across));
         }
         (lower - line.ln_weight, upper - line.ln_weight)
     }
@@ -115,8 +138,8 @@ pub fn slack(lines: usize, tolerance: f64, topology: Topology, max_sigma_along: 
 }
 
 /// Keeps the lines of `candidates` that can matter on `rect` (see the module docs), writing
-/// them to `kept` (cleared first), and returns the smallest upper bound. `bounds` is scratch
-/// space, reused between calls.
+/// them to `kept` (cleared first), and returns the smallest upper bound and the line that has
+/// it (`(infinity, 0)` without candidates). `bounds` is scratch space, reused between calls.
 pub fn cull(
     topology: Topology,
     lines: &[CullLine],
@@ -125,13 +148,15 @@ pub fn cull(
     slack: f64,
     bounds: &mut Vec<f64>,
     kept: &mut Vec<u32>,
-) -> f64 {
+) -> (f64, u32) {
     bounds.clear();
-    let mut best_upper = f64::INFINITY;
+    let (mut best_upper, mut best_line) = (f64::INFINITY, 0);
     for &i in candidates {
         let (lower, upper) = rect.bounds(topology, &lines[i as usize]);
         bounds.push(lower);
-        best_upper = best_upper.min(upper);
+        if upper < best_upper {
+            (best_upper, best_line) = (upper, i);
+        }
     }
     let cutoff = best_upper + slack;
     kept.clear();
@@ -142,5 +167,5 @@ pub fn cull(
             .filter(|(_, &lower)| lower <= cutoff)
             .map(|(&i, _)| i),
     );
-    best_upper
+    (best_upper, best_line)
 }

@@ -1,5 +1,6 @@
 //! The anisotropic Gaussian of one line as a quadratic form, and which periodic images of it count.
 
+use crate::culling::greater;
 use crate::{LineGeometry, Smoothness, Topology};
 use glam::DVec2;
 
@@ -77,7 +78,7 @@ pub fn for_each_image(
             // v is fixed; E as a function of x_u is minimal at -Q_uv x_v / Q_uu.
             let center = -form.quv * r0.y / form.quu;
             let floor = 0.5 * r0.y * r0.y * form.det / form.quu;
-            let half = (2.0 * (budget - floor).max(0.0) / form.quu).sqrt();
+            let half = (2.0 * greater(budget - floor, 0.0) / form.quu).sqrt();
             for k in shifts(r0.x, center, half) {
                 visit(DVec2::new(r0.x + k as f64, r0.y));
             }
@@ -89,7 +90,7 @@ pub fn for_each_image(
                 let xu = r0.x + ku as f64;
                 let center = -form.quv * xu / form.qvv;
                 let floor = 0.5 * xu * xu * form.det / form.qvv;
-                let half_v = (2.0 * (budget - floor).max(0.0) / form.qvv).sqrt();
+                let half_v = (2.0 * greater(budget - floor, 0.0) / form.qvv).sqrt();
                 if budget < floor {
                     continue;
                 }

@@ -96,6 +96,10 @@ impl Prepared {
         &self.lines[i]
     }
 
+    pub(crate) fn lines(&self) -> &[PreparedLine] {
+        &self.lines
+    }
+
     /// The number of lines.
     pub fn len(&self) -> usize {
         self.lines.len()

@@ -46,11 +46,11 @@ mod imp {
         pub fn round(self) -> Self {
             F32x4(f32x4_nearest(self.0))
         }
-        /// `2^n` for lanes holding integers in [-126, 127], built in the exponent field.
+        /// `2^-n` for lanes holding integers in [-127, 126], built in the exponent field.
         #[inline(always)]
-        pub fn pow2i(self) -> Self {
+        pub fn pow2i_neg(self) -> Self {
             let n = i32x4_trunc_sat_f32x4(self.0);
-            F32x4(i32x4_shl(i32x4_add(n, i32x4_splat(127)), 23))
+            F32x4(i32x4_shl(i32x4_sub(i32x4_splat(127), n), 23))
         }
         /// Each lane of `self` where `a < b`, else 0.
         #[inline(always)]
@@ -130,12 +130,13 @@ mod imp {
         pub fn round(self) -> Self {
             F32x4(self.0.map(f32::round_ties_even))
         }
-        /// `2^n` for lanes holding integers in [-126, 127], built in the exponent field.
+        /// `2^-n` for lanes holding integers in [-127, 126], built in the exponent field
+        /// (other lanes give some float, as wasm's integer ops would: they wrap).
         #[inline(always)]
-        pub fn pow2i(self) -> Self {
+        pub fn pow2i_neg(self) -> Self {
             F32x4(
                 self.0
-                    .map(|n| f32::from_bits(((n as i32 + 127) as u32) << 23)),
+                    .map(|n| f32::from_bits(127i32.wrapping_sub(n as i32).wrapping_shl(23) as u32)),
             )
         }
         /// Each lane of `self` where `a < b`, else 0.
@@ -181,43 +182,36 @@ pub use imp::F32x4;
 /// Whether this build evaluates with wasm simd128.
 pub const SIMD: bool = cfg!(all(target_arch = "wasm32", target_feature = "simd128"));
 
-/// Below this, `exp(-x)` is flushed to 0 rather than computed into the denormal range (which
-/// wasm cannot flush and runs slowly): `exp(-86)` is about 4.4e-38, above the smallest
-/// normal f32.
-pub const EXP_FLUSH: f32 = 86.0;
+/// At and above this, `2^-x` is flushed to 0 rather than computed into the denormal range
+/// (which wasm cannot flush and runs slowly): `2^-124` is about 4.7e-38, above the smallest
+/// normal f32. In natural units the flush is at `exp(-86)`.
+pub const EXP2_FLUSH: f32 = 124.0;
 
 impl F32x4 {
-    /// `exp(-x)` for `x >= -87`, relative error below 2e-7 (see the tests); exactly 0 for
-    /// `x >= EXP_FLUSH` or NaN.
+    /// `2^-x` for `x >= -127`, relative error below 2e-7 (see the tests); exactly 0 for
+    /// `x >= EXP2_FLUSH`, for infinity and for NaN.
     ///
-    /// `exp(-x) = 2^-n e^-r` with `n = round(x log2(e))` and `r = x - n ln 2` (Cody-Waite: ln 2
-    /// split into a 16-bit head, so `n * head` and the subtraction are exact), `|r| <= ln2 / 2`;
-    /// `e^-r` is its Taylor polynomial of degree 7 (truncation error below
-    /// `(ln2 / 2)^8 / 8! = 5e-9`; the rest is float32 rounding), and `2^-n` is built in the exponent field.
+    /// `2^-x = 2^-n 2^r` with `n = round(x)` and `r = n - x` (exact in float32), `|r| <= 1/2`;
+    /// `2^r` is a degree-5 polynomial fitted for the least relative error over [-1/2, 1/2]
+    /// (1.8e-7 with its float32 coefficients and Horner rounding), and `2^-n` is built in the
+    /// exponent field. The kernels fold `log2(e)` into their coefficients, so that this costs
+    /// neither a multiplication by it nor a Cody-Waite reduction.
     #[inline(always)]
-    pub fn exp_neg(self) -> F32x4 {
-        const LOG2E: f32 = core::f32::consts::LOG2_E;
-        // 0.693145751953125: ln 2 to 16 bits.
-        const LN2_HEAD: f32 = f32::from_bits(0x3f31_7200);
-        const LN2_TAIL: f32 = 1.428_606_8e-6;
-        const C: [f32; 8] = [
-            1.0,
-            -1.0,
-            0.5,
-            -1.0 / 6.0,
-            1.0 / 24.0,
-            -1.0 / 120.0,
-            1.0 / 720.0,
-            -1.0 / 5040.0,
+    pub fn exp2_neg(self) -> F32x4 {
+        const C: [f32; 6] = [
+            1.000_000_1,
+            // 0.693147: fitted, three ulps below ln 2.
+            f32::from_bits(0x3f31_7215),
+            0.240_221_13,
+            0.055_507_135,
+            0.009_675_541,
+            0.001_327_647_2,
         ];
-        let x = self.max(F32x4::splat(-87.0)).min(F32x4::splat(EXP_FLUSH));
-        let n = (x * F32x4::splat(LOG2E)).round();
-        let r = (x - n * F32x4::splat(LN2_HEAD)) - n * F32x4::splat(LN2_TAIL);
-        let mut p = F32x4::splat(C[7]);
-        for &c in C[..7].iter().rev() {
-            p = p * r + F32x4::splat(c);
-        }
-        let n = F32x4::splat(0.0) - n;
-        (p * n.pow2i()).keep_where_lt(self, F32x4::splat(EXP_FLUSH))
+        let n = self.round();
+        let r = n - self;
+        let s = F32x4::splat;
+        let p =
+            ((((s(C[5]) * r + s(C[4])) * r + s(C[3])) * r + s(C[2])) * r + s(C[1])) * r + s(C[0]);
+        (p * n.pow2i_neg()).keep_where_lt(self, s(EXP2_FLUSH))
     }
 }

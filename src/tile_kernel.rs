@@ -9,11 +9,12 @@
 //! of the tile's best line, and partial sums go to float64 every [`FLUSH_TERMS`] terms, so the
 //! float32 sums stay short.
 
-use crate::culling::Rect;
+use crate::culling::{greater, Rect};
 use crate::images::{for_each_image, nearest_offset};
-use crate::kernel::Prepared;
+use crate::kernel::{Prepared, PreparedLine};
 use crate::simd::F32x4;
 use crate::Sample;
+use core::f64::consts::LOG2_E;
 use glam::{DVec2, DVec3};
 
 /// Terms summed in float32 before the partial sums are added to float64 totals.
@@ -33,10 +34,33 @@ const MAX_WIDTH: f64 = 2.0;
 /// The largest spread of exponents across a tile that the float32 sums hold comfortably.
 const MAX_SPREAD: f64 = 20.0;
 
-/// One term (a line, or one periodic image of it) in tile coordinates, float32.
+/// Whether float32 is too coarse for an image whose shifted exponent is `e_c` at the tile
+/// centre and varies by at most `variation` over the tile, on a tile whose best upper bound
+/// is `best_upper`.
+///
+/// The float32 rounding of `a0 + g.d + d^T Q d / 2` is about eps times its magnitude
+/// `|e_c - best_upper| + variation`; that must stay small wherever the term's weight counts:
+/// `magnitude * exp(-above) <= GUARD`, `above` how far its lower bound is above the best.
+/// The exponential is computed only when the cheap bound `exp(above) >= 1 + above + above^2
+/// / 2` does not decide: most terms of a tile at small sigma are far above the best.
+#[inline(always)]
+fn too_coarse(e_c: f64, variation: f64, best_upper: f64) -> bool {
+    let lower = e_c - variation;
+    let magnitude = (e_c - best_upper).abs() + variation;
+    let above = greater(lower - best_upper, 0.0);
+    let weighted = |magnitude: f64| {
+        magnitude > GUARD * (1.0 + above + 0.5 * above * above)
+            && magnitude * (-above).exp() > GUARD
+    };
+    (magnitude > GUARD && weighted(magnitude)) || best_upper - lower > MAX_SPREAD
+}
+
+/// One term (a line, or one periodic image of it) in tile coordinates, float32. The exponent
+/// and its derivatives are in units of ln 2 (multiplied by `log2(e)`), for
+/// [`F32x4::exp2_neg`].
 #[derive(Clone, Copy, Debug, Default)]
 struct Term {
-    /// Exponent at the tile centre, minus the tile's reference.
+    /// Exponent at the tile centre, minus the tile's best upper bound.
     a0: f32,
     /// Gradient of the exponent at the centre.
     gu: f32,
@@ -45,9 +69,13 @@ struct Term {
     quu: f32,
     quv: f32,
     qvv: f32,
+    /// The line's unit direction: the offset along the line is `dir . d`.
+    dir: [f32; 2],
     /// Value at the centre, minus the tile's reference value.
     value: [f32; 3],
-    /// Value per unit of offset along the line, times the direction: `slope * d_u`, `slope * d_v`.
+    /// Value per unit of offset along the line.
+    slope: [f32; 3],
+    /// `slope * d_u` and `slope * d_v`, times `log2(e)` as the exponent's gradient is.
     value_u: [f32; 3],
     value_v: [f32; 3],
 }
@@ -63,14 +91,15 @@ pub struct TileTerms {
 
 impl TileTerms {
     /// Builds the terms of the lines `kept` (as culled for `rect` with cutoff `best_upper +
-    /// slack`) and checks that float32 is exact enough for them. Returns false (and the caller
-    /// uses float64) when it is not. Reuses its buffers.
+    /// slack`, `best_line` the line with that best bound) and checks that float32 is exact
+    /// enough for them. Returns false (and the caller uses float64) when it is not. Reuses its
+    /// buffers.
     pub fn build(
         &mut self,
         prepared: &Prepared,
         kept: &[u32],
         rect: &Rect,
-        best_upper: f64,
+        (best_upper, best_line): (f64, u32),
         slack: f64,
     ) -> bool {
         let topology = prepared.topology();
@@ -82,6 +111,20 @@ impl TileTerms {
             return false;
         }
         let lambda = 1.0 / (prepared.sigma() * prepared.sigma());
+        // The extremes of an image's exponent over the tile, shifted by ln W, from its centre.
+        let range = |line: &PreparedLine, x: DVec2| {
+            let e_c = line.form.at(x) - line.ln_weight;
+            let variation = line.form.gradient(x).length() * h + 0.5 * lambda * h * h;
+            (e_c, variation)
+        };
+        // Fail fast: the line with the best bound is the likeliest to vary too much for
+        // float32, so it is checked before anything is built (the loop checks it again).
+        if let Some(line) = prepared.lines().get(best_line as usize) {
+            let (e_c, variation) = range(line, nearest_offset(topology, rect.center, line.mid));
+            if too_coarse(e_c, variation, best_upper) {
+                return false;
+            }
+        }
         let cutoff = best_upper + slack;
         self.terms.clear();
         self.values.clear();
@@ -97,12 +140,10 @@ impl TileTerms {
             // whose unshifted exponent at the centre exceeds y = C + k sqrt(2 C) + 2.5 k^2,
             // C = cutoff + ln W, stay above the cutoff everywhere
             // (y - k sqrt(2 y) - k^2 / 2 >= C, as sqrt(2 y) <= sqrt(2 C) + 2 k).
-            let c = (cutoff + line.ln_weight).max(0.0);
+            let c = greater(cutoff + line.ln_weight, 0.0);
             let y = c + k * (2.0 * c).sqrt() + 2.5 * k * k;
-            for_each_image(topology, &form, r0, (y - form.at(r0)).max(0.0), |x| {
-                let e_c = form.at(x) - line.ln_weight;
-                let g = form.gradient(x);
-                let variation = g.length() * h + 0.5 * lambda * h * h;
+            for_each_image(topology, &form, r0, greater(y - form.at(r0), 0.0), |x| {
+                let (e_c, variation) = range(line, x);
                 let lower = e_c - variation;
                 if lower > cutoff {
                     return;
@@ -111,26 +152,25 @@ impl TileTerms {
                 if best.is_none_or(|(upper, _)| e_c + variation < upper) {
                     best = Some((e_c + variation, value));
                 }
-                // The float32 rounding of a0 + g.d + d^T Q d / 2 is about eps times this
-                // magnitude; it must stay small wherever the term's weight counts.
-                let magnitude = (e_c - best_upper).abs() + variation;
-                let above = (lower - best_upper).max(0.0);
-                if (magnitude > GUARD && magnitude * (-above).exp() > GUARD)
-                    || best_upper - lower > MAX_SPREAD
-                {
+                if too_coarse(e_c, variation, best_upper) {
                     ok = false;
                 }
+                let g = form.gradient(x);
                 self.values.push(value);
+                let scaled = |x: f64| (x * LOG2_E) as f32;
+                let scaled3 = |x: DVec3| (x * LOG2_E).as_vec3().to_array();
                 self.terms.push(Term {
-                    a0: (e_c - best_upper) as f32,
-                    gu: g.x as f32,
-                    gv: g.y as f32,
-                    quu: form.quu as f32,
-                    quv: form.quv as f32,
-                    qvv: form.qvv as f32,
+                    a0: scaled(e_c - best_upper),
+                    gu: scaled(g.x),
+                    gv: scaled(g.y),
+                    quu: scaled(form.quu),
+                    quv: scaled(form.quv),
+                    qvv: scaled(form.qvv),
+                    dir: line.dir.as_vec2().to_array(),
                     value: [0.0; 3],
-                    value_u: (line.slope * line.dir.x).as_vec3().to_array(),
-                    value_v: (line.slope * line.dir.y).as_vec3().to_array(),
+                    slope: line.slope.as_vec3().to_array(),
+                    value_u: scaled3(line.slope * line.dir.x),
+                    value_v: scaled3(line.slope * line.dir.y),
                 });
             });
             if !ok {
@@ -149,6 +189,8 @@ impl TileTerms {
     }
 
     /// Evaluates the samples `(us[i], vs[j])` of the tile and calls `visit(i, j, sample)`.
+    /// The samples go four to a vector in row-major order across rows, so that a 2 x 2 tile
+    /// fills one vector.
     pub fn evaluate(
         &self,
         us: &[f64],
@@ -157,50 +199,44 @@ impl TileTerms {
         j0: usize,
         mut visit: impl FnMut(usize, usize, Sample),
     ) {
-        for (j, &v) in vs.iter().enumerate() {
-            for start in (0..us.len()).step_by(4) {
-                let lane = |k: usize| us[(start + k).min(us.len() - 1)];
-                let du = F32x4::from_array([0, 1, 2, 3].map(|k| (lane(k) - self.center.x) as f32));
-                let dv = F32x4::splat((v - self.center.y) as f32);
-                let samples = self.sum(du, dv);
-                for (k, sample) in samples.into_iter().enumerate().take(us.len() - start) {
-                    visit(i0 + start + k, j0 + j, sample);
-                }
+        let (width, count) = (us.len(), us.len() * vs.len());
+        let next = |(i, j): (usize, usize)| {
+            if i + 1 < width {
+                (i + 1, j)
+            } else {
+                (0, j + 1)
+            }
+        };
+        let mut first = (0, 0);
+        for start in (0..count).step_by(4) {
+            // Lanes past the last sample repeat it.
+            let mut lanes = [first; 4];
+            for k in 1..4 {
+                lanes[k] = if start + k < count {
+                    next(lanes[k - 1])
+                } else {
+                    lanes[k - 1]
+                };
+            }
+            first = next(lanes[3]);
+            let du = F32x4::from_array(lanes.map(|(i, _)| (us[i] - self.center.x) as f32));
+            let dv = F32x4::from_array(lanes.map(|(_, j)| (vs[j] - self.center.y) as f32));
+            let samples = self.sum(du, dv);
+            for (&(i, j), sample) in lanes.iter().zip(samples).take(count - start) {
+                visit(i0 + i, j0 + j, sample);
             }
         }
     }
 
     /// The four samples at offsets `(du, dv)` from the centre.
     fn sum(&self, du: F32x4, dv: F32x4) -> [Sample; 4] {
-        let mut total = Totals::default();
-        for chunk in self.terms.chunks(FLUSH_TERMS) {
-            let mut part = Partial::zero();
-            let (du2, dudv, dv2) = (du * du, du * dv, dv * dv);
-            let half = F32x4::splat(0.5);
-            for t in chunk {
-                let s = F32x4::splat;
-                let e = s(t.a0)
-                    + s(t.gu) * du
-                    + s(t.gv) * dv
-                    + half * (s(t.quu) * du2 + s(t.qvv) * dv2)
-                    + s(t.quv) * dudv;
-                let w = e.exp_neg();
-                let eu = s(t.gu) + s(t.quu) * du + s(t.quv) * dv;
-                let ev = s(t.gv) + s(t.quv) * du + s(t.qvv) * dv;
-                let (weu, wev) = (w * eu, w * ev);
-                part.weight = part.weight + w;
-                part.grad[0] = part.grad[0] + weu;
-                part.grad[1] = part.grad[1] + wev;
-                for c in 0..3 {
-                    let value = s(t.value[c]) + s(t.value_u[c]) * du + s(t.value_v[c]) * dv;
-                    part.value[c] = part.value[c] + w * value;
-                    part.value_grad[0][c] =
-                        part.value_grad[0][c] + (w * s(t.value_u[c]) - value * weu);
-                    part.value_grad[1][c] =
-                        part.value_grad[1][c] + (w * s(t.value_v[c]) - value * wev);
-                }
-            }
-            total.add(&part);
+        let mut chunks = self.terms.chunks(FLUSH_TERMS);
+        let first = chunks
+            .next()
+            .map_or_else(Partial::zero, |c| Partial::sum(c, du, dv));
+        let mut total = Totals::from(&first);
+        for chunk in chunks {
+            total.add(&Partial::sum(chunk, du, dv));
         }
         total.finish(self.reference_value)
     }
@@ -224,10 +260,37 @@ impl Partial {
             value_grad: [[z; 3]; 2],
         }
     }
+
+    /// The sums of `terms` at the four samples at offsets `(du, dv)` from the tile centre.
+    #[inline(always)]
+    fn sum(terms: &[Term], du: F32x4, dv: F32x4) -> Self {
+        let mut part = Partial::zero();
+        let half = F32x4::splat(0.5);
+        for t in terms {
+            let s = F32x4::splat;
+            // The exponent's gradient at the sample, and the exponent from it:
+            // a0 + g.d + d^T Q d / 2 = a0 + (d . (g + Q d) + d . g) / 2.
+            let eu = s(t.gu) + s(t.quu) * du + s(t.quv) * dv;
+            let ev = s(t.gv) + s(t.quv) * du + s(t.qvv) * dv;
+            let e = s(t.a0) + half * (du * (eu + s(t.gu)) + dv * (ev + s(t.gv)));
+            let w = e.exp2_neg();
+            let along = s(t.dir[0]) * du + s(t.dir[1]) * dv;
+            let (weu, wev) = (w * eu, w * ev);
+            part.weight = part.weight + w;
+            part.grad[0] = part.grad[0] + weu;
+            part.grad[1] = part.grad[1] + wev;
+            for c in 0..3 {
+                let value = s(t.value[c]) + s(t.slope[c]) * along;
+                part.value[c] = part.value[c] + w * value;
+                part.value_grad[0][c] = part.value_grad[0][c] + (w * s(t.value_u[c]) - value * weu);
+                part.value_grad[1][c] = part.value_grad[1][c] + (w * s(t.value_v[c]) - value * wev);
+            }
+        }
+        part
+    }
 }
 
 /// Float64 totals per lane.
-#[derive(Default)]
 struct Totals {
     weight: [f64; 4],
     value: [DVec3; 4],
@@ -236,34 +299,43 @@ struct Totals {
 }
 
 impl Totals {
-    fn add(&mut self, p: &Partial) {
+    /// The float64 sums of one [`Partial`].
+    fn from(p: &Partial) -> Self {
         let lanes = |x: F32x4| x.to_array().map(f64::from);
         let vec3 = |x: &[F32x4; 3]| {
             let [a, b, c] = x.map(lanes);
             [0, 1, 2, 3].map(|k| DVec3::new(a[k], b[k], c[k]))
         };
-        let w = lanes(p.weight);
         let (gu, gv) = (lanes(p.grad[0]), lanes(p.grad[1]));
-        let value = vec3(&p.value);
-        let vu = vec3(&p.value_grad[0]);
-        let vv = vec3(&p.value_grad[1]);
-        for k in 0..4 {
-            self.weight[k] += w[k];
-            self.value[k] += value[k];
-            self.grad[k] += DVec2::new(gu[k], gv[k]);
-            self.value_grad[0][k] += vu[k];
-            self.value_grad[1][k] += vv[k];
+        Totals {
+            weight: lanes(p.weight),
+            value: vec3(&p.value),
+            grad: [0, 1, 2, 3].map(|k| DVec2::new(gu[k], gv[k])),
+            value_grad: [vec3(&p.value_grad[0]), vec3(&p.value_grad[1])],
         }
     }
 
+    fn add(&mut self, p: &Partial) {
+        let more = Totals::from(p);
+        for k in 0..4 {
+            self.weight[k] += more.weight[k];
+            self.value[k] += more.value[k];
+            self.grad[k] += more.grad[k];
+            self.value_grad[0][k] += more.value_grad[0][k];
+            self.value_grad[1][k] += more.value_grad[1][k];
+        }
+    }
+
+    /// The samples: the sums' ratios, with the derivatives back from units of ln 2.
     fn finish(&self, reference: DVec3) -> [Sample; 4] {
         [0, 1, 2, 3].map(|k| {
             let w = self.weight[k];
             let relative = self.value[k] / w;
+            let scale = 1.0 / (w * LOG2_E);
             Sample {
                 position: reference + relative,
-                du: (self.value_grad[0][k] + relative * self.grad[k].x) / w,
-                dv: (self.value_grad[1][k] + relative * self.grad[k].y) / w,
+                du: (self.value_grad[0][k] + relative * self.grad[k].x) * scale,
+                dv: (self.value_grad[1][k] + relative * self.grad[k].y) * scale,
             }
         })
     }

@@ -6,7 +6,7 @@
 //! nothing is lost between levels, and a tile keeps the same lines whatever the levels above
 //! it). With tolerance 0 every sample sums every line: the exact global sum.
 
-use crate::culling::{cull, slack, Rect};
+use crate::culling::{cull, greater, lesser, slack, Rect};
 use crate::kernel::Prepared;
 use crate::tile_kernel::TileTerms;
 use crate::Sample;
@@ -165,7 +165,7 @@ impl Walk<'_> {
         Rect::spanning(DVec2::new(u_min, v_min), DVec2::new(u_max, v_max))
     }
 
-    fn cull(&mut self, candidates: &[u32], rect: &Rect, kept: &mut Vec<u32>) -> f64 {
+    fn cull(&mut self, candidates: &[u32], rect: &Rect, kept: &mut Vec<u32>) -> (f64, u32) {
         let lines = self.prepared.cull_lines();
         cull(
             self.prepared.topology(),
@@ -191,12 +191,16 @@ impl Walk<'_> {
     ) {
         let rect = self.rect(is.start, is.end, js.start, js.end);
         let mut kept = take(&mut self.kept[level]);
-        let best = self.cull(candidates, &rect, &mut kept);
+        let (best_upper, best_line) = self.cull(candidates, &rect, &mut kept);
         let samples = is.len() * js.len();
         if self.kernel == Kernel::Auto
-            && self
-                .terms
-                .build(self.prepared, &kept, &rect, best, self.slack)
+            && self.terms.build(
+                self.prepared,
+                &kept,
+                &rect,
+                (best_upper, best_line),
+                self.slack,
+            )
         {
             self.stats.tiles_f32 += 1;
             self.stats.pairs += (samples * kept.len()) as u64;
@@ -252,6 +256,6 @@ fn range(values: &[f64]) -> (f64, f64) {
     values
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
-            (lo.min(x), hi.max(x))
+            (lesser(lo, x), greater(hi, x))
         })
 }

@@ -6,7 +6,7 @@ mod common;
 use common::*;
 use glam::{DVec2, DVec3};
 use raglines::kernel::Prepared;
-use raglines::simd::{F32x4, EXP_FLUSH};
+use raglines::simd::{F32x4, EXP2_FLUSH};
 use raglines::tiles::{self, Kernel};
 use raglines::{grid, reference, Smoothness, Topology};
 
@@ -14,26 +14,35 @@ use raglines::{grid, reference, Smoothness, Topology};
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 tests! {
-    fn exp_neg_has_relative_error_below_2e_7_and_no_denormals() {
+    fn exp2_neg_has_relative_error_below_2e_7_and_no_denormals() {
         let mut worst: f64 = 0.0;
-        let mut x = -20.0f32;
-        while x < 90.0 {
-            let lanes = [x, x + 0.0013, x + 0.0057, x + 0.0091];
-            let got = F32x4::from_array(lanes).exp_neg().to_array();
-            for (k, &xk) in lanes.iter().enumerate() {
-                let exact = (-(xk as f64)).exp();
-                if xk >= EXP_FLUSH {
-                    assert_eq!(got[k], 0.0, "exp(-{xk}) is flushed to 0");
-                } else {
-                    assert!(got[k].is_normal(), "exp(-{xk}) = {} is not a normal float", got[k]);
-                    worst = worst.max(((got[k] as f64) - exact).abs() / exact);
-                }
-            }
+        // A fine sweep of [-1, 1] (every reduction r, both roundings of n), then a coarser one
+        // down to the flush and past it.
+        let mut xs: Vec<f32> = (-(1 << 20)..=(1 << 20)).map(|k| k as f32 / (1 << 20) as f32).collect();
+        let mut x = -30.0f32;
+        while x < 130.0 {
+            xs.extend([x, x + 0.0013, x + 0.0057, x + 0.0091]);
             x += 0.0173;
         }
-        assert!(worst < 2e-7, "worst relative error {worst:e}");
-        let special = F32x4::from_array([f32::NAN, f32::INFINITY, 1e30, 0.0]).exp_neg().to_array();
-        assert_eq!(special, [0.0, 0.0, 0.0, 1.0]);
+        xs.extend([EXP2_FLUSH, f32::from_bits(EXP2_FLUSH.to_bits() - 1), 0.5, -0.5, 123.5, -29.5]);
+        for lanes in xs.chunks_exact(4) {
+            let got = F32x4::from_array([lanes[0], lanes[1], lanes[2], lanes[3]]).exp2_neg().to_array();
+            for (k, &xk) in lanes.iter().enumerate() {
+                let exact = (-(xk as f64)).exp2();
+                if xk >= EXP2_FLUSH {
+                    assert_eq!(got[k], 0.0, "2^-{xk} is flushed to 0");
+                } else {
+                    assert!(got[k].is_normal(), "2^-{xk} = {} is not a normal float", got[k]);
+                    let error = ((got[k] as f64) - exact).abs() / exact;
+                    assert!(error < 2e-7, "2^-{xk}: relative error {error:e}");
+                    worst = worst.max(error);
+                }
+            }
+        }
+        assert!(worst > 0.0 && worst < 2e-7, "worst relative error {worst:e}");
+        let special = F32x4::from_array([f32::NAN, f32::INFINITY, 1e30, 0.0]).exp2_neg().to_array();
+        assert_eq!(special[..3], [0.0, 0.0, 0.0]);
+        assert!((special[3] - 1.0).abs() <= 2e-7, "2^0 = {}", special[3]);
     }
 
     fn the_float32_kernel_matches_the_reference_where_it_runs() {
