@@ -10,6 +10,7 @@
 
 use crate::culling::CullLine;
 use crate::images::{for_each_image, nearest_offset, Exponent};
+use crate::tile_kernel::LineTerm;
 use crate::{LineSet, Sample, Smoothness, Topology};
 use glam::{DVec2, DVec3};
 
@@ -35,6 +36,7 @@ pub(crate) struct PreparedLine {
 pub struct Prepared {
     topology: Topology,
     lines: Vec<PreparedLine>,
+    line_terms: Vec<LineTerm>,
     cull: Vec<CullLine>,
     max_sigma_along: f64,
     sigma: f64,
@@ -72,9 +74,10 @@ impl Prepared {
                 mid_point: g.mid_point,
                 slope: g.slope(),
             })
-            .collect();
+            .collect::<Vec<_>>();
         Prepared {
             topology: lines.topology(),
+            line_terms: lines_prepared.iter().map(LineTerm::new).collect(),
             lines: lines_prepared,
             cull,
             max_sigma_along,
@@ -98,6 +101,11 @@ impl Prepared {
 
     pub(crate) fn lines(&self) -> &[PreparedLine] {
         &self.lines
+    }
+
+    /// The float32 kernel's per-line coefficients of line `i`.
+    pub(crate) fn line_term(&self, i: usize) -> LineTerm {
+        self.line_terms[i]
     }
 
     /// The number of lines.

@@ -13,7 +13,7 @@ use crate::culling::{greater, Rect};
 use crate::images::{for_each_image, nearest_offset};
 use crate::kernel::{Prepared, PreparedLine};
 use crate::simd::F32x4;
-use crate::Sample;
+use crate::{Sample, Topology};
 use core::f64::consts::LOG2_E;
 use glam::{DVec2, DVec3};
 
@@ -55,6 +55,38 @@ fn too_coarse(e_c: f64, variation: f64, best_upper: f64) -> bool {
     (magnitude > GUARD && weighted(magnitude)) || best_upper - lower > MAX_SPREAD
 }
 
+/// The float32 coefficients of a line that do not depend on the tile, in units of ln 2 where
+/// they multiply the exponent (see [`Term`]): prepared once per sigma.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct LineTerm {
+    /// The quadratic form.
+    quu: f32,
+    quv: f32,
+    qvv: f32,
+    /// The line's unit direction: the offset along the line is `dir . d`.
+    dir: [f32; 2],
+    /// Value per unit of offset along the line.
+    slope: [f32; 3],
+    /// `slope * d_u` and `slope * d_v`, times `log2(e)` as the exponent's gradient is.
+    value_u: [f32; 3],
+    value_v: [f32; 3],
+}
+
+impl LineTerm {
+    pub(crate) fn new(line: &PreparedLine) -> Self {
+        let form = line.form;
+        LineTerm {
+            quu: (form.quu * LOG2_E) as f32,
+            quv: (form.quv * LOG2_E) as f32,
+            qvv: (form.qvv * LOG2_E) as f32,
+            dir: line.dir.as_vec2().to_array(),
+            slope: line.slope.as_vec3().to_array(),
+            value_u: (line.slope * (line.dir.x * LOG2_E)).as_vec3().to_array(),
+            value_v: (line.slope * (line.dir.y * LOG2_E)).as_vec3().to_array(),
+        }
+    }
+}
+
 /// One term (a line, or one periodic image of it) in tile coordinates, float32. The exponent
 /// and its derivatives are in units of ln 2 (multiplied by `log2(e)`), for
 /// [`F32x4::exp2_neg`].
@@ -65,26 +97,16 @@ struct Term {
     /// Gradient of the exponent at the centre.
     gu: f32,
     gv: f32,
-    /// The quadratic form.
-    quu: f32,
-    quv: f32,
-    qvv: f32,
-    /// The line's unit direction: the offset along the line is `dir . d`.
-    dir: [f32; 2],
     /// Value at the centre, minus the tile's reference value.
     value: [f32; 3],
-    /// Value per unit of offset along the line.
-    slope: [f32; 3],
-    /// `slope * d_u` and `slope * d_v`, times `log2(e)` as the exponent's gradient is.
-    value_u: [f32; 3],
-    value_v: [f32; 3],
+    /// The rest, the same on every tile.
+    line: LineTerm,
 }
 
 /// The terms of one tile, ready for the float32 kernel.
 #[derive(Debug, Default)]
 pub struct TileTerms {
     terms: Vec<Term>,
-    values: Vec<DVec3>,
     center: DVec2,
     reference_value: DVec3,
 }
@@ -127,65 +149,58 @@ impl TileTerms {
         }
         let cutoff = best_upper + slack;
         self.terms.clear();
-        self.values.clear();
         self.center = rect.center;
-        let mut best: Option<(f64, DVec3)> = None;
+        // Values relative to the best line's (its nearest image), differenced in float64.
+        let Some(best) = prepared.lines().get(best_line as usize) else {
+            return false;
+        };
+        let reference = best.mid_point
+            + best.slope * nearest_offset(topology, rect.center, best.mid).dot(best.dir);
+        self.reference_value = reference;
+        let terms = &mut self.terms;
+        // Adds the term of line i's image at offset x if it can matter; false if float32 is
+        // too coarse for it.
+        let mut add = |i: usize, x: DVec2| {
+            let line = prepared.line(i);
+            let (e_c, variation) = range(line, x);
+            if e_c - variation > cutoff {
+                return true;
+            }
+            let g = line.form.gradient(x);
+            let value = line.mid_point + line.slope * x.dot(line.dir) - reference;
+            terms.push(Term {
+                a0: ((e_c - best_upper) * LOG2_E) as f32,
+                gu: (g.x * LOG2_E) as f32,
+                gv: (g.y * LOG2_E) as f32,
+                value: value.as_vec3().to_array(),
+                line: prepared.line_term(i),
+            });
+            !too_coarse(e_c, variation, best_upper)
+        };
         let mut ok = true;
         for &i in kept {
             let line = prepared.line(i as usize);
-            let form = line.form;
             let r0 = nearest_offset(topology, rect.center, line.mid);
-            // Over the tile an image's exponent drops at most |g| h + lambda h^2 / 2 with
-            // |g| <= sqrt(2 lambda E), that is k sqrt(2 E) + k^2 / 2 for h = k sigma; so images
-            // whose unshifted exponent at the centre exceeds y = C + k sqrt(2 C) + 2.5 k^2,
-            // C = cutoff + ln W, stay above the cutoff everywhere
-            // (y - k sqrt(2 y) - k^2 / 2 >= C, as sqrt(2 y) <= sqrt(2 C) + 2 k).
-            let c = greater(cutoff + line.ln_weight, 0.0);
-            let y = c + k * (2.0 * c).sqrt() + 2.5 * k * k;
-            for_each_image(topology, &form, r0, greater(y - form.at(r0), 0.0), |x| {
-                let (e_c, variation) = range(line, x);
-                let lower = e_c - variation;
-                if lower > cutoff {
-                    return;
-                }
-                let value = line.mid_point + line.slope * x.dot(line.dir);
-                if best.is_none_or(|(upper, _)| e_c + variation < upper) {
-                    best = Some((e_c + variation, value));
-                }
-                if too_coarse(e_c, variation, best_upper) {
-                    ok = false;
-                }
-                let g = form.gradient(x);
-                self.values.push(value);
-                let scaled = |x: f64| (x * LOG2_E) as f32;
-                let scaled3 = |x: DVec3| (x * LOG2_E).as_vec3().to_array();
-                self.terms.push(Term {
-                    a0: scaled(e_c - best_upper),
-                    gu: scaled(g.x),
-                    gv: scaled(g.y),
-                    quu: scaled(form.quu),
-                    quv: scaled(form.quv),
-                    qvv: scaled(form.qvv),
-                    dir: line.dir.as_vec2().to_array(),
-                    value: [0.0; 3],
-                    slope: line.slope.as_vec3().to_array(),
-                    value_u: scaled3(line.slope * line.dir.x),
-                    value_v: scaled3(line.slope * line.dir.y),
+            if topology == Topology::Plane {
+                ok &= add(i as usize, r0);
+            } else {
+                // Over the tile an image's exponent drops at most |g| h + lambda h^2 / 2 with
+                // |g| <= sqrt(2 lambda E), that is k sqrt(2 E) + k^2 / 2 for h = k sigma; so
+                // images whose unshifted exponent at the centre exceeds y = C + k sqrt(2 C) +
+                // 2.5 k^2, C = cutoff + ln W, stay above the cutoff everywhere
+                // (y - k sqrt(2 y) - k^2 / 2 >= C, as sqrt(2 y) <= sqrt(2 C) + 2 k).
+                let form = line.form;
+                let c = greater(cutoff + line.ln_weight, 0.0);
+                let y = c + k * (2.0 * c).sqrt() + 2.5 * k * k;
+                for_each_image(topology, &form, r0, greater(y - form.at(r0), 0.0), |x| {
+                    ok &= add(i as usize, x)
                 });
-            });
+            }
             if !ok {
                 return false;
             }
         }
-        let Some((_, reference)) = best else {
-            return false;
-        };
-        self.reference_value = reference;
-        // Values relative to the best line's, differenced in float64.
-        for (term, value) in self.terms.iter_mut().zip(&self.values) {
-            term.value = (*value - reference).as_vec3().to_array();
-        }
-        true
+        !self.terms.is_empty()
     }
 
     /// Evaluates the samples `(us[i], vs[j])` of the tile and calls `visit(i, j, sample)`.
@@ -270,20 +285,21 @@ impl Partial {
             let s = F32x4::splat;
             // The exponent's gradient at the sample, and the exponent from it:
             // a0 + g.d + d^T Q d / 2 = a0 + (d . (g + Q d) + d . g) / 2.
-            let eu = s(t.gu) + s(t.quu) * du + s(t.quv) * dv;
-            let ev = s(t.gv) + s(t.quv) * du + s(t.qvv) * dv;
+            let l = &t.line;
+            let eu = s(t.gu) + s(l.quu) * du + s(l.quv) * dv;
+            let ev = s(t.gv) + s(l.quv) * du + s(l.qvv) * dv;
             let e = s(t.a0) + half * (du * (eu + s(t.gu)) + dv * (ev + s(t.gv)));
             let w = e.exp2_neg();
-            let along = s(t.dir[0]) * du + s(t.dir[1]) * dv;
+            let along = s(l.dir[0]) * du + s(l.dir[1]) * dv;
             let (weu, wev) = (w * eu, w * ev);
             part.weight = part.weight + w;
             part.grad[0] = part.grad[0] + weu;
             part.grad[1] = part.grad[1] + wev;
             for c in 0..3 {
-                let value = s(t.value[c]) + s(t.slope[c]) * along;
+                let value = s(t.value[c]) + s(l.slope[c]) * along;
                 part.value[c] = part.value[c] + w * value;
-                part.value_grad[0][c] = part.value_grad[0][c] + (w * s(t.value_u[c]) - value * weu);
-                part.value_grad[1][c] = part.value_grad[1][c] + (w * s(t.value_v[c]) - value * wev);
+                part.value_grad[0][c] = part.value_grad[0][c] + (w * s(l.value_u[c]) - value * weu);
+                part.value_grad[1][c] = part.value_grad[1][c] + (w * s(l.value_v[c]) - value * wev);
             }
         }
         part
