@@ -85,6 +85,23 @@ impl Rect {
         }
     }
 
+    /// [`Rect::bounds`] on the plane, where there are no images.
+    #[inline(always)]
+    pub fn plane_bounds(&self, line: &CullLine) -> (f64, f64) {
+        let r = self.center - line.mid;
+        let d = line.dir;
+        let (du, dv) = (d.x.abs(), d.y.abs());
+        let ha = self.half.x * du + self.half.y * dv;
+        let hb = self.half.x * dv + self.half.y * du;
+        let a0 = (r.x * d.x + r.y * d.y).abs();
+        let b0 = (r.x * d.y - r.y * d.x).abs();
+        let (far_a, far_b) = (a0 + ha, b0 + hb);
+        let (near_a, near_b) = (greater(a0 - ha, 0.0), greater(b0 - hb, 0.0));
+        let upper = far_a * far_a * line.along + far_b * far_b * line.across;
+        let lower = near_a * near_a * line.along + near_b * near_b * line.across;
+        (lower - line.ln_weight, upper - line.ln_weight)
+    }
+
     /// `(lower, upper)` bounds of a line's shifted exponent `E - ln W` over the rectangle.
     ///
     /// The lower bound holds for every periodic image: the images next to the nearest one (3
@@ -149,23 +166,51 @@ pub fn cull(
     bounds: &mut Vec<f64>,
     kept: &mut Vec<u32>,
 ) -> (f64, u32) {
+    if topology == Topology::Plane {
+        cull_with(lines, candidates, slack, bounds, kept, |line| {
+            rect.plane_bounds(line)
+        })
+    } else {
+        cull_with(lines, candidates, slack, bounds, kept, |line| {
+            rect.bounds(topology, line)
+        })
+    }
+}
+
+/// [`cull`] with the bounds `bound` (one loop per topology). A line is written to `kept` with
+/// its lower bound when that is within `slack` of the best upper bound so far, and the few so
+/// written are filtered again against the final best: the same lines as filtering all of them
+/// once, in the same order.
+#[inline(always)]
+fn cull_with(
+    lines: &[CullLine],
+    candidates: &[u32],
+    slack: f64,
+    bounds: &mut Vec<f64>,
+    kept: &mut Vec<u32>,
+    bound: impl Fn(&CullLine) -> (f64, f64),
+) -> (f64, u32) {
     bounds.clear();
+    kept.clear();
     let (mut best_upper, mut best_line) = (f64::INFINITY, 0);
     for &i in candidates {
-        let (lower, upper) = rect.bounds(topology, &lines[i as usize]);
-        bounds.push(lower);
+        let (lower, upper) = bound(&lines[i as usize]);
         if upper < best_upper {
             (best_upper, best_line) = (upper, i);
         }
+        if lower <= best_upper + slack {
+            bounds.push(lower);
+            kept.push(i);
+        }
     }
     let cutoff = best_upper + slack;
-    kept.clear();
-    kept.extend(
-        candidates
-            .iter()
-            .zip(bounds.iter())
-            .filter(|(_, &lower)| lower <= cutoff)
-            .map(|(&i, _)| i),
-    );
+    let mut write = 0;
+    for read in 0..kept.len() {
+        if bounds[read] <= cutoff {
+            kept[write] = kept[read];
+            write += 1;
+        }
+    }
+    kept.truncate(write);
     (best_upper, best_line)
 }

@@ -75,6 +75,10 @@ tests! {
                 let lo = rng.vec2(0.0, 0.9);
                 let rect = Rect::spanning(lo, lo + rng.vec2(0.0, 0.1));
                 let (lower, upper) = rect.bounds(topology, &cull);
+                if topology == Topology::Plane {
+                    // The plane's own loop computes the same numbers.
+                    assert_eq!(rect.plane_bounds(&cull), (lower, upper));
+                }
                 let r_center = nearest_offset(topology, rect.center, g.mid);
                 for _ in 0..20 {
                     let q = rect.center + (rng.vec2(-1.0, 1.0) * rect.half);
