@@ -98,17 +98,15 @@ pub fn axis(n: usize, periodic: bool) -> impl Iterator<Item = f64> + Clone {
 pub fn triangles(nu: usize, nv: usize, topology: Topology) -> Vec<u32> {
     let quads_u = if topology.periodic_u() { nu } else { nu - 1 };
     let quads_v = if topology.periodic_v() { nv } else { nv - 1 };
-    let index = |i: usize, j: usize| ((j % nv) * nu + (i % nu)) as u32;
-    let mut indices = Vec::with_capacity(quads_u * quads_v * 6);
-    for j in 0..quads_v {
-        for i in 0..quads_u {
-            let (a, b, c, d) = (
-                index(i, j),
-                index(i + 1, j),
-                index(i + 1, j + 1),
-                index(i, j + 1),
-            );
-            indices.extend_from_slice(&[a, b, c, a, c, d]);
+    let mut indices = vec![0; quads_u * quads_v * 6];
+    // The next row or column, wrapped on periodic axes (no division per index).
+    let next = |k: usize, n: usize| if k + 1 == n { 0 } else { k + 1 };
+    for (j, row) in indices.chunks_exact_mut(quads_u * 6).enumerate() {
+        let (this, above) = ((j * nu) as u32, (next(j, nv) * nu) as u32);
+        for (i, quad) in row.chunks_exact_mut(6).enumerate() {
+            let (left, right) = (i as u32, next(i, nu) as u32);
+            let (a, b, c, d) = (this + left, this + right, above + right, above + left);
+            quad.copy_from_slice(&[a, b, c, a, c, d]);
         }
     }
     indices
