@@ -82,6 +82,14 @@ mod imp {
             F32x4(f32x4_mul(self.0, o.0))
         }
     }
+
+    impl core::ops::Div for F32x4 {
+        type Output = F32x4;
+        #[inline(always)]
+        fn div(self, o: F32x4) -> F32x4 {
+            F32x4(f32x4_div(self.0, o.0))
+        }
+    }
 }
 
 #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
@@ -173,6 +181,14 @@ mod imp {
         #[inline(always)]
         fn mul(self, o: F32x4) -> F32x4 {
             self.map2(o, |a, b| a * b)
+        }
+    }
+
+    impl core::ops::Div for F32x4 {
+        type Output = F32x4;
+        #[inline(always)]
+        fn div(self, o: F32x4) -> F32x4 {
+            self.map2(o, |a, b| a / b)
         }
     }
 }

@@ -245,6 +245,9 @@ impl TileTerms {
 
     /// The four samples at offsets `(du, dv)` from the centre.
     fn sum(&self, du: F32x4, dv: F32x4) -> [Sample; 4] {
+        if self.terms.len() <= FLUSH_TERMS {
+            return Partial::sum(&self.terms, du, dv).finish(self.reference_value);
+        }
         let mut chunks = self.terms.chunks(FLUSH_TERMS);
         let first = chunks
             .next()
@@ -274,6 +277,31 @@ impl Partial {
             grad: [z; 2],
             value_grad: [[z; 3]; 2],
         }
+    }
+
+    /// The samples from sums of at most [`FLUSH_TERMS`] terms, finished in float32 vectors:
+    /// the ratios round once more in float32, far below what the sums' own rounding (and the
+    /// exponents', see [`GUARD`]) already holds; values are relative to `reference`, so the
+    /// quotient rule's two parts do not cancel from large magnitudes.
+    #[inline(always)]
+    fn finish(&self, reference: DVec3) -> [Sample; 4] {
+        let inverse = F32x4::splat(1.0) / self.weight;
+        let relative = self.value.map(|x| x * inverse);
+        let scale = inverse * F32x4::splat(core::f32::consts::LN_2);
+        let derivative = |axis: usize| {
+            [0, 1, 2].map(|c| {
+                ((self.value_grad[axis][c] + relative[c] * self.grad[axis]) * scale).to_array()
+            })
+        };
+        let (relative, du, dv) = (relative.map(F32x4::to_array), derivative(0), derivative(1));
+        let lane = |x: &[[f32; 4]; 3], k: usize| {
+            DVec3::new(x[0][k].into(), x[1][k].into(), x[2][k].into())
+        };
+        [0, 1, 2, 3].map(|k| Sample {
+            position: reference + lane(&relative, k),
+            du: lane(&du, k),
+            dv: lane(&dv, k),
+        })
     }
 
     /// The sums of `terms` at the four samples at offsets `(du, dv)` from the tile centre.
