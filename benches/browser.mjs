@@ -8,6 +8,10 @@ import { launchChromium, top } from "../tests/js/helpers.mjs";
 import { serve } from "../www/serve.mjs";
 
 const RUNS = 10;
+// Untimed runs first, for this long (at least one run): V8 compiles wasm with its baseline
+// tier first and optimizes hot functions in the background, so the first grids of a fresh
+// page measure the compiler, not the code (Table 1 measured 20 ms cold, under 4 warm).
+const WARMUP_MS = 500;
 // Above this many pairs the exact sum is timed on a coarser grid (as natively) and reported
 // per pair.
 const EXACT_PAIRS_LIMIT = 3e8;
@@ -34,10 +38,12 @@ async function page(wasm) {
 async function time(p, s, tolerance) {
   let [nu, nv] = s.grid;
   if (tolerance === 0) while (nu * nv * s.n > EXACT_PAIRS_LIMIT) [nu, nv] = [nu / 2, nv / 2];
-  return p.evaluate(async ({ s, nu, nv, tolerance, runs }) => {
+  return p.evaluate(async ({ s, nu, nv, tolerance, runs, warmup }) => {
     const { Surface } = window.raglines;
     const surface = new Surface({ p0: s.p0, p1: s.p1, uv0: s.uv0, uv1: s.uv1 }, { topology: s.topology, sigma: s.sigma, tolerance });
     const first = surface.evaluateGrid(nu, nv);
+    const warm = performance.now();
+    while (performance.now() - warm < warmup) surface.evaluateGrid(nu, nv);
     const times = [];
     for (let k = 0; k < runs; k++) {
       const t0 = performance.now();
@@ -47,7 +53,7 @@ async function time(p, s, tolerance) {
     surface.free();
     times.sort((a, b) => a - b);
     return { ms: times[Math.floor(runs / 2)], pairs: first.pairs, grid: [nu, nv], simd: window.raglines.simd };
-  }, { s, nu, nv, tolerance, runs: RUNS });
+  }, { s, nu, nv, tolerance, runs: RUNS, warmup: WARMUP_MS });
 }
 
 const builds = [["simd", "raglines_simd_bg.wasm", 1e-9], ["baseline", "raglines_bg.wasm", 1e-9], ["exact", "raglines_simd_bg.wasm", 0]];
@@ -65,11 +71,13 @@ for (const [build, wasm, tolerance] of builds.filter(([b]) => (process.env.BENCH
 const dense = scenarios.find((s) => s.name === "random-1000" && s.sigma === 0.1);
 for (const workers of dense ? [1, 2] : []) {
   const p = await page("raglines_simd_bg.wasm");
-  const r = await p.evaluate(async ({ s, workers, runs }) => {
+  const r = await p.evaluate(async ({ s, workers, runs, warmup }) => {
     const { SurfaceWorkers } = await import("/pkg/workers.js");
     const pool = await SurfaceWorkers.create({ workers, wasm: "/pkg/raglines_simd_bg.wasm" });
     await pool.setSurface({ p0: s.p0, p1: s.p1, uv0: s.uv0, uv1: s.uv1 }, { topology: s.topology, sigma: s.sigma });
     const first = await pool.evaluateGrid(...s.grid);
+    const warm = performance.now();
+    while (performance.now() - warm < warmup) await pool.evaluateGrid(...s.grid);
     const times = [];
     for (let k = 0; k < runs; k++) {
       const t0 = performance.now();
@@ -79,7 +87,7 @@ for (const workers of dense ? [1, 2] : []) {
     pool.terminate();
     times.sort((a, b) => a - b);
     return { ms: times[Math.floor(runs / 2)], pairs: first.pairs, grid: s.grid, simd: pool.simd };
-  }, { s: dense, workers, runs: RUNS });
+  }, { s: dense, workers, runs: RUNS, warmup: WARMUP_MS });
   results.push({ scenario: dense.name, n: dense.n, sigma: dense.sigma, build: "simd", threads: workers, workers: true, ...r });
   console.error(`simd ${workers} worker(s): ${r.ms.toFixed(2)} ms`);
   await p.close();
