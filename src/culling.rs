@@ -48,9 +48,31 @@ pub struct Rect {
     pub half: DVec2,
 }
 
+/// The smaller of two numbers that are not NaN. A compare and select: Rust's `f64::min` has
+/// NaN rules wasm's `f64.min` lacks, so in wasm it is a call to a library function.
+#[inline(always)]
+pub(crate) fn lesser(a: f64, b: f64) -> f64 {
+    if b < a {
+        b
+    } else {
+        a
+    }
+}
+
+/// The larger of two numbers that are not NaN (see [`lesser`]).
+#[inline(always)]
+pub(crate) fn greater(a: f64, b: f64) -> f64 {
+    if b > a {
+        b
+    } else {
+        a
+    }
+}
+
 /// Squared distance from 0 to the interval `[c - h, c + h]`.
+#[inline(always)]
 fn gap2(c: f64, h: f64) -> f64 {
-    let d = (c.abs() - h).max(0.0);
+    let d = greater(c.abs() - h, 0.0);
     d * d
 }
 
@@ -63,12 +85,30 @@ impl Rect {
         }
     }
 
+    /// [`Rect::bounds`] on the plane, where there are no images.
+    #[inline(always)]
+    pub fn plane_bounds(&self, line: &CullLine) -> (f64, f64) {
+        let r = self.center - line.mid;
+        let d = line.dir;
+        let (du, dv) = (d.x.abs(), d.y.abs());
+        let ha = self.half.x * du + self.half.y * dv;
+        let hb = self.half.x * dv + self.half.y * du;
+        let a0 = (r.x * d.x + r.y * d.y).abs();
+        let b0 = (r.x * d.y - r.y * d.x).abs();
+        let (far_a, far_b) = (a0 + ha, b0 + hb);
+        let (near_a, near_b) = (greater(a0 - ha, 0.0), greater(b0 - hb, 0.0));
+        let upper = far_a * far_a * line.along + far_b * far_b * line.across;
+        let lower = near_a * near_a * line.along + near_b * near_b * line.across;
+        (lower - line.ln_weight, upper - line.ln_weight)
+    }
+
     /// `(lower, upper)` bounds of a line's shifted exponent `E - ln W` over the rectangle.
     ///
     /// The lower bound holds for every periodic image: the images next to the nearest one (3
     /// or 9 of them) get the exact bound of the rectangle turned into the line's frame, and all
     /// farther images, at least one period minus the half-size away along a periodic axis, get
     /// a round-Gaussian bound. The upper bound is that of the nearest image.
+    #[inline(always)]
     pub fn bounds(&self, topology: Topology, line: &CullLine) -> (f64, f64) {
         let r = topology.wrap_delta(self.center - line.mid);
         let d = line.dir;
@@ -87,20 +127,20 @@ impl Rect {
         if pu || pv {
             for ku in if pu { -1..=1 } else { 0..=0 } {
                 for kv in if pv { -1..=1 } else { 0..=0 } {
-                    lower = lower.min(near(DVec2::new(ku as f64, kv as f64)));
+                    lower = lesser(lower, near(DVec2::new(ku as f64, kv as f64)));
                 }
             }
             // Every farther image is at least 1.5 periods from the centre along some periodic
             // axis, so at least 1.5 - half away, and E >= distance^2 / (2 sigma_along^2).
             let reach = |periodic: bool, half: f64| {
                 if periodic {
-                    (1.5 - half).max(0.0)
+                    greater(1.5 - half, 0.0)
                 } else {
                     f64::INFINITY
                 }
             };
-            let far = reach(pu, self.half.x).min(reach(pv, self.half.y));
-            lower = lower.min(far * far * line.along.min(line.across));
+            let far = lesser(reach(pu, self.half.x), reach(pv, self.half.y));
+            lower = lesser(lower, far * far * lesser(line.along, line.across));
         }
         (lower - line.ln_weight, upper - line.ln_weight)
     }
@@ -115,8 +155,8 @@ pub fn slack(lines: usize, tolerance: f64, topology: Topology, max_sigma_along: 
 }
 
 /// Keeps the lines of `candidates` that can matter on `rect` (see the module docs), writing
-/// them to `kept` (cleared first), and returns the smallest upper bound. `bounds` is scratch
-/// space, reused between calls.
+/// them to `kept` (cleared first), and returns the smallest upper bound and the line that has
+/// it (`(infinity, 0)` without candidates). `bounds` is scratch space, reused between calls.
 pub fn cull(
     topology: Topology,
     lines: &[CullLine],
@@ -125,22 +165,52 @@ pub fn cull(
     slack: f64,
     bounds: &mut Vec<f64>,
     kept: &mut Vec<u32>,
-) -> f64 {
+) -> (f64, u32) {
+    if topology == Topology::Plane {
+        cull_with(lines, candidates, slack, bounds, kept, |line| {
+            rect.plane_bounds(line)
+        })
+    } else {
+        cull_with(lines, candidates, slack, bounds, kept, |line| {
+            rect.bounds(topology, line)
+        })
+    }
+}
+
+/// [`cull`] with the bounds `bound` (one loop per topology). A line is written to `kept` with
+/// its lower bound when that is within `slack` of the best upper bound so far, and the few so
+/// written are filtered again against the final best: the same lines as filtering all of them
+/// once, in the same order.
+#[inline(always)]
+fn cull_with(
+    lines: &[CullLine],
+    candidates: &[u32],
+    slack: f64,
+    bounds: &mut Vec<f64>,
+    kept: &mut Vec<u32>,
+    bound: impl Fn(&CullLine) -> (f64, f64),
+) -> (f64, u32) {
     bounds.clear();
-    let mut best_upper = f64::INFINITY;
+    kept.clear();
+    let (mut best_upper, mut best_line) = (f64::INFINITY, 0);
     for &i in candidates {
-        let (lower, upper) = rect.bounds(topology, &lines[i as usize]);
-        bounds.push(lower);
-        best_upper = best_upper.min(upper);
+        let (lower, upper) = bound(&lines[i as usize]);
+        if upper < best_upper {
+            (best_upper, best_line) = (upper, i);
+        }
+        if lower <= best_upper + slack {
+            bounds.push(lower);
+            kept.push(i);
+        }
     }
     let cutoff = best_upper + slack;
-    kept.clear();
-    kept.extend(
-        candidates
-            .iter()
-            .zip(bounds.iter())
-            .filter(|(_, &lower)| lower <= cutoff)
-            .map(|(&i, _)| i),
-    );
-    best_upper
+    let mut write = 0;
+    for read in 0..kept.len() {
+        if bounds[read] <= cutoff {
+            kept[write] = kept[read];
+            write += 1;
+        }
+    }
+    kept.truncate(write);
+    (best_upper, best_line)
 }
