@@ -81,6 +81,16 @@ fn parse_error(position: String, message: String) -> Error {
 }
 
 fn decode(cursor: &mut Cursor<&[u8]>, file_len: usize) -> Result<GrayImage, Failure> {
+    // The declared size is checked from the header's bytes before the decoder sees it: on a
+    // 32-bit target (wasm) the decoder's own buffer arithmetic would refuse a huge image first,
+    // with a less telling message.
+    let bytes = cursor.get_ref();
+    if bytes.len() >= 24 && &bytes[12..16] == b"IHDR" {
+        let word = |at: usize| {
+            u32::from_be_bytes([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]])
+        };
+        check_pixels(word(16) as usize, word(20) as usize)?;
+    }
     let mut reader = png::Decoder::new(cursor).read_info()?;
     let info = reader.info();
     let (width, height) = (info.width as usize, info.height as usize);
@@ -98,13 +108,8 @@ fn decode(cursor: &mut Cursor<&[u8]>, file_len: usize) -> Result<GrayImage, Fail
             ))
         }
     };
-    let pixels = width.saturating_mul(height);
-    if pixels > MAX_PIXELS {
-        return Err(Failure::Refused(
-            SIZE_AT.into(),
-            format!("{width} x {height} pixels is more than the {MAX_PIXELS} this reader accepts"),
-        ));
-    }
+    check_pixels(width, height)?;
+    let pixels = width * height;
     let channels = if has_alpha { 2 } else { 1 };
     let row_bytes = (width * channels * bit_depth as usize).div_ceil(8);
     if height.saturating_mul(row_bytes + 1) > file_len.saturating_mul(MAX_DEFLATE_RATIO) {
@@ -151,6 +156,16 @@ fn decode(cursor: &mut Cursor<&[u8]>, file_len: usize) -> Result<GrayImage, Fail
 
 /// Where the header's fields sit in a PNG file: after the 8-byte signature and the IHDR
 /// chunk's length and type come width (byte 16), height, bit depth and colour type (byte 25).
+fn check_pixels(width: usize, height: usize) -> Result<(), Failure> {
+    if width.saturating_mul(height) > MAX_PIXELS {
+        return Err(Failure::Refused(
+            SIZE_AT.into(),
+            format!("{width} x {height} pixels is more than the {MAX_PIXELS} this reader accepts"),
+        ));
+    }
+    Ok(())
+}
+
 const SIZE_AT: &str = "byte 16 (IHDR width and height)";
 const COLOUR_TYPE_AT: &str = "byte 25 (IHDR colour type)";
 
