@@ -182,13 +182,13 @@ pub fn cull(
 /// written are filtered again against the final best: the same lines as filtering all of them
 /// once, in the same order.
 #[inline(always)]
-fn cull_with(
-    lines: &[CullLine],
+pub(crate) fn cull_with<L>(
+    lines: &[L],
     candidates: &[u32],
     slack: f64,
     bounds: &mut Vec<f64>,
     kept: &mut Vec<u32>,
-    bound: impl Fn(&CullLine) -> (f64, f64),
+    bound: impl Fn(&L) -> (f64, f64),
 ) -> (f64, u32) {
     bounds.clear();
     kept.clear();

@@ -22,6 +22,7 @@
 //! poles, where `dF/du` itself vanishes, and oriented so that `du x dv` points the way
 //! `dF/du x dF/dv` does everywhere else.
 
+use crate::culling::cull_with;
 use crate::points::cells;
 use crate::sums::{OnlineSums, Term};
 use crate::{LineSet, Sample, Smoothness, Topology};
@@ -338,7 +339,7 @@ impl SphereKernel {
     /// Keeps in `kept` the lines of `candidates` that can matter on `ball`: a line goes when
     /// its lower bound exceeds the best upper bound by more than `slack` (`ln(N /
     /// tolerance)`), so what goes weighs less than `tolerance` of the best line at every
-    /// point of the ball, all together.
+    /// point of the ball, all together (the rule of [`crate::culling`]).
     fn cull(
         &self,
         candidates: &[u32],
@@ -347,21 +348,8 @@ impl SphereKernel {
         bounds: &mut Vec<f64>,
         kept: &mut Vec<u32>,
     ) {
-        bounds.clear();
-        let mut best_upper = f64::INFINITY;
-        for &i in candidates {
-            let (lower, upper) = self.lines[i as usize].bounds(ball.center, ball.radius);
-            bounds.push(lower);
-            best_upper = best_upper.min(upper);
-        }
-        let cutoff = best_upper + slack;
-        kept.clear();
-        kept.extend(
-            candidates
-                .iter()
-                .zip(bounds.iter())
-                .filter(|(_, &lower)| lower <= cutoff)
-                .map(|(&i, _)| i),
-        );
+        cull_with(&self.lines, candidates, slack, bounds, kept, |line| {
+            line.bounds(ball.center, ball.radius)
+        });
     }
 }
