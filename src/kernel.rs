@@ -10,6 +10,7 @@
 
 use crate::culling::CullLine;
 use crate::images::{for_each_image, nearest_offset, Exponent};
+use crate::sums::{OnlineSums, Term};
 use crate::tile_kernel::LineTerm;
 use crate::{LineSet, Sample, Smoothness, Topology};
 use glam::{DVec2, DVec3};
@@ -131,7 +132,7 @@ impl Prepared {
     /// The surface and its analytic derivatives at parameter point `q`: the exact global sum
     /// over every line.
     pub fn evaluate(&self, q: DVec2) -> Sample {
-        let mut sums = Sums::default();
+        let mut sums = OnlineSums::default();
         for line in &self.lines {
             self.add_line(&mut sums, line, q);
         }
@@ -141,78 +142,35 @@ impl Prepared {
     /// [`Prepared::evaluate`] over the lines `subset` only (indices into the line set), as
     /// culling leaves them.
     pub fn evaluate_subset(&self, q: DVec2, subset: &[u32]) -> Sample {
-        let mut sums = Sums::default();
+        let mut sums = OnlineSums::default();
         for &i in subset {
             self.add_line(&mut sums, &self.lines[i as usize], q);
         }
         sums.finish()
     }
 
-    fn add_line(&self, sums: &mut Sums, line: &PreparedLine, q: DVec2) {
+    fn add_line(&self, sums: &mut OnlineSums, line: &PreparedLine, q: DVec2) {
         let r0 = nearest_offset(self.topology, q, line.mid);
         if self.topology == Topology::Plane {
-            sums.add(line, r0);
+            sums.add(&line.term(r0));
         } else {
             for_each_image(self.topology, &line.form, r0, KERNEL_SLACK, |r| {
-                sums.add(line, r)
+                sums.add(&line.term(r))
             });
         }
     }
 }
 
-/// The running sums of one sample, all relative to `exp(-shift)`.
-struct Sums {
-    /// The smallest exponent seen so far.
-    shift: f64,
-    weight: f64,
-    value: DVec3,
-    /// `sum w dE/du`, `sum w dE/dv`.
-    exponent_grad: DVec2,
-    /// `sum w (dv/du - v dE/du)` and the same for v.
-    value_grad: [DVec3; 2],
-}
-
-impl Default for Sums {
-    fn default() -> Self {
-        Sums {
-            shift: f64::INFINITY,
-            weight: 0.0,
-            value: DVec3::ZERO,
-            exponent_grad: DVec2::ZERO,
-            value_grad: [DVec3::ZERO; 2],
-        }
-    }
-}
-
-impl Sums {
-    fn add(&mut self, line: &PreparedLine, r: DVec2) {
-        let exponent = line.form.at(r) - line.ln_weight;
-        if exponent < self.shift {
-            // A new largest term: rescale what was summed so far (0 on the first term).
-            let scale = (exponent - self.shift).exp();
-            self.weight *= scale;
-            self.value *= scale;
-            self.exponent_grad *= scale;
-            self.value_grad[0] *= scale;
-            self.value_grad[1] *= scale;
-            self.shift = exponent;
-        }
-        let w = (self.shift - exponent).exp();
-        let value = line.mid_point + line.slope * r.dot(line.dir);
-        let grad = line.form.gradient(r);
-        self.weight += w;
-        self.value += value * w;
-        self.exponent_grad += grad * w;
-        self.value_grad[0] += (line.slope * line.dir.x - value * grad.x) * w;
-        self.value_grad[1] += (line.slope * line.dir.y - value * grad.y) * w;
-    }
-
-    fn finish(self) -> Sample {
-        let position = self.value / self.weight;
-        Sample {
-            position,
-            du: (self.value_grad[0] + position * self.exponent_grad.x) / self.weight,
-            dv: (self.value_grad[1] + position * self.exponent_grad.y) / self.weight,
+impl PreparedLine {
+    /// The line's term at offset `r` from its midpoint (one periodic image).
+    #[inline(always)]
+    fn term(&self, r: DVec2) -> Term {
+        let value = self.mid_point + self.slope * r.dot(self.dir);
+        Term {
+            exponent: self.form.at(r) - self.ln_weight,
+            value,
+            value_grad: [self.slope * self.dir.x, self.slope * self.dir.y],
+            exponent_grad: self.form.gradient(r),
         }
     }
 }
