@@ -570,6 +570,27 @@ tests! {
             &format!("byte {}", data_start + 16),
             "vertex 1: y is NaN; coordinates must be finite",
         );
+        // An element of no properties holds no data however many rows it declares: read at
+        // once, in ASCII and binary alike (it once looped over all 9e18 of them).
+        for format in ["ascii", "binary_little_endian"] {
+            let header = format!(
+                "ply\nformat {format} 1.0\nelement junk 9000000000000000000\nelement vertex 3\n\
+                 property float x\nproperty float y\nproperty float z\nelement face 1\n\
+                 property list uchar uint vertex_indices\nend_header\n"
+            );
+            let mut bytes = header.into_bytes();
+            if format == "ascii" {
+                bytes.extend_from_slice(b"0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+            } else {
+                for p in [[0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]] {
+                    p.iter().for_each(|c| bytes.extend_from_slice(&c.to_le_bytes()));
+                }
+                bytes.push(3);
+                (0..3u32).for_each(|i| bytes.extend_from_slice(&i.to_le_bytes()));
+            }
+            let mesh = read_ply(&bytes).unwrap();
+            assert_eq!((mesh.positions.len(), mesh.face_count()), (3, 1), "{format}");
+        }
     }
 
     fn malformed_off_files_name_line_and_problem() {

@@ -475,6 +475,11 @@ impl MeshData {
                 self.texcoords.reserve(capacity);
             }
         }
+        if element.properties.is_empty() {
+            // Rows of no properties hold no data, whatever the count: nothing to read (and no
+            // loop over a count of 10^19 to do it).
+            return Ok(());
+        }
         let mut row = [0.0f64; 5];
         for i in 0..element.count {
             let context = |e: ValueError, values: &dyn Values| match e {
