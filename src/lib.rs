@@ -68,5 +68,5 @@ pub use parametrize::PlanarDomain;
 pub use sample::Sample;
 pub use smoothness::{Smoothness, DEFAULT_STRETCH};
 pub use surface::{Surface, DEFAULT_TOLERANCE};
-pub use terrain::HeightGrid;
+pub use terrain::{HeightGrid, MAX_GRID_VERTICES};
 pub use topology::Topology;

@@ -141,6 +141,12 @@ impl Parametrization {
             Parametrization::Spherical(center) => {
                 let frame = principal_frame(points);
                 let center = center.unwrap_or(frame.centroid);
+                if !center.is_finite() {
+                    return Err(Error::InvalidArgument {
+                        argument: "center",
+                        message: format!("{center} is not a finite point"),
+                    });
+                }
                 // Poles on the largest axis: (e2, e3, e1) is right-handed as (e1, e2, e3) is.
                 let (e1, e2, e3) = frame.axes;
                 let uv = points

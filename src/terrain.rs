@@ -3,6 +3,9 @@
 use crate::{Error, GrayImage, PolygonMesh};
 use glam::{DVec2, DVec3};
 
+/// The most samples a [`HeightGrid`] takes: 2^20 (1024 x 1024), about three million lines.
+pub const MAX_GRID_VERTICES: usize = 1 << 20;
+
 /// Heights on a regular grid: sample `(i, j)` sits at `(x0 + i dx, y0 + j dy)` with height
 /// `heights[j * nx + i]` (row-major, y outer, x inner).
 #[derive(Clone, Debug, PartialEq)]
@@ -30,13 +33,17 @@ impl HeightGrid {
                 });
             }
         }
-        // The mesh indexes its vertices with u32.
+        // Every vertex makes three lines of a few hundred bytes each once prepared: past
+        // MAX_GRID_VERTICES a grid fits neither memory nor a frame.
         let expected = nx
             .checked_mul(ny)
-            .filter(|&n| n <= u32::MAX as usize)
+            .filter(|&n| n <= MAX_GRID_VERTICES)
             .ok_or(Error::InvalidArgument {
                 argument: "nx",
-                message: format!("{nx} x {ny} samples; at most 2^32 - 1 are supported"),
+                message: format!(
+                    "{nx} x {ny} samples; at most {MAX_GRID_VERTICES} (1024 x 1024) are \
+                     supported: downsample the grid first"
+                ),
             })?;
         if heights.len() != expected {
             return Err(Error::InvalidArgument {

@@ -9,6 +9,7 @@ use glam::{DVec2, DVec3};
 use js_sys::{Float64Array, Object, Reflect};
 use serde::Deserialize;
 use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
 
 #[wasm_bindgen(typescript_custom_section)]
 const TYPES: &'static str = r#"
@@ -101,6 +102,47 @@ export interface DistanceReport {
 }
 "#;
 
+/// [`js_error`] with the core's parameter names (`z_scale`) turned into the JS ones
+/// (`options.zScale`) by `names`.
+fn js_error_named(error: Error, names: &[(&str, &'static str)]) -> JsError {
+    let rename = |n: &'static str| names.iter().find(|(core, _)| *core == n).map_or(n, |p| p.1);
+    js_error(match error {
+        Error::InvalidParameter {
+            name,
+            value,
+            requirement,
+        } => Error::InvalidParameter {
+            name: rename(name),
+            value,
+            requirement,
+        },
+        Error::InvalidArgument { argument, message } => Error::InvalidArgument {
+            argument: rename(argument),
+            message,
+        },
+        other => other,
+    })
+}
+
+const GRID_NAMES: &[(&str, &str)] = &[
+    ("dx", "options.dx"),
+    ("dy", "options.dy"),
+    ("z_scale", "options.zScale"),
+];
+
+/// The bytes of a file: a `Uint8Array` or an `ArrayBuffer`.
+fn byte_array(argument: &str, value: &JsValue) -> Result<Vec<u8>, JsError> {
+    if let Some(bytes) = value.dyn_ref::<js_sys::Uint8Array>() {
+        Ok(bytes.to_vec())
+    } else if let Some(buffer) = value.dyn_ref::<js_sys::ArrayBuffer>() {
+        Ok(js_sys::Uint8Array::new(buffer).to_vec())
+    } else {
+        Err(JsError::new(&format!(
+            "{argument}: expected the file's bytes as a Uint8Array or an ArrayBuffer"
+        )))
+    }
+}
+
 /// Sets `key: value` pairs on a new object.
 pub(crate) fn object(entries: &[(&str, JsValue)]) -> JsValue {
     let object = Object::new();
@@ -163,8 +205,19 @@ pub struct JsInputMesh {
 impl JsInputMesh {
     /// Reads an OBJ, PLY (ASCII or binary), OFF or STL file: the format from `fileName`'s
     /// extension when given, else from the content. Errors name the file's position.
-    pub fn read(bytes: &[u8], file_name: Option<String>) -> Result<JsInputMesh, JsError> {
-        let (mesh, format) = read_mesh(bytes, file_name.as_deref()).map_err(js_error)?;
+    pub fn read(
+        #[wasm_bindgen(unchecked_param_type = "Uint8Array | ArrayBuffer")] bytes: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "string")] file_name: Option<JsValue>,
+    ) -> Result<JsInputMesh, JsError> {
+        let bytes = byte_array("bytes", &bytes)?;
+        let file_name =
+            match file_name.filter(|v| !v.is_undefined() && !v.is_null()) {
+                Some(name) => Some(name.as_string().ok_or_else(|| {
+                    JsError::new("fileName: expected a string such as \"scan.ply\"")
+                })?),
+                None => None,
+            };
+        let (mesh, format) = read_mesh(&bytes, file_name.as_deref()).map_err(js_error)?;
         Ok(JsInputMesh {
             mesh,
             format: format.name(),
@@ -178,12 +231,13 @@ impl JsInputMesh {
         #[wasm_bindgen(unchecked_param_type = "Coordinates")] heights: JsValue,
         nx: f64,
         ny: f64,
-        #[wasm_bindgen(unchecked_param_type = "HeightGridOptions | undefined")] options: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "HeightGridOptions")] options: Option<JsValue>,
     ) -> Result<JsInputMesh, JsError> {
         let heights = numbers("heights", &heights)?;
-        let (dx, dy, _) = grid_options(&options, false)?;
+        let (dx, dy, _) = grid_options(&options.unwrap_or_default(), false)?;
         let (nx, ny) = (count("nx", nx)?, count("ny", ny)?);
-        let grid = HeightGrid::new(heights, nx, ny, dx, dy).map_err(js_error)?;
+        let grid =
+            HeightGrid::new(heights, nx, ny, dx, dy).map_err(|e| js_error_named(e, GRID_NAMES))?;
         Ok(JsInputMesh {
             mesh: grid.to_mesh(),
             format: "heights",
@@ -194,12 +248,13 @@ impl JsInputMesh {
     /// image's top row at the largest y.
     #[wasm_bindgen(js_name = fromHeightImage)]
     pub fn from_height_image(
-        png: &[u8],
-        #[wasm_bindgen(unchecked_param_type = "HeightGridOptions | undefined")] options: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Uint8Array | ArrayBuffer")] png: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "HeightGridOptions")] options: Option<JsValue>,
     ) -> Result<JsInputMesh, JsError> {
-        let (dx, dy, z_scale) = grid_options(&options, true)?;
-        let image = GrayImage::from_png(png).map_err(js_error)?;
-        let grid = HeightGrid::from_image(&image, dx, dy, z_scale).map_err(js_error)?;
+        let (dx, dy, z_scale) = grid_options(&options.unwrap_or_default(), true)?;
+        let image = GrayImage::from_png(&byte_array("png", &png)?).map_err(js_error)?;
+        let grid = HeightGrid::from_image(&image, dx, dy, z_scale)
+            .map_err(|e| js_error_named(e, GRID_NAMES))?;
         Ok(JsInputMesh {
             mesh: grid.to_mesh(),
             format: "heights",
@@ -267,10 +322,15 @@ impl JsInputMesh {
     #[wasm_bindgen(unchecked_return_type = "MeshLines")]
     pub fn lines(
         &self,
-        #[wasm_bindgen(unchecked_param_type = "MeshLineOptions | undefined")] options: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "MeshLineOptions")] options: Option<JsValue>,
     ) -> Result<JsValue, JsError> {
-        let (selection, parametrization) = line_options(&options)?;
-        let result = MeshLines::new(&self.mesh, selection, parametrization).map_err(js_error)?;
+        let (selection, parametrization) = line_options(&options.unwrap_or_default())?;
+        let names = [
+            ("degrees", "options.edges.minDihedral"),
+            ("fraction", "options.edges.fraction"),
+        ];
+        let result = MeshLines::new(&self.mesh, selection, parametrization)
+            .map_err(|e| js_error_named(e, &names))?;
         Ok(line_arrays(
             result.lines.lines(),
             &[
@@ -396,31 +456,36 @@ pub fn depth_lines(
     #[wasm_bindgen(unchecked_param_type = "Coordinates")] depth: JsValue,
     width: f64,
     height: f64,
-    #[wasm_bindgen(unchecked_param_type = "DepthLineOptions | undefined")] options: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "DepthLineOptions")] options: Option<JsValue>,
 ) -> Result<JsValue, JsError> {
     let depth = numbers("depth", &depth)?;
     let map =
         DepthMap::new(depth, count("width", width)?, count("height", height)?).map_err(js_error)?;
-    let options = depth_options(&options)?;
+    let options = depth_options(&options.unwrap_or_default())?;
     let lines = detect_depth_lines(&map, &options).map_err(js_error)?;
     Ok(line_arrays(&lines, &[("topology", "plane".into())]))
 }
 
 /// An 8- or 16-bit grayscale PNG as a depth map: `{ depth, width, height }` with depth =
 /// sample value * scale (default 1); NaN where the image has no data.
-#[wasm_bindgen(js_name = readDepthImage)]
+#[wasm_bindgen(
+    js_name = readDepthImage,
+    unchecked_return_type = "{ depth: Float32Array; width: number; height: number }"
+)]
 pub fn read_depth_image(
-    png: &[u8],
-    #[wasm_bindgen(unchecked_param_type = "{ scale?: number } | undefined")] options: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Uint8Array | ArrayBuffer")] png: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "{ scale?: number }")] options: Option<JsValue>,
 ) -> Result<JsValue, JsError> {
+    let options = options.unwrap_or_default();
     let scale = if options.is_undefined() || options.is_null() {
         1.0
     } else {
         check_keys(&options, "options", &["scale"], "{ scale: 1 }")?;
         named_option::<f64>(&options, "options", "scale")?.unwrap_or(1.0)
     };
-    let image = GrayImage::from_png(png).map_err(js_error)?;
-    let map = DepthMap::from_image(&image, scale).map_err(js_error)?;
+    let image = GrayImage::from_png(&byte_array("png", &png)?).map_err(js_error)?;
+    let map = DepthMap::from_image(&image, scale)
+        .map_err(|e| js_error_named(e, &[("scale", "options.scale")]))?;
     let depth: Vec<f32> = map.depth().iter().map(|&d| d as f32).collect();
     Ok(object(&[
         ("depth", f32_array(&depth).into()),
@@ -471,7 +536,16 @@ fn depth_options(options: &JsValue) -> Result<DepthLineOptions, JsError> {
     if let Some(v) = named_option::<bool>(options, "options", "border")? {
         o.border = v;
     }
-    o.validated().map_err(js_error)
+    let names = [
+        ("jump_threshold", "options.jumpThreshold"),
+        ("crease_angle", "options.creaseAngle"),
+        ("crease_radius", "options.creaseRadius"),
+        ("straightness", "options.straightness"),
+        ("depth_tolerance", "options.depthTolerance"),
+        ("min_length", "options.minLength"),
+        ("max_length", "options.maxLength"),
+    ];
+    o.validated().map_err(|e| js_error_named(e, &names))
 }
 
 /// `{ p0, p1, uv0, uv1, lineCount }` of lines, plus `extra` entries.

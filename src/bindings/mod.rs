@@ -322,10 +322,28 @@ impl JsSurface {
     ) -> Result<JsValue, JsError> {
         let points = data::points3("positions", &numbers("positions", &positions)?)?;
         let uv = data::points2("uv", &numbers("uv", &uv)?)?;
+        if points.len() != uv.len() {
+            return Err(JsError::new(&format!(
+                "uv: {} points of u, v for {} positions (one per point)",
+                uv.len(),
+                points.len()
+            )));
+        }
         let report = self
             .inner
             .distance_to_points(&points, &uv)
-            .map_err(js_error)?;
+            .map_err(|e| match e {
+                Error::NotFinite {
+                    argument: "points",
+                    index,
+                    value,
+                } => js_error(Error::NotFinite {
+                    argument: "positions",
+                    index,
+                    value,
+                }),
+                other => js_error(other),
+            })?;
         Ok(data::distance_object(&report))
     }
 
