@@ -127,7 +127,7 @@ impl EdgeUse {
 }
 
 /// The Newell normal of a face (its vector area, doubled); zero for a degenerate face.
-fn newell_normal(mesh: &PolygonMesh, face: &[u32]) -> DVec3 {
+pub(crate) fn newell_normal(mesh: &PolygonMesh, face: &[u32]) -> DVec3 {
     let origin = mesh.positions[face[0] as usize];
     let mut normal = DVec3::ZERO;
     for k in 1..face.len().saturating_sub(1) {
@@ -172,4 +172,58 @@ impl SplitMix64 {
     fn below(&mut self, n: usize) -> usize {
         ((u128::from(self.next_u64()) * n as u128) >> 64) as usize
     }
+}
+
+/// Every face's Newell normal, turned so that faces sharing an edge agree on their side: a
+/// face that runs through a shared edge the same way as the neighbour it is reached from is
+/// flipped, spreading outward from the first face of each connected part. Files with mixed
+/// winding (common in exports) get one side; on a non-orientable mesh some faces stay as read.
+pub(crate) fn oriented_face_normals(mesh: &PolygonMesh) -> Vec<DVec3> {
+    let faces = mesh.face_count();
+    let uses = EdgeUse::collect(mesh);
+    // Edge uses grouped by edge: neighbours of each face through each of its edges.
+    let mut by_face: Vec<Vec<usize>> = vec![Vec::new(); faces];
+    for (k, u) in uses.iter().enumerate() {
+        by_face[u.face as usize].push(k);
+    }
+    let group = |k: usize| {
+        let edge = uses[k].edge;
+        let start = uses.partition_point(|u| u.edge < edge);
+        let end = uses.partition_point(|u| u.edge <= edge);
+        start..end
+    };
+    let mut flip: Vec<Option<bool>> = vec![None; faces];
+    let mut stack = Vec::new();
+    for seed in 0..faces {
+        if flip[seed].is_some() {
+            continue;
+        }
+        flip[seed] = Some(false);
+        stack.push(seed);
+        while let Some(f) = stack.pop() {
+            let flipped = flip[f] == Some(true);
+            for &k in &by_face[f] {
+                let runs_forward = uses[k].forward != flipped;
+                for other in group(k) {
+                    let g = uses[other].face as usize;
+                    if flip[g].is_none() {
+                        // g must run through the edge the other way round.
+                        flip[g] = Some(uses[other].forward == runs_forward);
+                        stack.push(g);
+                    }
+                }
+            }
+        }
+    }
+    mesh.faces()
+        .zip(&flip)
+        .map(|(face, flip)| {
+            let n = newell_normal(mesh, face);
+            if *flip == Some(true) {
+                -n
+            } else {
+                n
+            }
+        })
+        .collect()
 }

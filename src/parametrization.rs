@@ -1,7 +1,9 @@
 //! Parameter coordinates for the vertices of a mesh: plane, best-fit plane, cylinder, sphere,
 //! or the file's own texture coordinates.
 
+use crate::edges::{newell_normal, oriented_face_normals};
 use crate::sphere::sphere_uv;
+use crate::topology::wrap_unit;
 use crate::{Error, PlanarDomain, PolygonMesh, Topology};
 use core::f64::consts::TAU;
 use glam::{DMat3, DVec2, DVec3};
@@ -27,6 +29,12 @@ pub enum Parametrization {
     /// is densest. Assumes the object is star-shaped about the centre (every ray from it meets
     /// the surface once).
     Spherical(Option<DVec3>),
+    /// For ring-shaped closed objects (genus 1): `u` the angle around the ring's axis (the
+    /// vertices' smallest principal axis, through their centroid) over 2 pi, `v` the angle
+    /// around the ring's core circle (radius: the vertices' mean distance from the axis) over
+    /// 2 pi; on the torus. Assumes each half-plane from the axis cuts the surface in one loop
+    /// around the core circle, as the paper's Fig. 6 does.
+    Toroidal,
     /// The mesh's texture coordinates as they are; on the plane.
     TexCoords,
 }
@@ -51,20 +59,21 @@ pub struct VertexParameters {
 
 impl Parametrization {
     /// The name used in options objects: `"planar"`, `"best-fit"`, `"cylindrical"`,
-    /// `"spherical"` or `"texcoords"`.
+    /// `"spherical"`, `"toroidal"` or `"texcoords"`.
     pub fn name(&self) -> &'static str {
         match self {
             Parametrization::Planar(_) => "planar",
             Parametrization::BestFitPlane => "best-fit",
             Parametrization::Cylindrical(_) => "cylindrical",
             Parametrization::Spherical(_) => "spherical",
+            Parametrization::Toroidal => "toroidal",
             Parametrization::TexCoords => "texcoords",
         }
     }
 
     /// The parametrization that fits a mesh when it is clear from the data, in this order:
-    /// the file's texture coordinates if it has them; spherical for a closed mesh (every edge
-    /// in two faces); planar (x, y) for a height field over the xy plane (every face, by 99%
+    /// the file's texture coordinates if it has them; for a closed mesh (every edge in two
+    /// faces) toroidal when it is a ring (Euler characteristic 0), spherical otherwise; planar (x, y) for a height field over the xy plane (every face, by 99%
     /// of the area, seen from the same side along z); best-fit for one over a tilted plane
     /// (the same along the best-fit plane's normal); cylindrical otherwise. A mesh without
     /// faces gets planar.
@@ -76,9 +85,21 @@ impl Parametrization {
             return Parametrization::Planar(None);
         }
         if mesh.is_closed() {
-            return Parametrization::Spherical(None);
+            // Euler's characteristic V - E + F tells a ring (0) from a ball (2).
+            let edges = crate::mesh_edges(mesh, crate::EdgeSelection::All).map_or(0, |e| e.len());
+            let mut used = vec![false; mesh.positions.len()];
+            mesh.face_vertices
+                .iter()
+                .for_each(|&v| used[v as usize] = true);
+            let vertices = used.iter().filter(|&&u| u).count();
+            let euler = vertices as i64 - edges as i64 + mesh.face_count() as i64;
+            return if euler == 0 {
+                Parametrization::Toroidal
+            } else {
+                Parametrization::Spherical(None)
+            };
         }
-        let normals: Vec<DVec3> = mesh.faces().map(|f| newell_normal(mesh, f)).collect();
+        let normals = oriented_face_normals(mesh);
         // Single-valued along `direction`: nearly all the area faces one way.
         let single_valued = |direction: DVec3| {
             let (mut up, mut down) = (0.0, 0.0);
@@ -163,8 +184,10 @@ impl Parametrization {
                         Ok(sphere_uv(DVec3::new(r.dot(e2), r.dot(e3), r.dot(e1))))
                     })
                     .collect::<Result<_, _>>()?;
+                check_star_shaped(mesh, center)?;
                 Ok(VertexParameters { uv, topology: Topology::Sphere })
             }
+            Parametrization::Toroidal => toroidal(mesh),
             Parametrization::TexCoords => match &mesh.texcoords {
                 Some(t) => plane(t.clone()),
                 None => Err(Error::InvalidMesh(
@@ -185,8 +208,7 @@ impl Parametrization {
 pub fn cylinder_axis(mesh: &PolygonMesh) -> Axis {
     let frame = principal_frame(&mesh.positions);
     let mut normals = DMat3::ZERO;
-    for face in mesh.faces() {
-        let n = newell_normal(mesh, face);
+    for n in mesh.faces().map(|face| newell_normal(mesh, face)) {
         let length = n.length();
         if length > 0.0 {
             // Weight by area: n n^T / |n| = area * unit n unit n^T (times 2).
@@ -227,17 +249,65 @@ pub fn cylinder_axis(mesh: &PolygonMesh) -> Axis {
     }
 }
 
-/// Newell's normal of a face: twice its area times its unit normal, for any polygon.
-fn newell_normal(mesh: &PolygonMesh, face: &[u32]) -> DVec3 {
-    let mut n = DVec3::ZERO;
-    for (k, &a) in face.iter().enumerate() {
-        let (p, q) = (
-            mesh.positions[a as usize],
-            mesh.positions[face[(k + 1) % face.len()] as usize],
-        );
-        n += p.cross(q);
+/// Refuses a spherical parametrization that folds the surface over: with the faces oriented
+/// alike, a star-shaped object's faces all face away from its centre (or all towards it).
+/// More than 2% of the face area facing the other way means rays from the centre cross the
+/// surface more than once, and the fit would be folded there.
+fn check_star_shaped(mesh: &PolygonMesh, center: DVec3) -> Result<(), Error> {
+    let (mut out, mut inward) = (0.0, 0.0);
+    for (face, n) in mesh.faces().zip(oriented_face_normals(mesh)) {
+        let middle = face
+            .iter()
+            .map(|&v| mesh.positions[v as usize])
+            .sum::<DVec3>()
+            / face.len() as f64;
+        let along = n.dot(middle - center);
+        if along > 0.0 {
+            out += n.length();
+        } else if along < 0.0 {
+            inward += n.length();
+        }
     }
-    n
+    let folded = out.min(inward) / (out + inward).max(f64::MIN_POSITIVE);
+    if folded > 0.02 {
+        return Err(Error::InvalidMesh(format!(
+            "the object is not star-shaped about the centre {center}: {:.0}% of its face area \
+             faces the centre, so the spherical parametrization would fold it; give a centre \
+             every ray from which meets the surface once, or another parametrization",
+            100.0 * folded
+        )));
+    }
+    Ok(())
+}
+
+fn toroidal(mesh: &PolygonMesh) -> Result<VertexParameters, Error> {
+    let frame = principal_frame(&mesh.positions);
+    let (e1, e2, w) = frame.axes;
+    let local: Vec<(f64, f64, f64)> = mesh
+        .positions
+        .iter()
+        .map(|&p| {
+            let r = p - frame.centroid;
+            let (x, y, h) = (r.dot(e1), r.dot(e2), r.dot(w));
+            (y.atan2(x), x.hypot(y), h)
+        })
+        .collect();
+    let ring = local.iter().map(|l| l.1).sum::<f64>() / local.len() as f64;
+    if ring.is_nan() || ring <= 1e-12 * frame.size {
+        return Err(Error::InvalidMesh(
+            "the vertices have no ring around their smallest principal axis: no torus fits them"
+                .into(),
+        ));
+    }
+    let turn = |angle: f64| wrap_unit(angle / TAU);
+    let uv = local
+        .iter()
+        .map(|&(angle, rho, h)| DVec2::new(turn(angle), turn(h.atan2(rho - ring))))
+        .collect();
+    Ok(VertexParameters {
+        uv,
+        topology: Topology::Torus,
+    })
 }
 
 fn check_axis(axis: Axis) -> Result<Axis, Error> {
@@ -280,9 +350,8 @@ fn cylindrical(points: &[DVec3], axis: Axis) -> Result<VertexParameters, Error> 
         .zip(&heights)
         .map(|(&p, &h)| {
             let r = p - axis.origin;
-            let u = r.dot(e2).atan2(r.dot(e1)) / TAU;
-            let u = if u < 0.0 { u + 1.0 } else { u };
-            DVec2::new(if u >= 1.0 { 0.0 } else { u }, (h - lo) / (hi - lo))
+            let u = wrap_unit(r.dot(e2).atan2(r.dot(e1)) / TAU);
+            DVec2::new(u, (h - lo) / (hi - lo))
         })
         .collect();
     Ok(VertexParameters {

@@ -25,6 +25,7 @@
 use crate::culling::cull_with;
 use crate::points::cells;
 use crate::sums::{OnlineSums, Term};
+use crate::topology::wrap_unit;
 use crate::{LineSet, Sample, Smoothness, Topology};
 use core::f64::consts::{PI, TAU};
 use core::ops::Range;
@@ -62,10 +63,9 @@ pub fn sphere_uv(direction: DVec3) -> DVec2 {
     if length.is_nan() || length <= 0.0 {
         return DVec2::ZERO;
     }
-    let u = direction.y.atan2(direction.x) / TAU;
-    let u = if u < 0.0 { u + 1.0 } else { u };
+    let u = wrap_unit(direction.y.atan2(direction.x) / TAU);
     let v = (-direction.z / length).clamp(-1.0, 1.0).acos() / PI;
-    DVec2::new(if u >= 1.0 { 0.0 } else { u }, v)
+    DVec2::new(u, v)
 }
 
 /// One line's chord and coefficients at one smoothness.

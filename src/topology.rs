@@ -64,19 +64,29 @@ impl Topology {
 
     /// Wraps a parameter point into [0, 1) on periodic axes.
     pub fn wrap_point(self, q: DVec2) -> DVec2 {
-        // `x - floor(x)` can round up to exactly 1.0 for tiny negative x; fold that back to 0.
-        let wrap = |x: f64| {
-            let w = x - x.floor();
-            if w >= 1.0 {
-                0.0
-            } else {
-                w
-            }
-        };
         DVec2::new(
-            if self.periodic_u() { wrap(q.x) } else { q.x },
-            if self.periodic_v() { wrap(q.y) } else { q.y },
+            if self.periodic_u() {
+                wrap_unit(q.x)
+            } else {
+                q.x
+            },
+            if self.periodic_v() {
+                wrap_unit(q.y)
+            } else {
+                q.y
+            },
         )
+    }
+}
+
+/// `x` wrapped into [0, 1): `x - floor(x)`, which can round up to exactly 1.0 for tiny
+/// negative `x`, folded back to 0.
+pub(crate) fn wrap_unit(x: f64) -> f64 {
+    let w = x - x.floor();
+    if w >= 1.0 {
+        0.0
+    } else {
+        w
     }
 }
 

@@ -157,3 +157,65 @@ tests! {
         }
     }
 }
+
+/// A ring (torus) of `around x tube` vertices, major radius 2, minor 0.5, tilted and moved.
+fn ring(around: usize, tube: usize) -> PolygonMesh {
+    let turn = glam::DMat3::from_rotation_x(0.7) * glam::DMat3::from_rotation_y(-0.4);
+    let positions: Vec<DVec3> = (0..tube)
+        .flat_map(|j| (0..around).map(move |i| (i, j)))
+        .map(|(i, j)| {
+            let (a, b) = (TAU * i as f64 / around as f64, TAU * j as f64 / tube as f64);
+            let rho = 2.0 + 0.5 * b.cos();
+            turn * DVec3::new(rho * a.cos(), rho * a.sin(), 0.5 * b.sin())
+                + DVec3::new(1.0, -2.0, 0.5)
+        })
+        .collect();
+    let v = |i: usize, j: usize| ((j % tube) * around + i % around) as u32;
+    let mut vertices = Vec::new();
+    for j in 0..tube {
+        for i in 0..around {
+            vertices.extend([v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)]);
+        }
+    }
+    let offsets = (0..=vertices.len() as u32 / 4).map(|f| 4 * f).collect();
+    PolygonMesh::new(positions, offsets, vertices, None).unwrap()
+}
+
+tests! {
+    fn mixed_winding_does_not_hide_a_height_field() {
+        // Every third triangle wound the other way, as exports often are: still planar.
+        let mut terrain = grid_mesh(8, 9, false, Faces::Triangles, |i, j| DVec3::new(i as f64, j as f64, 0.3 * (i as f64).sin()));
+        for f in (0..terrain.face_count()).step_by(3) {
+            let start = terrain.face_offsets[f] as usize;
+            terrain.face_vertices.swap(start, start + 1);
+        }
+        assert_eq!(Parametrization::auto(&terrain).name(), "planar");
+    }
+
+    fn a_ring_is_parametrized_on_the_torus_and_followed() {
+        let mesh = ring(40, 16);
+        assert!(mesh.is_closed());
+        assert_eq!(Parametrization::auto(&mesh).name(), "toroidal");
+        let fit = MeshLines::new(&mesh, EdgeSelection::All, None).unwrap();
+        assert_eq!(fit.lines.topology(), raglines::Topology::Torus);
+        // u steps by 1/40 around the ring and v by 1/16 around the tube (one way or the other).
+        let step = |a: f64, b: f64| ((b - a) + 1.5).rem_euclid(1.0) - 0.5;
+        for j in 0..16 {
+            for i in 0..40 {
+                let (here, next_u, next_v) = (fit.vertex_uv[j * 40 + i], fit.vertex_uv[j * 40 + (i + 1) % 40], fit.vertex_uv[((j + 1) % 16) * 40 + i]);
+                assert_close(&format!("u step at ({i}, {j})"), step(here.x, next_u.x).abs(), 1.0 / 40.0, 1e-9);
+                assert_close(&format!("v step at ({i}, {j})"), step(here.y, next_v.y).abs(), 1.0 / 16.0, 1e-9);
+            }
+        }
+        let surface = Surface::new(fit.lines.clone(), Smoothness::new(0.004).unwrap()).unwrap();
+        let report = surface.distance_to_points(&mesh.positions, &fit.vertex_uv).unwrap();
+        assert!(report.relative_max() < 2e-3, "max {} of {}", report.max, report.diagonal);
+        // The sphere cannot hold a ring: refused, not folded.
+        let err = Parametrization::Spherical(None).apply(&mesh).unwrap_err().to_string();
+        assert!(err.contains("not star-shaped"), "{err}");
+        // Nor a ball about a centre outside it.
+        let err = Parametrization::Spherical(Some(DVec3::new(100.0, 0.0, 0.0))).apply(&icosphere(1)).unwrap_err().to_string();
+        assert!(err.contains("not star-shaped"), "{err}");
+        assert!(Parametrization::Spherical(None).apply(&icosphere(2)).is_ok());
+    }
+}

@@ -19,7 +19,7 @@ export interface MeshLineOptions {
    * far from flat, plus boundary edges; { fraction, seed? }: a seeded random part of the edges. */
   edges?: "all" | { minDihedral: number } | { fraction: number; seed?: number };
   /** Default "auto": see InputMesh.autoParametrization. */
-  parametrization?: "auto" | "planar" | "best-fit" | "cylindrical" | "spherical" | "texcoords";
+  parametrization?: "auto" | "planar" | "best-fit" | "cylindrical" | "spherical" | "toroidal" | "texcoords";
   /** cylindrical only: the axis (default: found from the face normals). */
   axis?: { origin: [number, number, number]; direction: [number, number, number] };
   /** spherical only: the centre (default: the vertices' centroid). */
@@ -32,7 +32,7 @@ export interface MeshLines {
   p1: Float64Array;
   uv0: Float64Array;
   uv1: Float64Array;
-  topology: "plane" | "cylinder" | "sphere";
+  topology: "plane" | "cylinder" | "torus" | "sphere";
   /** The parametrization used ("auto" resolved). */
   parametrization: string;
   lineCount: number;
@@ -410,10 +410,11 @@ fn line_options(options: &JsValue) -> Result<(EdgeSelection, Option<Parametrizat
             direction: DVec3::from_array(a.direction),
         }))),
         "spherical" => Some(Parametrization::Spherical(center.map(DVec3::from_array))),
+        "toroidal" => Some(Parametrization::Toroidal),
         "texcoords" => Some(Parametrization::TexCoords),
         other => {
             return Err(JsError::new(&format!(
-                "options.parametrization: unknown parametrization {other:?}; expected \"auto\", \"planar\", \"best-fit\", \"cylindrical\", \"spherical\" or \"texcoords\""
+                "options.parametrization: unknown parametrization {other:?}; expected \"auto\", \"planar\", \"best-fit\", \"cylindrical\", \"spherical\", \"toroidal\" or \"texcoords\""
             )))
         }
     };
