@@ -729,3 +729,13 @@ fn fuzz_inputs_give_ok_or_error_without_panic() {
     }
     eprintln!("{files} fuzz inputs read");
 }
+
+tests! {
+    fn a_byte_order_mark_does_not_hide_the_first_line() {
+        let obj = b"\xEF\xBB\xBFv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+        let mesh = raglines::read_obj(obj).unwrap();
+        assert_eq!((mesh.positions.len(), mesh.face_count()), (3, 1));
+        let off = b"\xEF\xBB\xBFOFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+        assert_eq!(raglines::read_off(off).unwrap().face_count(), 1);
+    }
+}

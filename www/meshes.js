@@ -29,13 +29,15 @@ export function suggestedSigma({ uv0, uv1, topology }) {
   const n = uv0.length / 2, step = Math.max(1, Math.floor(n / 2000)), lengths = [];
   const vWeight = topology === "sphere" ? 0.5 : 1;
   for (let i = 0; i < n; i += step) {
-    let du = Math.abs(uv1[2 * i] - uv0[2 * i]);
+    let du = Math.abs(uv1[2 * i] - uv0[2 * i]), dv = Math.abs(uv1[2 * i + 1] - uv0[2 * i + 1]);
     if (topology !== "plane") du = Math.min(du, 1 - du); // the short way round
-    lengths.push(Math.hypot(du, vWeight * (uv1[2 * i + 1] - uv0[2 * i + 1])));
+    if (topology === "torus") dv = Math.min(dv, 1 - dv);
+    lengths.push(Math.hypot(du, vWeight * dv));
   }
   lengths.sort((a, b) => a - b);
   const median = lengths[Math.floor(lengths.length / 2)] || 0.01;
-  return Number(Math.min(0.5, Math.max(0.002, 2 * median)).toPrecision(2));
+  // Capped: a coarse mesh (a cube's 12 edges) at twice its long edges would be a blob.
+  return Number(Math.min(0.08, Math.max(0.002, 2 * median)).toPrecision(2));
 }
 
 export class MeshInput {

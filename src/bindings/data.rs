@@ -309,9 +309,9 @@ impl JsInputMesh {
         f32_array(&values)
     }
 
-    /// What "auto" picks for this mesh: "texcoords" if the file has them, "spherical" for a
-    /// closed mesh, "planar" for a height field over xy, "best-fit" for one over a tilted
-    /// plane, else "cylindrical".
+    /// What "auto" picks for this mesh: "texcoords" if the file has them; for a closed mesh
+    /// "toroidal" if it is a ring, else "spherical"; "planar" for a height field over xy,
+    /// "best-fit" for one over a tilted plane, else "cylindrical".
     #[wasm_bindgen(getter, js_name = autoParametrization)]
     pub fn auto_parametrization(&self) -> String {
         Parametrization::auto(&self.mesh).name().to_string()

@@ -194,8 +194,9 @@ struct TextLines<'a> {
 
 impl<'a> TextLines<'a> {
     fn new(bytes: &'a [u8]) -> Self {
+        // A UTF-8 byte-order mark, as some Windows tools write, is not part of the first line.
         TextLines {
-            bytes,
+            bytes: bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes),
             offset: 0,
             number: 0,
         }
