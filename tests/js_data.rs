@@ -120,7 +120,7 @@ fn box_scene() -> (Vec<f64>, usize, usize) {
             if (8..16).contains(&c) && (5..11).contains(&r) {
                 60.0
             } else {
-                100.0 + 0.5 * c as f64
+                100.0 + c as f64
             }
         })
         .collect();
@@ -149,6 +149,9 @@ tests! {
         // Depth maps: the binding's lines are the core's.
         let (depth, w, h) = box_scene();
         let found = raglines::bindings::depth_lines(plain(&depth), w as f64, h as f64, Some(object(&[("fillSpacing", 4.0.into())]))).unwrap();
+        let as_u16: Vec<u16> = depth.iter().map(|&d| d as u16).collect();
+        let from_u16 = raglines::bindings::depth_lines(js_sys::Uint16Array::from(&as_u16[..]).into(), w as f64, h as f64, Some(object(&[("fillSpacing", 4.0.into())]))).unwrap();
+        assert_eq!(floats(&get(&from_u16, "p0")), floats(&get(&found, "p0")));
         let map = raglines::DepthMap::new(depth.clone(), w, h).unwrap();
         let options = raglines::DepthLineOptions { fill_spacing: 4, ..Default::default() };
         let native = raglines::detect_depth_lines(&map, &options).unwrap();

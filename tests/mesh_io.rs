@@ -649,7 +649,7 @@ tests! {
             "STL",
             "byte 80",
             "binary STL declares 2 triangles, which take 184 bytes, but the file has 183 (and it \
-             does not start with `solid` as ASCII STL does)",
+             is not ASCII STL: that starts with `solid` and holds text)",
         );
         let mut infinite = triangle;
         infinite[2][1] = f32::INFINITY;
@@ -737,5 +737,27 @@ tests! {
         assert_eq!((mesh.positions.len(), mesh.face_count()), (3, 1));
         let off = b"\xEF\xBB\xBFOFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
         assert_eq!(raglines::read_off(off).unwrap().face_count(), 1);
+    }
+}
+
+tests! {
+    fn a_binary_stl_whose_header_says_solid_reports_its_size_when_cut() {
+        let good = include_bytes!("fixtures/meshes/cube_binary.stl");
+        assert!(good.starts_with(b"solid"));
+        for bytes in [&good[..good.len() - 10], &[&good[..], &[0, 0]].concat()[..]] {
+            let err = raglines::read_stl(bytes).unwrap_err().to_string();
+            assert!(err.contains("byte 80: binary STL declares 12 triangles, which take 684 bytes"), "{err}");
+        }
+    }
+}
+
+tests! {
+    fn a_misnamed_file_is_read_by_its_content() {
+        let obj = include_bytes!("fixtures/meshes/cube.obj");
+        let (mesh, format) = raglines::read_mesh(obj, Some("cube.stl")).unwrap();
+        assert_eq!((format, mesh.face_count()), (raglines::MeshFormat::Obj, 6));
+        // Content that reads as nothing keeps the name's error.
+        let err = raglines::read_mesh(b"v 0 0 0\nf 1 2 3\n", Some("broken.stl")).unwrap_err();
+        assert!(err.to_string().starts_with("STL file"), "{err}");
     }
 }

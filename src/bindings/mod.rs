@@ -16,8 +16,9 @@ use wasm_bindgen::JsCast;
 
 #[wasm_bindgen(typescript_custom_section)]
 const TYPES: &'static str = r#"
-/** Coordinates in: a Float32Array, a Float64Array or a plain array of numbers. */
-export type Coordinates = Float32Array | Float64Array | number[];
+/** Numbers in: a Float32Array, a Float64Array, another typed array (a Uint16Array of sensor
+ * depths, say) or a plain array of numbers. */
+export type Coordinates = Float32Array | Float64Array | Uint8Array | Uint16Array | Int16Array | Uint32Array | Int32Array | number[];
 
 /** A line set: `p0`, `p1` hold x, y, z per line (3N numbers); `uv0`, `uv1` hold u, v per line
  * (2N numbers). Without `uv0`/`uv1`, u and v come from x and y through `options.bounds` or the
@@ -90,6 +91,11 @@ pub(crate) fn numbers(argument: &str, value: &JsValue) -> Result<Vec<f64>, JsErr
     if let Some(a) = value.dyn_ref::<Float32Array>() {
         return Ok(a.to_vec().into_iter().map(f64::from).collect());
     }
+    // Any other typed array (Uint16Array depth from a sensor, Int32Array heights): converted
+    // element by element, as `new Float64Array(typed)` does. Not a DataView.
+    if js_sys::ArrayBuffer::is_view(value) && !value.is_instance_of::<js_sys::DataView>() {
+        return Ok(Float64Array::new(value).to_vec());
+    }
     if Array::is_array(value) {
         let array = Array::from(value);
         return array
@@ -107,7 +113,7 @@ pub(crate) fn numbers(argument: &str, value: &JsValue) -> Result<Vec<f64>, JsErr
         "of the wrong type"
     };
     Err(JsError::new(&format!(
-        "{argument}: {what}; expected a Float32Array, a Float64Array or an array of numbers"
+        "{argument}: {what}; expected a Float32Array, a Float64Array, another typed array or an array of numbers"
     )))
 }
 

@@ -92,7 +92,8 @@ impl MeshFormat {
 }
 
 /// Reads a mesh file of any supported format, told by [`MeshFormat::detect`], and returns the
-/// mesh with the format it was read as.
+/// mesh with the format it was read as. When the name's format fails and the content is of
+/// another format that reads, that one is used (a misnamed file); the error is the name's.
 ///
 /// Errors: [`Error::InvalidArgument`] (argument `"file"`) when the format cannot be told, else
 /// whatever the format's reader gives.
@@ -106,13 +107,23 @@ pub fn read_mesh(
                   extension and the content starts like none of them"
             .into(),
     })?;
-    let mesh = match format {
-        MeshFormat::Obj => read_obj(bytes)?,
-        MeshFormat::Ply => read_ply(bytes)?,
-        MeshFormat::Off => read_off(bytes)?,
-        MeshFormat::Stl => read_stl(bytes)?,
+    let read = |format| match format {
+        MeshFormat::Obj => read_obj(bytes),
+        MeshFormat::Ply => read_ply(bytes),
+        MeshFormat::Off => read_off(bytes),
+        MeshFormat::Stl => read_stl(bytes),
     };
-    Ok((mesh, format))
+    match read(format) {
+        Ok(mesh) => Ok((mesh, format)),
+        // A misnamed file (an OBJ saved as .stl): the content's own format, if it reads.
+        Err(error) => match MeshFormat::detect(bytes, None) {
+            Some(content) if content != format && file_name.is_some() => match read(content) {
+                Ok(mesh) => Ok((mesh, content)),
+                Err(_) => Err(error),
+            },
+            _ => Err(error),
+        },
+    }
 }
 
 /// A parse error at a (1-based) text line.

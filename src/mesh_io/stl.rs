@@ -31,6 +31,14 @@ fn expected_len(triangles: u32) -> Option<usize> {
         .checked_add(HEADER)
 }
 
+/// Whether up to 256 bytes from the start of `bytes` are printable ASCII or white space, as the
+/// facets of an ASCII STL file are and the float data of a binary one almost never is.
+fn looks_like_text(bytes: &[u8]) -> bool {
+    bytes[..bytes.len().min(256)]
+        .iter()
+        .all(|b| b.is_ascii_graphic() || b.is_ascii_whitespace())
+}
+
 /// Reads an STL file, binary when its size is `84 + 50 n` with `n` the count at byte 80 (a
 /// binary header may start with `solid`), else ASCII when it starts with `solid`.
 ///
@@ -50,7 +58,8 @@ pub fn read_stl(bytes: &[u8]) -> Result<PolygonMesh, Error> {
         .position(|b| !b.is_ascii_whitespace())
         .unwrap_or(bytes.len());
     let head = &bytes[start..bytes.len().min(start + 5)];
-    if head.eq_ignore_ascii_case(b"solid") {
+    // Binary files often start with "solid" too: ASCII STL also has text after it.
+    if head.eq_ignore_ascii_case(b"solid") && looks_like_text(&bytes[84.min(bytes.len())..]) {
         return read_ascii(bytes);
     }
     match declared_triangles(bytes) {
@@ -59,7 +68,7 @@ pub fn read_stl(bytes: &[u8]) -> Result<PolygonMesh, Error> {
             80,
             format!(
                 "binary STL declares {n} triangles, which take {} bytes, but the file has {} \
-                 (and it does not start with `solid` as ASCII STL does)",
+                 (and it is not ASCII STL: that starts with `solid` and holds text)",
                 expected_len(n).map_or_else(|| "more than usize::MAX".into(), |l| l.to_string()),
                 bytes.len()
             ),
