@@ -783,8 +783,9 @@ test("the parametrization and edge controls re-derive the lines", async () => {
 
 test("a 50,000-edge mesh loads in stages with a progress indication while the page keeps answering", async (t) => {
   // a tube of 125 x 134 vertices: 125 * 134 rings + 2 * 125 * 133 along and diagonal = 50,000 edges;
-  // noise 0.005, a sixth of the ring spacing (the sample's is two thirds of its spacing)
-  const noise = 0.005;
+  // noise 0.02, two thirds of the ring spacing, as in the sample: the axis is found from the
+  // vertices where the noisy face normals cannot find it
+  const noise = 0.02;
   const tube = kneeTube({ around: 125, rows: 134, noise, seed: 3 });
   const bytes = toObj(tube);
   assert.equal(edgeKeys(tube.faces).size, 50000);
