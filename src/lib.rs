@@ -5,7 +5,10 @@
 //! lines' linear values, and one smoothness parameter sigma moves it from following the lines
 //! closely (sharp edges) to a smooth global shape. `../shared/SPEC.md` of the project is the
 //! exact contract; [`mod@reference`] implements it in float64 and [`Surface`] is what the package
-//! runs.
+//! runs. Real data comes in through [`read_mesh`] (OBJ, PLY, OFF, STL), [`HeightGrid`] (terrain,
+//! also from 16-bit PNG) and [`detect_depth_lines`] (depth maps); [`MeshLines`] turns a mesh's
+//! edges into lines with every vertex parametrized ([`Parametrization`]: plane, best-fit plane,
+//! cylinder, sphere ([`mod@sphere`]), torus, texture coordinates).
 //!
 //! ```
 //! use raglines::{LineArrays, LineSet, Smoothness, Surface, Topology};

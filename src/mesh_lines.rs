@@ -6,6 +6,21 @@ use glam::DVec2;
 /// Lines along a mesh's edges, each undirected edge once, with the parameters of every
 /// vertex: what a [`Surface`](crate::Surface) is fitted to, and what
 /// [`Surface::distance_to_points`](crate::Surface::distance_to_points) measures against.
+///
+/// ```
+/// use raglines::{read_mesh, EdgeSelection, MeshLines, Smoothness, Surface};
+/// // A tent of two quads meeting at a ridge, as a file's bytes.
+/// let obj = b"v 0 0 0\nv 1 0 0\nv 0 1 1\nv 1 1 1\nv 0 2 0\nv 1 2 0\nf 1 2 4 3\nf 3 4 6 5\n";
+/// let (mesh, _format) = read_mesh(obj, Some("tent.obj")).unwrap();
+/// let fit = MeshLines::new(&mesh, EdgeSelection::All, None).unwrap();
+/// assert_eq!((fit.lines.len(), fit.parametrization.name()), (7, "planar"));
+/// // Little stretch, so that collinear edges do not reach past each other's ends.
+/// let smoothness = Smoothness::new(0.02).unwrap().with_stretch(0.05).unwrap();
+/// let surface = Surface::new(fit.lines.clone(), smoothness).unwrap();
+/// let report = surface.distance_to_points(&mesh.positions, &fit.vertex_uv).unwrap();
+/// // The vertices are the lines' endpoints: at small sigma the surface passes through them.
+/// assert!(report.relative_max() < 1e-3);
+/// ```
 #[derive(Clone, Debug)]
 pub struct MeshLines {
     /// One line per chosen edge, on the parametrization's topology.
