@@ -114,6 +114,17 @@ function coarseResolution(full) {
   return Math.max(RES_MIN, Math.min(full, Math.floor(Math.sqrt(COARSE_BUDGET_MS / costPerVertex))));
 }
 
+/**
+ * The grid of a job: `resolution` samples along u, and as many along v; a depth map keeps its
+ * image's aspect, so that at its own width the samples sit on its pixels (between them the
+ * surface jumps at every discontinuity, which shows as a comb).
+ */
+function gridSize(job) {
+  const n = job.resolution, s = job.input?.summary;
+  if (s?.kind !== "depth" || !(s.width > 1 && s.height > 1)) return [n, n];
+  return [n, Math.max(RES_MIN, Math.round(((n - 1) * (s.height - 1)) / (s.width - 1)) + 1)];
+}
+
 async function pump() {
   running = true;
   while (pending) {
@@ -147,13 +158,13 @@ async function pump() {
         poolSmoothness = { sigma: job.sigma, stretch: job.stretch };
       }
       // 3. the grid
-      const n = job.resolution;
+      const [n, nv] = gridSize(job);
       const t0 = performance.now();
       const result = job.mode === "height"
-        ? await pool.evaluateMesh(...job.data.bounds, n, n)
-        : await pool.evaluateGrid(n, n);
+        ? await pool.evaluateMesh(...job.data.bounds, n, nv)
+        : await pool.evaluateGrid(n, nv);
       const ms = performance.now() - t0;
-      costPerVertex = costPerVertex === null ? ms / (n * n) : 0.5 * costPerVertex + 0.5 * (ms / (n * n));
+      costPerVertex = costPerVertex === null ? ms / (n * nv) : 0.5 * costPerVertex + 0.5 * (ms / (n * nv));
       if (surfaceKey() !== job.key) {
         hook.dropped++; // a newer request changed the surface itself: this result is stale
         continue;
