@@ -8,6 +8,7 @@ pub use data::{depth_lines, read_depth_image, JsInputMesh};
 use crate::{
     grid, Error, HeightField, LineArrays, LineSet, PlanarDomain, Smoothness, Surface, Topology,
 };
+use core::cell::RefCell;
 use core::ops::Range;
 use js_sys::{Array, Float32Array, Float64Array, Object, Reflect, Uint32Array};
 use serde::de::DeserializeOwned;
@@ -57,7 +58,10 @@ export interface HeightFieldOptions {
 /** A triangulated grid. Vertex (i, j) is at index j * nu + i (v outer). positions and normals
  * hold x, y, z per vertex; indices three vertices per triangle, counter-clockwise seen from the
  * side the normal points to. Periodic axes wrap with no duplicated seam vertices. A normal is
- * (0, 0, 0) where the surface has none. */
+ * (0, 0, 0) where the surface has none. positions and normals are new arrays on every call;
+ * indices depend only on the grid, so one object returns the same Uint32Array again for the
+ * same resolutions: treat it as read-only (transferring it is fine: the next call makes a new
+ * one). */
 export interface Mesh {
   positions: Float32Array;
   normals: Float32Array;
@@ -236,6 +240,7 @@ pub(crate) fn f32_array(values: &[f32]) -> Float32Array {
 #[wasm_bindgen(js_name = Surface)]
 pub struct JsSurface {
     inner: Surface,
+    indices: SharedIndices,
 }
 
 #[wasm_bindgen(js_class = Surface)]
@@ -275,7 +280,10 @@ impl JsSurface {
         if let Some(tolerance) = options.tolerance {
             inner.set_tolerance(tolerance).map_err(js_error)?;
         }
-        Ok(JsSurface { inner })
+        Ok(JsSurface {
+            inner,
+            indices: SharedIndices::default(),
+        })
     }
 
     /// "plane", "cylinder", "torus" or "sphere".
@@ -302,12 +310,14 @@ impl JsSurface {
     #[wasm_bindgen(js_name = evaluateGrid, unchecked_return_type = "Mesh")]
     pub fn evaluate_grid(&self, nu: f64, nv: f64) -> Result<JsValue, JsError> {
         let (nu, nv) = self.resolutions(nu, nv)?;
-        let mesh = self.inner.evaluate_grid(nu, nv).map_err(js_error)?;
+        let rows = self.inner.evaluate_rows(nu, nv, 0..nv).map_err(js_error)?;
+        let topology = self.inner.lines().topology();
+        let indices = self.indices.get(nu, nv, topology);
         mesh_object(
-            &mesh.positions,
-            &mesh.normals,
-            Some(&mesh.indices),
-            (nu, nv, mesh.pairs),
+            &rows.positions,
+            &rows.normals,
+            Some(&indices),
+            (nu, nv, rows.pairs),
         )
     }
 
@@ -368,11 +378,32 @@ fn row_range(start: f64, end: f64) -> Result<Range<usize>, JsError> {
     }
 }
 
+/// The triangle indices of the last grid an object evaluated, kept as the JavaScript array it
+/// returned: evaluating the same resolutions again returns that array, with no rebuilding and
+/// no 6 * nu * nv copy (1.5 MB at 256 x 256).
+#[derive(Default)]
+struct SharedIndices(RefCell<Option<(usize, usize, Uint32Array)>>);
+
+impl SharedIndices {
+    fn get(&self, nu: usize, nv: usize, topology: Topology) -> Uint32Array {
+        let mut cached = self.0.borrow_mut();
+        if let Some((n_u, n_v, indices)) = cached.as_ref() {
+            // A transferred array is detached (length 0; a grid has at least one triangle).
+            if (*n_u, *n_v) == (nu, nv) && indices.length() > 0 {
+                return indices.clone();
+            }
+        }
+        let indices = Uint32Array::from(&grid::triangles(nu, nv, topology)[..]);
+        *cached = Some((nu, nv, indices.clone()));
+        indices
+    }
+}
+
 /// A `Mesh` (or, without indices, `GridRows`) object of typed arrays.
 fn mesh_object(
     positions: &[f32],
     normals: &[f32],
-    indices: Option<&[u32]>,
+    indices: Option<&Uint32Array>,
     (nu, nv, pairs): (usize, usize, u64),
 ) -> Result<JsValue, JsError> {
     let object = Object::new();
@@ -380,7 +411,7 @@ fn mesh_object(
     set("positions", f32_array(positions).into())
         .and(set("normals", f32_array(normals).into()))
         .and(match indices {
-            Some(indices) => set("indices", Uint32Array::from(indices).into()),
+            Some(indices) => set("indices", indices.into()),
             None => Ok(true),
         })
         .and(set("pairs", JsValue::from(pairs as f64)))
@@ -417,6 +448,7 @@ pub fn grid_indices(nu: f64, nv: f64, topology: &str) -> Result<Uint32Array, JsE
 #[wasm_bindgen(js_name = HeightField)]
 pub struct JsHeightField {
     inner: HeightField,
+    indices: SharedIndices,
 }
 
 #[wasm_bindgen(js_class = HeightField)]
@@ -439,7 +471,10 @@ impl JsHeightField {
                 .set_tolerance(tolerance)
                 .map_err(js_error)?;
         }
-        Ok(JsHeightField { inner })
+        Ok(JsHeightField {
+            inner,
+            indices: SharedIndices::default(),
+        })
     }
 
     /// Heights at the points (x[k], y[k]).
@@ -487,12 +522,16 @@ impl JsHeightField {
         ny: f64,
     ) -> Result<JsValue, JsError> {
         let (domain, nx, ny) = height_grid(xmin, xmax, ymin, ymax, nx, ny)?;
-        let mesh = self.inner.evaluate_mesh(domain, nx, ny).map_err(js_error)?;
+        let rows = self
+            .inner
+            .evaluate_mesh_rows(domain, nx, ny, 0..ny)
+            .map_err(js_error)?;
+        let indices = self.indices.get(nx, ny, Topology::Plane);
         mesh_object(
-            &mesh.positions,
-            &mesh.normals,
-            Some(&mesh.indices),
-            (nx, ny, mesh.pairs),
+            &rows.positions,
+            &rows.normals,
+            Some(&indices),
+            (nx, ny, rows.pairs),
         )
     }
 
