@@ -103,10 +103,31 @@ struct Term {
     line: LineTerm,
 }
 
+impl Term {
+    /// The term of line `i`'s image at offset `x` from the tile centre, whose exponent there
+    /// is `shifted` above the tile's best upper bound; values relative to `reference`.
+    #[inline(always)]
+    fn new(prepared: &Prepared, i: usize, x: DVec2, shifted: f64, reference: DVec3) -> Self {
+        let line = prepared.line(i);
+        let g = line.form.gradient(x);
+        let value = line.mid_point + line.slope * x.dot(line.dir) - reference;
+        Term {
+            a0: (shifted * LOG2_E) as f32,
+            gu: (g.x * LOG2_E) as f32,
+            gv: (g.y * LOG2_E) as f32,
+            value: value.as_vec3().to_array(),
+            line: prepared.line_term(i),
+        }
+    }
+}
+
 /// The terms of one tile, ready for the float32 kernel.
 #[derive(Debug, Default)]
 pub struct TileTerms {
     terms: Vec<Term>,
+    /// Per candidate of [`TileTerms::build_culling`]: its exponent at the centre and how far
+    /// that can vary over the tile.
+    ranges: Vec<(f64, f64)>,
     center: DVec2,
     reference_value: DVec3,
 }
@@ -166,15 +187,7 @@ impl TileTerms {
             if e_c - variation > cutoff {
                 return true;
             }
-            let g = line.form.gradient(x);
-            let value = line.mid_point + line.slope * x.dot(line.dir) - reference;
-            terms.push(Term {
-                a0: ((e_c - best_upper) * LOG2_E) as f32,
-                gu: (g.x * LOG2_E) as f32,
-                gv: (g.y * LOG2_E) as f32,
-                value: value.as_vec3().to_array(),
-                line: prepared.line_term(i),
-            });
+            terms.push(Term::new(prepared, i, x, e_c - best_upper, reference));
             !too_coarse(e_c, variation, best_upper)
         };
         let mut ok = true;
@@ -201,6 +214,69 @@ impl TileTerms {
             }
         }
         !self.terms.is_empty()
+    }
+
+    /// [`TileTerms::build`] for a tile of the plane whose lines `candidates` were culled for a
+    /// larger rectangle only: culls them here with the same rule (a line is left out if its
+    /// exponent's lower bound over the tile exceeds the smallest upper bound by more than
+    /// `slack`), with the bounds the build computes anyway (the exponent at the centre, plus or
+    /// minus how far it can vary over the tile's circumscribed disc) instead of a separate
+    /// pass. Returns false, with nothing usable built, where `build` would, or when there are
+    /// no candidates; the caller then culls and builds as usual.
+    pub fn build_culling(
+        &mut self,
+        prepared: &Prepared,
+        candidates: &[u32],
+        rect: &Rect,
+        slack: f64,
+    ) -> bool {
+        let h = rect.half.length();
+        if h / prepared.sigma() > MAX_WIDTH || prepared.topology() != Topology::Plane {
+            return false;
+        }
+        let lambda = 1.0 / (prepared.sigma() * prepared.sigma());
+        self.ranges.clear();
+        let (mut best_upper, mut best) = (f64::INFINITY, 0);
+        for &i in candidates {
+            let line = prepared.line(i as usize);
+            let x = rect.center - line.mid;
+            let e_c = line.form.at(x) - line.ln_weight;
+            let variation = line.form.gradient(x).length() * h + 0.5 * lambda * h * h;
+            if e_c + variation < best_upper {
+                (best_upper, best) = (e_c + variation, self.ranges.len());
+            }
+            self.ranges.push((e_c, variation));
+        }
+        let Some(&(e_c, variation)) = self.ranges.get(best) else {
+            return false;
+        };
+        if too_coarse(e_c, variation, best_upper) {
+            return false;
+        }
+        let best_line = prepared.line(candidates[best] as usize);
+        let x = rect.center - best_line.mid;
+        let reference = best_line.mid_point + best_line.slope * x.dot(best_line.dir);
+        self.center = rect.center;
+        self.reference_value = reference;
+        self.terms.clear();
+        let cutoff = best_upper + slack;
+        for (&i, &(e_c, variation)) in candidates.iter().zip(&self.ranges) {
+            if e_c - variation > cutoff {
+                continue;
+            }
+            if too_coarse(e_c, variation, best_upper) {
+                return false;
+            }
+            let x = rect.center - prepared.line(i as usize).mid;
+            let term = Term::new(prepared, i as usize, x, e_c - best_upper, reference);
+            self.terms.push(term);
+        }
+        true
+    }
+
+    /// How many terms the last successful build kept.
+    pub(crate) fn term_count(&self) -> usize {
+        self.terms.len()
     }
 
     /// Evaluates the samples `(us[i], vs[j])` of the tile and calls `visit(i, j, sample)`.

@@ -144,6 +144,10 @@ pub fn for_each_sample_with(
 /// side) when the float32 kernel cannot take them whole.
 const SPLITS: usize = 2;
 
+/// From this split level on, tiles of the plane try culling inside the tile build
+/// ([`TileTerms::build_culling`]) before culling apart.
+const CULL_IN_BUILD: usize = SPLITS;
+
 /// The state of one grid evaluation: the grid, scratch space for culling, and counts.
 struct Walk<'a> {
     prepared: &'a Prepared,
@@ -190,9 +194,27 @@ impl Walk<'_> {
         visit: &mut impl FnMut(usize, usize, Sample),
     ) {
         let rect = self.rect(is.start, is.end, js.start, js.end);
+        let samples = is.len() * js.len();
+        // The smallest tiles keep most of their parent's lines: they cull while building.
+        if self.kernel == Kernel::Auto
+            && level >= CULL_IN_BUILD
+            && self
+                .terms
+                .build_culling(self.prepared, candidates, &rect, self.slack)
+        {
+            self.stats.tiles_f32 += 1;
+            self.stats.pairs += (samples * self.terms.term_count()) as u64;
+            self.terms.evaluate(
+                &self.us[is.clone()],
+                &self.vs[js.clone()],
+                is.start,
+                js.start,
+                visit,
+            );
+            return;
+        }
         let mut kept = take(&mut self.kept[level]);
         let (best_upper, best_line) = self.cull(candidates, &rect, &mut kept);
-        let samples = is.len() * js.len();
         if self.kernel == Kernel::Auto
             && self.terms.build(
                 self.prepared,

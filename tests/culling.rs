@@ -119,6 +119,23 @@ tests! {
         }
     }
 
+    fn tiles_that_cull_while_building_match_the_reference() {
+        // At sigma 0.008 on a 64 x 64 grid (spacing 1/63), 4 x 4 tiles are too wide for
+        // float32 (half-diagonal 0.034 > 2 sigma) and 2 x 2 ones are not (0.011): the 2 x 2
+        // tiles cull their parent's lines inside the tile build.
+        let mut rng = Rng::new(33);
+        let lines = random_lines(&mut rng, 300, Topology::Plane, 0.05);
+        let sigma = 0.008;
+        let prepared = Prepared::new(&lines, Smoothness::new(sigma).unwrap());
+        let axis: Vec<f64> = grid::axis(64, false).collect();
+        let stats = tiles::for_each_sample(&prepared, &axis, &axis, 1e-9, Kernel::Auto, |_, _, _| {});
+        let (four, two) = (16 * 16, 32 * 32);
+        assert!(stats.tiles_f32 > four as u64 && stats.tiles_f32 <= two as u64, "{stats:?}");
+        for tolerance in [raglines::DEFAULT_TOLERANCE, 1e-6] {
+            check_grid_with("plane, 2 x 2 tiles", &lines, sigma, tolerance, (64, 64), Kernel::Auto);
+        }
+    }
+
     fn culling_skips_most_pairs_at_small_sigma_and_finds_lines_far_away() {
         let mut rng = Rng::new(32);
         let lines = random_lines(&mut rng, 400, Topology::Plane, 0.05);

@@ -375,6 +375,24 @@ tests! {
         assert!(s.evaluate_rows(nu, nv, 4..21).is_err());
     }
 
+    fn bands_at_whole_tiles_are_exact_where_small_tiles_cull_while_building() {
+        // Sigma 0.008 on a 64-row grid: 2 x 2 tiles (see tests/culling.rs).
+        let mut rng = Rng::new(34);
+        let lines = random_lines(&mut rng, 300, Topology::Plane, 0.05);
+        let s = surface(&lines, 0.008);
+        let (nu, nv) = (64, 64);
+        let whole = s.evaluate_grid(nu, nv).unwrap();
+        let tile = raglines::tiles::TILE;
+        let (mut positions, mut normals, mut pairs) = (Vec::new(), Vec::new(), 0);
+        for rows in [0..tile, tile..3 * tile, 3 * tile..nv] {
+            let part = s.evaluate_rows(nu, nv, rows).unwrap();
+            positions.extend(part.positions);
+            normals.extend(part.normals);
+            pairs += part.pairs;
+        }
+        assert_eq!((positions, normals, pairs), (whole.positions, whole.normals, whole.pairs));
+    }
+
     fn height_field_meshes_carry_heights_and_upward_analytic_normals() {
         let f = fixture("table1");
         let FlatLines { p0, p1, .. } = fixture_arrays(&f.json);
