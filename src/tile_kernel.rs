@@ -104,12 +104,18 @@ struct Term {
 }
 
 impl Term {
-    /// The term of line `i`'s image at offset `x` from the tile centre, whose exponent there
-    /// is `shifted` above the tile's best upper bound; values relative to `reference`.
+    /// The term of line `i`'s image at offset `x` from the tile centre, where the exponent's
+    /// gradient is `g` and the exponent is `shifted` above the tile's best upper bound; values
+    /// relative to `reference`.
     #[inline(always)]
-    fn new(prepared: &Prepared, i: usize, x: DVec2, shifted: f64, reference: DVec3) -> Self {
+    fn new(
+        prepared: &Prepared,
+        i: usize,
+        (x, g): (DVec2, DVec2),
+        shifted: f64,
+        reference: DVec3,
+    ) -> Self {
         let line = prepared.line(i);
-        let g = line.form.gradient(x);
         let value = line.mid_point + line.slope * x.dot(line.dir) - reference;
         Term {
             a0: (shifted * LOG2_E) as f32,
@@ -125,9 +131,9 @@ impl Term {
 #[derive(Debug, Default)]
 pub struct TileTerms {
     terms: Vec<Term>,
-    /// Per candidate of [`TileTerms::build_culling`]: its exponent at the centre and how far
-    /// that can vary over the tile.
-    ranges: Vec<(f64, f64)>,
+    /// Per candidate of [`TileTerms::build_culling`]: its exponent at the centre, how far
+    /// that can vary over the tile, and its gradient there.
+    ranges: Vec<(f64, f64, DVec2)>,
     center: DVec2,
     reference_value: DVec3,
 }
@@ -187,7 +193,8 @@ impl TileTerms {
             if e_c - variation > cutoff {
                 return true;
             }
-            terms.push(Term::new(prepared, i, x, e_c - best_upper, reference));
+            let g = line.form.gradient(x);
+            terms.push(Term::new(prepared, i, (x, g), e_c - best_upper, reference));
             !too_coarse(e_c, variation, best_upper)
         };
         let mut ok = true;
@@ -240,14 +247,16 @@ impl TileTerms {
         for &i in candidates {
             let line = prepared.line(i as usize);
             let x = rect.center - line.mid;
-            let e_c = line.form.at(x) - line.ln_weight;
-            let variation = line.form.gradient(x).length() * h + 0.5 * lambda * h * h;
+            // The form is x^T Q x / 2 and its gradient Q x: one from the other.
+            let g = line.form.gradient(x);
+            let e_c = 0.5 * x.dot(g) - line.ln_weight;
+            let variation = g.length() * h + 0.5 * lambda * h * h;
             if e_c + variation < best_upper {
                 (best_upper, best) = (e_c + variation, self.ranges.len());
             }
-            self.ranges.push((e_c, variation));
+            self.ranges.push((e_c, variation, g));
         }
-        let Some(&(e_c, variation)) = self.ranges.get(best) else {
+        let Some(&(e_c, variation, _)) = self.ranges.get(best) else {
             return false;
         };
         if too_coarse(e_c, variation, best_upper) {
@@ -260,7 +269,7 @@ impl TileTerms {
         self.reference_value = reference;
         self.terms.clear();
         let cutoff = best_upper + slack;
-        for (&i, &(e_c, variation)) in candidates.iter().zip(&self.ranges) {
+        for (&i, &(e_c, variation, g)) in candidates.iter().zip(&self.ranges) {
             if e_c - variation > cutoff {
                 continue;
             }
@@ -268,7 +277,7 @@ impl TileTerms {
                 return false;
             }
             let x = rect.center - prepared.line(i as usize).mid;
-            let term = Term::new(prepared, i as usize, x, e_c - best_upper, reference);
+            let term = Term::new(prepared, i as usize, (x, g), e_c - best_upper, reference);
             self.terms.push(term);
         }
         true
