@@ -345,3 +345,19 @@ fn tolerance_zero_is_the_exact_global_sum() {
     culled.set_tolerance(0.0).unwrap();
     assert_eq!(pairs(&culled), pairs(&exact));
 }
+
+#[wasm_bindgen_test::wasm_bindgen_test]
+fn grid_indices_are_built_once_per_size_and_shared() {
+    let a = table4();
+    let surface = JsSurface::new(lines_js(&a, plain), torus_options(0.1)).unwrap();
+    let indices = |nu: f64, nv: f64| get(&surface.evaluate_grid(nu, nv).unwrap(), "indices");
+    let (first, again, other) = (indices(12.0, 9.0), indices(12.0, 9.0), indices(10.0, 9.0));
+    assert!(
+        js_sys::Object::is(&first, &again),
+        "the same size returns the same array"
+    );
+    assert!(!js_sys::Object::is(&first, &other));
+    let expected = raglines::grid::triangles(12, 9, Topology::Torus);
+    assert_eq!(Uint32Array::new(&indices(12.0, 9.0)).to_vec(), expected);
+    assert_eq!(Uint32Array::new(&other).length() as usize, 10 * 9 * 6);
+}
