@@ -73,11 +73,16 @@ impl Parametrization {
 
     /// The parametrization that fits a mesh when it is clear from the data, in this order:
     /// the file's texture coordinates if it has them; for a closed mesh (every edge in two
-    /// faces) toroidal when it is a ring (Euler characteristic 0), spherical otherwise; planar (x, y) for a height field over the xy plane (every face, by 99%
-    /// of the area, seen from the same side along z); best-fit for one over a tilted plane
-    /// (the same along the best-fit plane's normal); cylindrical otherwise. A mesh without
-    /// faces gets planar.
+    /// faces) toroidal when it is a ring (Euler characteristic 0), spherical otherwise; planar
+    /// (x, y) for a height field over the xy plane (with the faces oriented alike, 99% of the
+    /// area seen from the same side along z); best-fit for one over a tilted plane (the same
+    /// along the best-fit plane's normal); cylindrical otherwise. A mesh without faces, or an
+    /// invalid one (which [`Parametrization::apply`] refuses), gets planar.
     pub fn auto(mesh: &PolygonMesh) -> Parametrization {
+        // A mesh whose public fields were set to something invalid: whatever `apply` refuses.
+        if mesh.validate().is_err() {
+            return Parametrization::Planar(None);
+        }
         if mesh.texcoords.is_some() {
             return Parametrization::TexCoords;
         }
@@ -126,6 +131,7 @@ impl Parametrization {
     /// needs (all vertices on one point or line, a vertex at the sphere's centre or on the
     /// cylinder's axis), when `TexCoords` is asked of a mesh without them, or for a zero axis.
     pub fn apply(&self, mesh: &PolygonMesh) -> Result<VertexParameters, Error> {
+        mesh.validate()?;
         let points = &mesh.positions;
         if points.is_empty() {
             return Err(Error::InvalidMesh("no vertices to parametrize".into()));

@@ -142,3 +142,18 @@ tests! {
         assert!(degrees < 0.5, "axis {found} is {degrees} degrees off {axis}");
     }
 }
+
+tests! {
+    fn a_hand_made_invalid_mesh_is_refused_not_a_panic() {
+        let mut mesh = points_only(vec![DVec3::ZERO, DVec3::X, DVec3::Y]);
+        mesh.face_offsets = vec![0, 3];
+        mesh.face_vertices = vec![0, 1, 7];
+        assert_eq!(Parametrization::auto(&mesh).name(), "planar");
+        for p in [Parametrization::Spherical(None), Parametrization::Toroidal, Parametrization::BestFitPlane] {
+            let err = p.apply(&mesh).unwrap_err().to_string();
+            assert!(err.contains("out of range"), "{err}");
+        }
+        let err = raglines::MeshLines::new(&mesh, raglines::EdgeSelection::All, None).unwrap_err().to_string();
+        assert!(err.contains("out of range"), "{err}");
+    }
+}
