@@ -5,7 +5,9 @@
 /// The distance of a vertex is `|F(u, v) - P|`, measured at the vertex's own parameters: the
 /// fit's residual there. It bounds the distance to the nearest point of the surface from
 /// above, and is what a person tunes sigma by: small where the surface follows the data
-/// (sharp edges, noise too), larger where it smooths.
+/// (sharp edges, noise too), larger where it smooths. Every point counts once, so the copies
+/// a reader makes of a vertex on a texture seam count once each. A single point (or points
+/// that all coincide) has a diagonal of 0, and relative values are then infinite or NaN.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DistanceReport {
     /// Root mean square distance, in data units.

@@ -173,6 +173,7 @@ tests! {
         assert_error(JsInputMesh::from_height_image(u8s(&png), Some(object(&[("zScale", f64::NAN.into())]))), &["options.zScale"]);
         assert_error(JsInputMesh::from_heights(plain(&[1.0; 4]), 2.0, 2.0, Some(object(&[("dx", 0.0.into())]))), &["options.dx", "> 0"]);
         assert_error(read_depth_image(u8s(&gray16(3, 2, &[1; 6])[..30]), None), &["PNG file"]);
+        assert_error(depth_lines(plain(&[5.0; 4]), 2.0, 2.0, None), &["depth: no lines found"]);
         let (depth, w, h) = box_scene();
         assert_error(depth_lines(plain(&depth), (w + 1) as f64, h as f64, None), &["depth"]);
         assert_error(depth_lines(plain(&depth), w as f64, h as f64, Some(object(&[("creaseAngle", 200.0.into())]))), &["options.creaseAngle", "from 0 to 180"]);

@@ -199,6 +199,19 @@ fn f64_array<T: Copy>(items: &[T], flat: impl Fn(T) -> Vec<f64>) -> JsValue {
 pub struct JsInputMesh {
     mesh: PolygonMesh,
     format: &'static str,
+    /// Undirected edges, counted once when the mesh comes in.
+    edges: usize,
+}
+
+impl JsInputMesh {
+    fn new(mesh: PolygonMesh, format: &'static str) -> Self {
+        let edges = mesh_edges(&mesh, EdgeSelection::All).map_or(0, |e| e.len());
+        JsInputMesh {
+            mesh,
+            format,
+            edges,
+        }
+    }
 }
 
 #[wasm_bindgen(js_class = InputMesh)]
@@ -218,10 +231,7 @@ impl JsInputMesh {
                 None => None,
             };
         let (mesh, format) = read_mesh(&bytes, file_name.as_deref()).map_err(js_error)?;
-        Ok(JsInputMesh {
-            mesh,
-            format: format.name(),
-        })
+        Ok(JsInputMesh::new(mesh, format.name()))
     }
 
     /// A regular height grid as a triangle mesh: `heights` holds `nx * ny` values, row-major
@@ -238,10 +248,7 @@ impl JsInputMesh {
         let (nx, ny) = (count("nx", nx)?, count("ny", ny)?);
         let grid =
             HeightGrid::new(heights, nx, ny, dx, dy).map_err(|e| js_error_named(e, GRID_NAMES))?;
-        Ok(JsInputMesh {
-            mesh: grid.to_mesh(),
-            format: "heights",
-        })
+        Ok(JsInputMesh::new(grid.to_mesh(), "heights"))
     }
 
     /// An 8- or 16-bit grayscale PNG as a height grid: height = sample value * zScale, the
@@ -255,10 +262,7 @@ impl JsInputMesh {
         let image = GrayImage::from_png(&byte_array("png", &png)?).map_err(js_error)?;
         let grid = HeightGrid::from_image(&image, dx, dy, z_scale)
             .map_err(|e| js_error_named(e, GRID_NAMES))?;
-        Ok(JsInputMesh {
-            mesh: grid.to_mesh(),
-            format: "heights",
-        })
+        Ok(JsInputMesh::new(grid.to_mesh(), "heights"))
     }
 
     /// "OBJ", "PLY", "OFF", "STL" or "heights".
@@ -282,7 +286,7 @@ impl JsInputMesh {
     /// The number of undirected edges.
     #[wasm_bindgen(getter, js_name = edgeCount)]
     pub fn edge_count(&self) -> usize {
-        mesh_edges(&self.mesh, EdgeSelection::All).map_or(0, |e| e.len())
+        self.edges
     }
 
     /// Whether every edge is in exactly two faces (a closed surface).
@@ -297,16 +301,18 @@ impl JsInputMesh {
         self.mesh.texcoords.is_some()
     }
 
-    /// x, y, z per vertex (a copy).
+    /// x, y, z per vertex (a copy), in float64 as the file or grid gave them (float32 would
+    /// lose the metres of UTM-sized coordinates).
     #[wasm_bindgen(getter)]
-    pub fn positions(&self) -> js_sys::Float32Array {
-        let values: Vec<f32> = self
-            .mesh
-            .positions
-            .iter()
-            .flat_map(|p| p.as_vec3().to_array())
-            .collect();
-        f32_array(&values)
+    pub fn positions(&self) -> Float64Array {
+        Float64Array::from(
+            &self
+                .mesh
+                .positions
+                .iter()
+                .flat_map(|p| p.to_array())
+                .collect::<Vec<_>>()[..],
+        )
     }
 
     /// What "auto" picks for this mesh: "texcoords" if the file has them; for a closed mesh
@@ -464,6 +470,12 @@ pub fn depth_lines(
         DepthMap::new(depth, count("width", width)?, count("height", height)?).map_err(js_error)?;
     let options = depth_options(&options.unwrap_or_default())?;
     let lines = detect_depth_lines(&map, &options).map_err(js_error)?;
+    if lines.is_empty() {
+        return Err(JsError::new(
+            "depth: no lines found (the map is flat or too small for segments of minLength \
+             pixels); a surface needs at least one",
+        ));
+    }
     Ok(line_arrays(&lines, &[("topology", "plane".into())]))
 }
 
