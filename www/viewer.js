@@ -558,7 +558,7 @@ function readHash() {
     preset: params.get("preset") ?? undefined,
     mode: ["parametric", "height"].includes(params.get("mode")) ? params.get("mode") : undefined,
     topology: ["plane", "cylinder", "torus", "sphere"].includes(params.get("topology")) ? params.get("topology") : undefined,
-    parametrization: ["planar", "best-fit", "cylindrical", "spherical", "texcoords"].includes(params.get("param")) ? params.get("param") : undefined,
+    parametrization: ["planar", "best-fit", "cylindrical", "spherical", "toroidal", "texcoords"].includes(params.get("param")) ? params.get("param") : undefined,
     ...edgesParam(params.get("edges")),
     sigma: number("sigma", (x) => x > 0),
     stretch: number("stretch", (x) => x >= 0),
@@ -645,6 +645,7 @@ async function loadPreset(id, overrides = {}) {
 }
 
 async function importFile(file) {
+  clearMessage("import"); // the last file's complaint is about that file, not this one
   const kind = fileKind(file.name);
   if (kind === "mesh" || kind === "image") {
     const started = performance.now();
@@ -1018,7 +1019,7 @@ function syncInputControls() {
   if (document.activeElement !== box) box.value = input.edges === "creases" ? fmt(input.angle, 4) : input.edges === "fraction" ? fmt(input.fraction, 4) : "";
 }
 
-const topologyName = (t) => ({ plane: "plane", cylinder: "cylinder: u wraps", torus: "torus", sphere: "sphere: closed" })[t] ?? t;
+const topologyName = (t) => ({ plane: "plane", cylinder: "cylinder: u wraps", torus: "torus: u and v wrap", sphere: "sphere: closed" })[t] ?? t;
 
 function updateReadout() {
   const d = state.data;
