@@ -35,7 +35,11 @@ use glam::{DVec2, DVec3};
 pub const SPHERE_RADIUS: f64 = 1.0 / TAU;
 
 /// Samples per side of the tiles grid evaluation culls for.
-pub const SPHERE_TILE: usize = 8;
+pub const SPHERE_TILE: usize = 2;
+
+/// Samples per side of the blocks whose tiles are culled in one run: (`SPHERE_BLOCK` /
+/// [`SPHERE_TILE`])² = [`GROUPS_PER_RUN`] tiles.
+const SPHERE_BLOCK: usize = 8;
 
 /// The point of the parameter sphere at longitude `2 pi u` and polar angle `pi v` from the
 /// south pole: `R (cos 2pi u sin pi v, sin 2pi u sin pi v, -cos pi v)`.
@@ -216,8 +220,8 @@ impl SphereKernel {
     /// [`SPHERE_TILE`]² samples summing only the lines whose weight can reach `tolerance` of
     /// the best line's there (0: every line), and calls `visit(i, j, sample)`. Returns the
     /// number of (sample, line) pairs summed. Tiles start at row 0 of `vs` and a tile keeps
-    /// the same lines whatever else is evaluated, so bands cut at multiples of
-    /// [`SPHERE_TILE`] rows give exactly the values of the whole grid.
+    /// the same lines, in the same order, whatever else is evaluated, so bands cut at
+    /// multiples of [`SPHERE_TILE`] rows give exactly the values of the whole grid.
     pub(crate) fn for_each_sample(
         &self,
         scratch: &mut SphereScratch,
@@ -229,29 +233,34 @@ impl SphereKernel {
         let slack = self.slack(tolerance);
         let mut pairs = 0;
         let mut at = Vec::new();
-        for j0 in (0..vs.len()).step_by(SPHERE_TILE) {
-            // One row of tiles, tile after tile.
-            scratch.points.clear();
-            scratch.groups.clear();
-            at.clear();
-            let rows = j0..(j0 + SPHERE_TILE).min(vs.len());
-            for i0 in (0..us.len()).step_by(SPHERE_TILE) {
-                let start = scratch.points.len();
-                let cols = i0..(i0 + SPHERE_TILE).min(us.len());
-                for j in rows.clone() {
-                    for (i, &u) in us[cols.clone()].iter().enumerate() {
-                        let i = i0 + i;
-                        let uv = DVec2::new(u, vs[j]);
-                        scratch.points.push((sphere_point(uv), sphere_tangents(uv)));
-                        at.push((i, j));
+        // Block by block, each block's tiles one run of the culling (see `evaluate_groups`).
+        for bj in (0..vs.len()).step_by(SPHERE_BLOCK) {
+            for bi in (0..us.len()).step_by(SPHERE_BLOCK) {
+                scratch.points.clear();
+                scratch.groups.clear();
+                at.clear();
+                for j0 in (bj..(bj + SPHERE_BLOCK).min(vs.len())).step_by(SPHERE_TILE) {
+                    for i0 in (bi..(bi + SPHERE_BLOCK).min(us.len())).step_by(SPHERE_TILE) {
+                        let start = scratch.points.len();
+                        let (rows, cols) = (
+                            j0..(j0 + SPHERE_TILE).min(vs.len()),
+                            i0..(i0 + SPHERE_TILE).min(us.len()),
+                        );
+                        for (j, &v) in rows.clone().zip(&vs[rows]) {
+                            for (i, &u) in cols.clone().zip(&us[cols.clone()]) {
+                                let uv = DVec2::new(u, v);
+                                scratch.points.push((sphere_point(uv), sphere_tangents(uv)));
+                                at.push((i, j));
+                            }
+                        }
+                        scratch.groups.push(start..scratch.points.len());
                     }
                 }
-                scratch.groups.push(start..scratch.points.len());
+                pairs += self.evaluate_groups(scratch, slack, |k, sample| {
+                    let (i, j) = at[k];
+                    visit(i, j, sample)
+                });
             }
-            pairs += self.evaluate_groups(scratch, slack, |k, sample| {
-                let (i, j) = at[k];
-                visit(i, j, sample)
-            });
         }
         pairs
     }
