@@ -74,9 +74,10 @@ impl Parametrization {
     /// The parametrization that fits a mesh when it is clear from the data, in this order:
     /// the file's texture coordinates if it has them; for a closed mesh (every edge in two
     /// faces) toroidal when it is a ring (Euler characteristic 0), spherical otherwise; planar
-    /// (x, y) for a height field over the xy plane (with the faces oriented alike, 99% of the
-    /// area seen from the same side along z); best-fit for one over a tilted plane (the same
-    /// along the best-fit plane's normal); cylindrical otherwise. A mesh without faces, or an
+    /// (x, y) for a height field over the xy plane (with the faces oriented alike, 99% of their
+    /// shadow on the xy plane cast from the same side, and that shadow at least a quarter of
+    /// their area); best-fit for one over a tilted plane (the same along the best-fit plane's
+    /// normal); cylindrical otherwise. A mesh without faces, or an
     /// invalid one (which [`Parametrization::apply`] refuses), gets planar.
     pub fn auto(mesh: &PolygonMesh) -> Parametrization {
         // A mesh whose public fields were set to something invalid: whatever `apply` refuses.
@@ -106,17 +107,21 @@ impl Parametrization {
         }
         let normals = oriented_face_normals(mesh);
         // Single-valued along `direction`: nearly all the area faces one way.
+        // Single-valued along `direction`: the faces' shadows on the plane square to it barely
+        // overlap (what faces the other way is under 1% of the shadow), and the surface is not
+        // seen edge-on (the shadow is at least a quarter of the area: a tube's is none).
+        let area: f64 = normals.iter().map(|n| n.length()).sum();
         let single_valued = |direction: DVec3| {
             let (mut up, mut down) = (0.0, 0.0);
             for n in &normals {
                 let along = n.dot(direction);
                 if along > 0.0 {
-                    up += n.length();
+                    up += along;
                 } else {
-                    down += n.length();
+                    down -= along;
                 }
             }
-            up.min(down) <= 0.01 * (up + down)
+            up.min(down) <= 0.01 * (up + down) && up + down >= 0.25 * area
         };
         if single_valued(DVec3::Z) {
             Parametrization::Planar(None)

@@ -6,10 +6,34 @@ use glam::DVec2;
 /// Points per cell aimed at: enough to share a culling pass, few enough to keep cells tight.
 const POINTS_PER_CELL: usize = 16;
 
-/// Groups points into the cells of a regular grid over their bounding box (after wrapping
-/// periodic axes into [0, 1)): returns the point indices ordered cell by cell, and the start
-/// of each non-empty cell in that order plus a final end.
-pub(crate) fn cells(points: &[DVec2], topology: Topology) -> (Vec<u32>, Vec<usize>) {
+/// Cells per side of a run: runs of 4 x 4 cells cull the lines first, then each cell culls
+/// what its run kept.
+const CELLS_PER_RUN_SIDE: usize = 4;
+
+/// Scattered points grouped into the cells of a regular grid over their bounding box (after
+/// wrapping periodic axes into [0, 1)), cells ordered run by run.
+pub(crate) struct Cells {
+    /// Point indices, cell after cell.
+    pub(crate) order: Vec<u32>,
+    /// Where each non-empty cell starts in `order`, plus a final end.
+    pub(crate) starts: Vec<usize>,
+    /// Where each run (its non-empty cells) starts in the cells, plus a final end.
+    pub(crate) runs: Vec<usize>,
+}
+
+impl Cells {
+    /// The cells' ranges of `order`, run by run.
+    pub(crate) fn runs(
+        &self,
+    ) -> impl Iterator<Item = impl Iterator<Item = core::ops::Range<usize>> + '_> + '_ {
+        self.runs
+            .windows(2)
+            .map(move |run| (run[0]..run[1]).map(move |c| self.starts[c]..self.starts[c + 1]))
+    }
+}
+
+/// Groups `points` into cells of about [`POINTS_PER_CELL`] points and runs of cells.
+pub(crate) fn cells(points: &[DVec2], topology: Topology) -> Cells {
     let wrapped: Vec<DVec2> = points.iter().map(|&q| topology.wrap_point(q)).collect();
     let (lo, hi) = wrapped.iter().fold(
         (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
@@ -19,30 +43,53 @@ pub(crate) fn cells(points: &[DVec2], topology: Topology) -> (Vec<u32>, Vec<usiz
         .sqrt()
         .ceil()
         .clamp(1.0, 256.0) as usize;
+    let run_side = CELLS_PER_RUN_SIDE;
+    let runs_per_row = side.div_ceil(run_side);
+    let per_run = run_side * run_side;
     let extent = (hi - lo).max(DVec2::splat(f64::MIN_POSITIVE));
-    let cell_of = |q: DVec2| {
+    // A cell's key orders cells run by run (runs row by row), and row by row within a run.
+    let key_of = |q: DVec2| {
         let t = ((q - lo) / extent * side as f64).floor();
         let (i, j) = (
-            t.x.clamp(0.0, (side - 1) as f64),
-            t.y.clamp(0.0, (side - 1) as f64),
+            t.x.clamp(0.0, (side - 1) as f64) as usize,
+            t.y.clamp(0.0, (side - 1) as f64) as usize,
         );
-        j as usize * side + i as usize
+        let run = (j / run_side) * runs_per_row + i / run_side;
+        run * per_run + (j % run_side) * run_side + i % run_side
     };
-    // Counting sort by cell.
-    let mut starts = vec![0usize; side * side + 1];
+    let keys = runs_per_row * runs_per_row * per_run;
+    // Counting sort by key.
+    let mut starts = vec![0usize; keys + 1];
     for &q in &wrapped {
-        starts[cell_of(q) + 1] += 1;
+        starts[key_of(q) + 1] += 1;
     }
-    for c in 0..side * side {
+    for c in 0..keys {
         starts[c + 1] += starts[c];
     }
     let mut next = starts.clone();
     let mut order = vec![0u32; points.len()];
     for (k, &q) in wrapped.iter().enumerate() {
-        let c = cell_of(q);
+        let c = key_of(q);
         order[next[c]] = k as u32;
         next[c] += 1;
     }
-    starts.dedup();
-    (order, starts)
+    // Keep the non-empty cells, noting where each run's cells begin.
+    let (mut cell_starts, mut runs) = (Vec::new(), Vec::new());
+    let mut last_run = usize::MAX;
+    for key in 0..keys {
+        if starts[key + 1] > starts[key] {
+            if key / per_run != last_run {
+                runs.push(cell_starts.len());
+                last_run = key / per_run;
+            }
+            cell_starts.push(starts[key]);
+        }
+    }
+    cell_starts.push(points.len());
+    runs.push(cell_starts.len() - 1);
+    Cells {
+        order,
+        starts: cell_starts,
+        runs,
+    }
 }

@@ -37,8 +37,7 @@ pub const SPHERE_RADIUS: f64 = 1.0 / TAU;
 /// Samples per side of the tiles grid evaluation culls for.
 pub const SPHERE_TILE: usize = 2;
 
-/// Samples per side of the blocks whose tiles are culled in one run: (`SPHERE_BLOCK` /
-/// [`SPHERE_TILE`])² = [`GROUPS_PER_RUN`] tiles.
+/// Samples per side of the blocks whose tiles are culled in one run: 16 tiles.
 const SPHERE_BLOCK: usize = 8;
 
 /// The point of the parameter sphere at longitude `2 pi u` and polar angle `pi v` from the
@@ -149,9 +148,6 @@ pub struct SphereKernel {
     lines: Vec<SphereLine>,
 }
 
-/// Groups of points culled together in one run, in the first of the two culling levels.
-const GROUPS_PER_RUN: usize = 16;
-
 /// Buffers grid evaluation on the sphere reuses.
 #[derive(Debug, Default)]
 pub(crate) struct SphereScratch {
@@ -162,6 +158,8 @@ pub(crate) struct SphereScratch {
     points: Vec<(DVec3, [DVec3; 2])>,
     /// Ranges of `points` culled together.
     groups: Vec<Range<usize>>,
+    /// Ranges of `groups` that cull all lines first, together.
+    runs: Vec<Range<usize>>,
     balls: Vec<Ball>,
     /// `0..N`.
     all: Vec<u32>,
@@ -256,6 +254,8 @@ impl SphereKernel {
                         scratch.groups.push(start..scratch.points.len());
                     }
                 }
+                scratch.runs.clear();
+                scratch.runs.push(0..scratch.groups.len());
                 pairs += self.evaluate_groups(scratch, slack, |k, sample| {
                     let (i, j) = at[k];
                     visit(i, j, sample)
@@ -276,15 +276,23 @@ impl SphereKernel {
         mut visit: impl FnMut(usize, Sample),
     ) -> u64 {
         let slack = self.slack(tolerance);
-        let (order, starts) = cells(uv, Topology::Sphere);
+        let cells = cells(uv, Topology::Sphere);
         scratch.points.clear();
-        scratch.points.extend(order.iter().map(|&k| {
+        scratch.points.extend(cells.order.iter().map(|&k| {
             let q = uv[k as usize];
             (sphere_point(q), sphere_tangents(q))
         }));
         scratch.groups.clear();
-        scratch.groups.extend(starts.windows(2).map(|w| w[0]..w[1]));
-        self.evaluate_groups(scratch, slack, |k, sample| visit(order[k] as usize, sample))
+        scratch
+            .groups
+            .extend(cells.starts.windows(2).map(|w| w[0]..w[1]));
+        scratch.runs.clear();
+        scratch
+            .runs
+            .extend(cells.runs.windows(2).map(|w| w[0]..w[1]));
+        self.evaluate_groups(scratch, slack, |k, sample| {
+            visit(cells.order[k] as usize, sample)
+        })
     }
 
     /// `ln(N / tolerance)`, or infinity (keep every line) for tolerance 0.
@@ -299,8 +307,8 @@ impl SphereKernel {
     /// Evaluates `scratch.points`, group by group (`scratch.groups`: ranges of points), and
     /// calls `visit(k, sample)` for point `k`; returns the pairs summed.
     ///
-    /// Two levels: each run of [`GROUPS_PER_RUN`] consecutive groups culls all lines against
-    /// a ball holding the balls of its groups, then each group culls the run's survivors
+    /// Two levels: each run of groups (`scratch.runs`) culls all lines against a ball holding
+    /// the balls of its groups, then each group culls the run's survivors
     /// against its own ball. The bounds of a ball are never tighter than those of a ball it
     /// holds, so every line a group would keep from all lines survives its run: a group keeps
     /// the same lines whatever run it is in.
@@ -317,6 +325,7 @@ impl SphereKernel {
             kept,
             points,
             groups,
+            runs,
             balls,
             all,
         } = scratch;
@@ -324,7 +333,7 @@ impl SphereKernel {
             all.clear();
             all.extend(0..self.lines.len() as u32);
         }
-        for run in groups.chunks(GROUPS_PER_RUN) {
+        for run in runs.iter().map(|r| &groups[r.clone()]) {
             balls.clear();
             balls.extend(run.iter().map(|g| Ball::around(&points[g.clone()])));
             let run_ball = Ball::holding(balls);

@@ -224,10 +224,11 @@ impl Surface {
                     prepared.max_sigma_along(),
                 );
                 let all: Vec<u32> = (0..prepared.len() as u32).collect();
-                let (mut bounds, mut kept) = (Vec::new(), Vec::new());
-                let (order, starts) = cells(points, topology);
-                for cell in starts.windows(2) {
-                    let members = &order[cell[0]..cell[1]];
+                let (mut bounds, mut run_kept, mut kept) = (Vec::new(), Vec::new(), Vec::new());
+                let cells = cells(points, topology);
+                let lines = prepared.cull_lines();
+                // The rectangle holding some points (periodic axes wrapped).
+                let rect_of = |members: &[u32]| {
                     let (lo, hi) = members.iter().fold(
                         (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
                         |(lo, hi), &k| {
@@ -235,14 +236,41 @@ impl Surface {
                             (lo.min(q), hi.max(q))
                         },
                     );
-                    let rect = Rect::spanning(lo, hi);
-                    let lines = prepared.cull_lines();
-                    culling::cull(topology, lines, &all, &rect, slack, &mut bounds, &mut kept);
-                    for &k in members {
-                        visit(
-                            k as usize,
-                            prepared.evaluate_subset(points[k as usize], &kept),
+                    Rect::spanning(lo, hi)
+                };
+                // Two levels: a run of cells culls all lines, then each cell culls the run's
+                // survivors (bounds over a rectangle hold over any rectangle inside it).
+                for run in cells.runs() {
+                    let run: Vec<_> = run.collect();
+                    let span = run[0].start..run[run.len() - 1].end;
+                    let rect = rect_of(&cells.order[span]);
+                    culling::cull(
+                        topology,
+                        lines,
+                        &all,
+                        &rect,
+                        slack,
+                        &mut bounds,
+                        &mut run_kept,
+                    );
+                    for cell in run {
+                        let members = &cells.order[cell];
+                        let rect = rect_of(members);
+                        culling::cull(
+                            topology,
+                            lines,
+                            &run_kept,
+                            &rect,
+                            slack,
+                            &mut bounds,
+                            &mut kept,
                         );
+                        for &k in members {
+                            visit(
+                                k as usize,
+                                prepared.evaluate_subset(points[k as usize], &kept),
+                            );
+                        }
                     }
                 }
             }

@@ -48,13 +48,23 @@ fn fitted(surface: &Surface, uv: &[DVec2]) -> Vec<DVec3> {
 
 tests! {
     fn auto_parametrization_reads_the_shape() {
-        let (_, tube) = noisy_tube(0.01);
+        let (clean, tube) = noisy_tube(0.01);
         assert_eq!(Parametrization::auto(&tube).name(), "cylindrical");
+        // A perfect upright cylinder casts no shadow on xy at all: not a height field.
+        let upright = grid_mesh(10, 24, true, Faces::Triangles, |i, j| {
+            let a = TAU * i as f64 / 24.0;
+            DVec3::new(a.cos(), a.sin(), 0.3 * j as f64)
+        });
+        assert_eq!(Parametrization::auto(&upright).name(), "cylindrical");
+        assert_eq!(Parametrization::auto(&clean).name(), "cylindrical");
         assert_eq!(Parametrization::auto(&icosphere(1)).name(), "spherical");
         let terrain = grid_mesh(10, 12, false, Faces::Triangles, |i, j| DVec3::new(i as f64, j as f64, (i * j) as f64 * 0.1));
         assert_eq!(Parametrization::auto(&terrain).name(), "planar");
         // The same terrain stood on its side: single-valued over its best-fit plane only.
-        let standing = grid_mesh(10, 12, false, Faces::Triangles, |i, j| DVec3::new(i as f64, (i * j) as f64 * 0.1, j as f64));
+        // A relief standing upright, over the xz plane: seen from above it folds over itself.
+        let standing = grid_mesh(10, 12, false, Faces::Triangles, |i, j| {
+            DVec3::new(i as f64, 0.3 * (0.7 * i as f64).sin() * (0.5 * j as f64).cos(), j as f64)
+        });
         assert_eq!(Parametrization::auto(&standing).name(), "best-fit");
     }
 
