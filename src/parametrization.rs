@@ -75,8 +75,8 @@ impl Parametrization {
     /// the file's texture coordinates if it has them; for a closed mesh (every edge in two
     /// faces) toroidal when it is a ring (Euler characteristic 0), spherical otherwise; planar
     /// (x, y) for a height field over the xy plane (with the faces oriented alike, 99% of their
-    /// shadow on the xy plane cast from the same side, and that shadow at least a quarter of
-    /// their area); best-fit for one over a tilted plane (the same along the best-fit plane's
+    /// shadow on the xy plane cast from the same side, and that shadow at least 1% of their
+    /// area); best-fit for one over a tilted plane (the same along the best-fit plane's
     /// normal); cylindrical otherwise. A mesh without faces, or an
     /// invalid one (which [`Parametrization::apply`] refuses), gets planar.
     pub fn auto(mesh: &PolygonMesh) -> Parametrization {
@@ -109,7 +109,8 @@ impl Parametrization {
         // Single-valued along `direction`: nearly all the area faces one way.
         // Single-valued along `direction`: the faces' shadows on the plane square to it barely
         // overlap (what faces the other way is under 1% of the shadow), and the surface is not
-        // seen edge-on (the shadow is at least a quarter of the area: a tube's is none).
+        // seen edge-on (the shadow is at least 1% of the area: an upright tube's is none, the
+        // spikiest terrain's a few percent).
         let area: f64 = normals.iter().map(|n| n.length()).sum();
         let single_valued = |direction: DVec3| {
             let (mut up, mut down) = (0.0, 0.0);
@@ -121,7 +122,7 @@ impl Parametrization {
                     down -= along;
                 }
             }
-            up.min(down) <= 0.01 * (up + down) && up + down >= 0.25 * area
+            up.min(down) <= 0.01 * (up + down) && up + down >= 0.01 * area
         };
         if single_valued(DVec3::Z) {
             Parametrization::Planar(None)
