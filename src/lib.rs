@@ -23,6 +23,7 @@
 //! ```
 #![warn(missing_docs)]
 
+mod bounds;
 pub mod culling;
 mod depth;
 mod distance;

@@ -1,5 +1,6 @@
 //! Line segments with their parameter coordinates, validated once, and their per-line quantities.
 
+use crate::bounds::bounds3;
 use crate::{Error, PlanarDomain, Smoothness, Topology};
 use glam::{DVec2, DVec3};
 
@@ -106,7 +107,10 @@ impl LineArrays<'_> {
             return Err(Error::NoLines);
         }
         let (uv0, uv1) = match (self.uv0, self.uv1) {
-            (Some(a), Some(b)) => (points2("uv0", a, p0.len())?, points2("uv1", b, p0.len())?),
+            (Some(a), Some(b)) => (
+                points2("uv0", a, Some(("p0", p0.len())))?,
+                points2("uv1", b, Some(("p0", p0.len())))?,
+            ),
             (None, None) => {
                 let domain = match domain {
                     Some(d) => d,
@@ -181,7 +185,9 @@ fn check_length(
     check_finite_at(argument, values, 0)
 }
 
-fn points3(
+/// Flat `x, y, z` numbers as points: a whole number of them (`lines` of them when given, the
+/// count of the named argument), every number finite.
+pub(crate) fn points3(
     argument: &'static str,
     values: &[f64],
     lines: Option<(&'static str, usize)>,
@@ -193,8 +199,13 @@ fn points3(
         .collect())
 }
 
-fn points2(argument: &'static str, values: &[f64], lines: usize) -> Result<Vec<DVec2>, Error> {
-    check_length(argument, values, 2, Some(("p0", lines)))?;
+/// Flat `u, v` numbers as points, checked as [`points3`] checks.
+pub(crate) fn points2(
+    argument: &'static str,
+    values: &[f64],
+    lines: Option<(&'static str, usize)>,
+) -> Result<Vec<DVec2>, Error> {
+    check_length(argument, values, 2, lines)?;
     Ok(values
         .chunks_exact(2)
         .map(|c| DVec2::new(c[0], c[1]))
@@ -278,10 +289,7 @@ impl LineSet {
 
     /// Corners of the 3-D bounding box of all endpoints.
     pub fn bounding_box(&self) -> (DVec3, DVec3) {
-        self.lines.iter().fold(
-            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-            |(lo, hi), l| (lo.min(l.p0).min(l.p1), hi.max(l.p0).max(l.p1)),
-        )
+        bounds3(self.lines.iter().flat_map(|l| [l.p0, l.p1]))
     }
 
     /// Length of the bounding box's diagonal: the scale of SPEC.md's position tolerance.

@@ -1,5 +1,6 @@
 //! Polygon meshes read from files or built from grids: vertices, faces and their edges.
 
+use crate::bounds::bounds3;
 use crate::edges::EdgeUse;
 use crate::lines::check_finite_at;
 use crate::Error;
@@ -131,9 +132,6 @@ impl PolygonMesh {
 
     /// Corners of the axis-aligned bounding box of the vertices.
     pub fn bounding_box(&self) -> (DVec3, DVec3) {
-        self.positions.iter().fold(
-            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-            |(lo, hi), &p| (lo.min(p), hi.max(p)),
-        )
+        bounds3(self.positions.iter().copied())
     }
 }

@@ -1,6 +1,7 @@
 //! Parameter coordinates for the vertices of a mesh: plane, best-fit plane, cylinder, sphere,
 //! or the file's own texture coordinates.
 
+use crate::bounds::{bounds2, bounds3};
 use crate::edges::{newell_normal, oriented_face_normals};
 use crate::sphere::sphere_uv;
 use crate::topology::wrap_unit;
@@ -375,10 +376,7 @@ fn cylindrical(points: &[DVec3], axis: Axis) -> Result<VertexParameters, Error> 
 /// Maps points to 2-D by `project`, then scales each coordinate to [0, 1] over their extent.
 fn scaled(points: &[DVec3], project: impl Fn(DVec3) -> DVec2) -> Result<Vec<DVec2>, Error> {
     let flat: Vec<DVec2> = points.iter().map(|&p| project(p)).collect();
-    let (lo, hi) = flat.iter().fold(
-        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-        |(lo, hi), &q| (lo.min(q), hi.max(q)),
-    );
+    let (lo, hi) = bounds2(flat.iter().copied());
     let extent = hi - lo;
     if !(extent.x > 0.0 && extent.y > 0.0) {
         return Err(Error::InvalidMesh(
@@ -406,10 +404,7 @@ fn principal_frame(points: &[DVec3]) -> PrincipalFrame {
     let [e1, _, e3] = symmetric_eigen(covariance).1;
     let e3 = if e3.z < 0.0 { -e3 } else { e3 };
     let e2 = e3.cross(e1);
-    let (lo, hi) = points.iter().fold(
-        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-        |(lo, hi), &p| (lo.min(p), hi.max(p)),
-    );
+    let (lo, hi) = bounds3(points.iter().copied());
     PrincipalFrame {
         centroid,
         axes: (e1, e2, e3),

@@ -1,5 +1,6 @@
 //! The planar parametrization of SPEC.md (the paper's eqs. 20-25): u, v proportional to x, y.
 
+use crate::bounds::bounds2;
 use crate::Error;
 use glam::{DVec2, DVec3};
 
@@ -35,10 +36,7 @@ impl PlanarDomain {
     /// The x, y bounding box of some points. Fails when the points have no extent in x or in
     /// y (for example lines that all lie in one vertical plane): give the domain then.
     pub fn bounding<'a>(points: impl IntoIterator<Item = &'a DVec3>) -> Result<Self, Error> {
-        let (lo, hi) = points.into_iter().fold(
-            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-            |(lo, hi), p| (lo.min(p.truncate()), hi.max(p.truncate())),
-        );
+        let (lo, hi) = bounds2(points.into_iter().map(|p| p.truncate()));
         PlanarDomain::new(lo.x, hi.x, lo.y, hi.y)
     }
 

@@ -1,6 +1,8 @@
 //! Scattered parameter points, grouped into cells so that nearby points share one culling pass.
 
+use crate::bounds::bounds2;
 use crate::Topology;
+use core::ops::Range;
 use glam::DVec2;
 
 /// Points per cell aimed at: enough to share a culling pass, few enough to keep cells tight.
@@ -22,23 +24,22 @@ pub(crate) struct Cells {
 }
 
 impl Cells {
-    /// The cells' ranges of `order`, run by run.
+    /// The runs: each the range of `order` it covers, and its cells' ranges of `order`.
     pub(crate) fn runs(
         &self,
-    ) -> impl Iterator<Item = impl Iterator<Item = core::ops::Range<usize>> + '_> + '_ {
-        self.runs
-            .windows(2)
-            .map(move |run| (run[0]..run[1]).map(move |c| self.starts[c]..self.starts[c + 1]))
+    ) -> impl Iterator<Item = (Range<usize>, impl Iterator<Item = Range<usize>> + '_)> + '_ {
+        self.runs.windows(2).map(move |run| {
+            let span = self.starts[run[0]]..self.starts[run[1]];
+            let cells = (run[0]..run[1]).map(move |c| self.starts[c]..self.starts[c + 1]);
+            (span, cells)
+        })
     }
 }
 
 /// Groups `points` into cells of about [`POINTS_PER_CELL`] points and runs of cells.
 pub(crate) fn cells(points: &[DVec2], topology: Topology) -> Cells {
     let wrapped: Vec<DVec2> = points.iter().map(|&q| topology.wrap_point(q)).collect();
-    let (lo, hi) = wrapped.iter().fold(
-        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-        |(lo, hi), &q| (lo.min(q), hi.max(q)),
-    );
+    let (lo, hi) = bounds2(wrapped.iter().copied());
     let side = ((points.len() / POINTS_PER_CELL) as f64)
         .sqrt()
         .ceil()

@@ -1,5 +1,6 @@
 //! The parametric surface F(u, v) over a line set: the crate's main entry point.
 
+use crate::bounds::{bounds2, bounds3};
 use crate::culling::{self, Rect};
 use crate::grid::{self, GridRows, Mesh};
 use crate::kernel::Prepared;
@@ -184,10 +185,7 @@ impl Surface {
                 (max, max_vertex) = (d, k);
             }
         });
-        let (lo, hi) = points.iter().fold(
-            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-            |(lo, hi), &p| (lo.min(p), hi.max(p)),
-        );
+        let (lo, hi) = bounds3(points.iter().copied());
         Ok(DistanceReport {
             rms: (sum / points.len() as f64).sqrt(),
             max,
@@ -229,20 +227,16 @@ impl Surface {
                 let lines = prepared.cull_lines();
                 // The rectangle holding some points (periodic axes wrapped).
                 let rect_of = |members: &[u32]| {
-                    let (lo, hi) = members.iter().fold(
-                        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-                        |(lo, hi), &k| {
-                            let q = topology.wrap_point(points[k as usize]);
-                            (lo.min(q), hi.max(q))
-                        },
+                    let (lo, hi) = bounds2(
+                        members
+                            .iter()
+                            .map(|&k| topology.wrap_point(points[k as usize])),
                     );
                     Rect::spanning(lo, hi)
                 };
                 // Two levels: a run of cells culls all lines, then each cell culls the run's
                 // survivors (bounds over a rectangle hold over any rectangle inside it).
-                for run in cells.runs() {
-                    let run: Vec<_> = run.collect();
-                    let span = run[0].start..run[run.len() - 1].end;
+                for (span, run) in cells.runs() {
                     let rect = rect_of(&cells.order[span]);
                     culling::cull(
                         topology,

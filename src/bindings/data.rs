@@ -5,7 +5,7 @@ use crate::{
     detect_depth_lines, mesh_edges, read_mesh, Axis, DepthLineOptions, DepthMap, DistanceReport,
     EdgeSelection, Error, GrayImage, HeightGrid, Line, MeshLines, Parametrization, PolygonMesh,
 };
-use glam::{DVec2, DVec3};
+use glam::DVec3;
 use js_sys::{Float64Array, Object, Reflect};
 use serde::Deserialize;
 use wasm_bindgen::prelude::*;
@@ -165,33 +165,10 @@ pub(crate) fn distance_object(report: &DistanceReport) -> JsValue {
     ])
 }
 
-/// Flat `x, y, z` numbers as points, checking the length.
-pub(crate) fn points3(argument: &'static str, values: &[f64]) -> Result<Vec<DVec3>, JsError> {
-    check_stride(argument, values, 3)?;
-    Ok(values.chunks_exact(3).map(DVec3::from_slice).collect())
-}
-
-/// Flat `u, v` numbers as points, checking the length.
-pub(crate) fn points2(argument: &'static str, values: &[f64]) -> Result<Vec<DVec2>, JsError> {
-    check_stride(argument, values, 2)?;
-    Ok(values.chunks_exact(2).map(DVec2::from_slice).collect())
-}
-
-fn check_stride(argument: &'static str, values: &[f64], stride: usize) -> Result<(), JsError> {
-    if values.len() % stride == 0 {
-        Ok(())
-    } else {
-        Err(js_error(Error::NotMultiple {
-            argument,
-            len: values.len(),
-            stride,
-        }))
-    }
-}
-
-fn f64_array<T: Copy>(items: &[T], flat: impl Fn(T) -> Vec<f64>) -> JsValue {
+/// A `Float64Array` of `N` numbers per item.
+fn f64_array<T: Copy, const N: usize>(items: &[T], flat: impl Fn(T) -> [f64; N]) -> Float64Array {
     let values: Vec<f64> = items.iter().flat_map(|&t| flat(t)).collect();
-    Float64Array::from(&values[..]).into()
+    Float64Array::from(&values[..])
 }
 
 /// A polygon mesh read from a file or made from a height grid. Free it with `.free()`.
@@ -305,14 +282,7 @@ impl JsInputMesh {
     /// lose the metres of UTM-sized coordinates).
     #[wasm_bindgen(getter)]
     pub fn positions(&self) -> Float64Array {
-        Float64Array::from(
-            &self
-                .mesh
-                .positions
-                .iter()
-                .flat_map(|p| p.to_array())
-                .collect::<Vec<_>>()[..],
-        )
+        f64_array(&self.mesh.positions, |p| p.to_array())
     }
 
     /// What "auto" picks for this mesh: "texcoords" if the file has them; for a closed mesh
@@ -344,11 +314,11 @@ impl JsInputMesh {
                 ("parametrization", result.parametrization.name().into()),
                 (
                     "vertexPositions",
-                    f64_array(&self.mesh.positions, |p| p.to_array().to_vec()),
+                    f64_array(&self.mesh.positions, |p| p.to_array()).into(),
                 ),
                 (
                     "vertexUv",
-                    f64_array(&result.vertex_uv, |q| q.to_array().to_vec()),
+                    f64_array(&result.vertex_uv, |q| q.to_array()).into(),
                 ),
             ],
         ))
@@ -564,10 +534,10 @@ fn depth_options(options: &JsValue) -> Result<DepthLineOptions, JsError> {
 /// `{ p0, p1, uv0, uv1, lineCount }` of lines, plus `extra` entries.
 fn line_arrays(lines: &[Line], extra: &[(&str, JsValue)]) -> JsValue {
     let mut entries = vec![
-        ("p0", f64_array(lines, |l| l.p0.to_array().to_vec())),
-        ("p1", f64_array(lines, |l| l.p1.to_array().to_vec())),
-        ("uv0", f64_array(lines, |l| l.uv0.to_array().to_vec())),
-        ("uv1", f64_array(lines, |l| l.uv1.to_array().to_vec())),
+        ("p0", f64_array(lines, |l| l.p0.to_array()).into()),
+        ("p1", f64_array(lines, |l| l.p1.to_array()).into()),
+        ("uv0", f64_array(lines, |l| l.uv0.to_array()).into()),
+        ("uv1", f64_array(lines, |l| l.uv1.to_array()).into()),
         ("lineCount", (lines.len() as f64).into()),
     ];
     entries.extend(extra.iter().cloned());

@@ -5,6 +5,7 @@ mod data;
 
 pub use data::{depth_lines, read_depth_image, JsInputMesh};
 
+use crate::lines::{points2, points3};
 use crate::{
     grid, Error, HeightField, LineArrays, LineSet, PlanarDomain, Smoothness, Surface, Topology,
 };
@@ -336,8 +337,9 @@ impl JsSurface {
         #[wasm_bindgen(unchecked_param_type = "Coordinates")] positions: JsValue,
         #[wasm_bindgen(unchecked_param_type = "Coordinates")] uv: JsValue,
     ) -> Result<JsValue, JsError> {
-        let points = data::points3("positions", &numbers("positions", &positions)?)?;
-        let uv = data::points2("uv", &numbers("uv", &uv)?)?;
+        let points = points3("positions", &numbers("positions", &positions)?, None);
+        let uv = points2("uv", &numbers("uv", &uv)?, None);
+        let (points, uv) = (points.map_err(js_error)?, uv.map_err(js_error)?);
         if points.len() != uv.len() {
             return Err(JsError::new(&format!(
                 "uv: {} points of u, v for {} positions (one per point)",
@@ -348,18 +350,7 @@ impl JsSurface {
         let report = self
             .inner
             .distance_to_points(&points, &uv)
-            .map_err(|e| match e {
-                Error::NotFinite {
-                    argument: "points",
-                    index,
-                    value,
-                } => js_error(Error::NotFinite {
-                    argument: "positions",
-                    index,
-                    value,
-                }),
-                other => js_error(other),
-            })?;
+            .map_err(js_error)?;
         Ok(data::distance_object(&report))
     }
 
