@@ -182,6 +182,21 @@ impl Walk<'_> {
         )
     }
 
+    /// Evaluates the tile `is x js` with the float32 terms just built for it from `lines`
+    /// lines.
+    fn evaluate_f32(
+        &mut self,
+        is: &Range<usize>,
+        js: &Range<usize>,
+        lines: usize,
+        visit: &mut impl FnMut(usize, usize, Sample),
+    ) {
+        self.stats.tiles_f32 += 1;
+        self.stats.pairs += (is.len() * js.len() * lines) as u64;
+        let (us, vs) = (&self.us[is.clone()], &self.vs[js.clone()]);
+        self.terms.evaluate(us, vs, is.start, js.start, visit);
+    }
+
     /// Culls `candidates` for the tile of samples `is x js` and evaluates it: with the float32
     /// kernel if it can take the tile, else split in four (at most [`SPLITS`] times), else
     /// with the float64 kernel.
@@ -202,15 +217,7 @@ impl Walk<'_> {
                 .terms
                 .build_culling(self.prepared, candidates, &rect, self.slack)
         {
-            self.stats.tiles_f32 += 1;
-            self.stats.pairs += (samples * self.terms.term_count()) as u64;
-            self.terms.evaluate(
-                &self.us[is.clone()],
-                &self.vs[js.clone()],
-                is.start,
-                js.start,
-                visit,
-            );
+            self.evaluate_f32(&is, &js, self.terms.term_count(), visit);
             return;
         }
         let mut kept = take(&mut self.kept[level]);
@@ -224,15 +231,7 @@ impl Walk<'_> {
                 self.slack,
             )
         {
-            self.stats.tiles_f32 += 1;
-            self.stats.pairs += (samples * kept.len()) as u64;
-            self.terms.evaluate(
-                &self.us[is.clone()],
-                &self.vs[js.clone()],
-                is.start,
-                js.start,
-                visit,
-            );
+            self.evaluate_f32(&is, &js, kept.len(), visit);
         } else if self.kernel == Kernel::Auto && level < SPLITS && samples > 1 {
             let (mi, mj) = (
                 (is.start + is.end).div_ceil(2),
