@@ -57,6 +57,23 @@ mod imp {
         pub fn keep_where_lt(self, a: Self, b: Self) -> Self {
             F32x4(v128_and(self.0, f32x4_lt(a.0, b.0)))
         }
+        /// `self * a + b`, fused (one rounding) in the relaxed-SIMD build where the processor
+        /// has fused multiply-adds, else a multiplication and an addition.
+        #[inline(always)]
+        pub fn mul_add(self, a: Self, b: Self) -> Self {
+            #[cfg(target_feature = "relaxed-simd")]
+            return F32x4(f32x4_relaxed_madd(self.0, a.0, b.0));
+            #[cfg(not(target_feature = "relaxed-simd"))]
+            return self * a + b;
+        }
+        /// `b - self * a`, fused like [`F32x4::mul_add`].
+        #[inline(always)]
+        pub fn neg_mul_add(self, a: Self, b: Self) -> Self {
+            #[cfg(target_feature = "relaxed-simd")]
+            return F32x4(f32x4_relaxed_nmadd(self.0, a.0, b.0));
+            #[cfg(not(target_feature = "relaxed-simd"))]
+            return b - self * a;
+        }
     }
 
     impl core::ops::Add for F32x4 {
@@ -158,6 +175,16 @@ mod imp {
                 }
             }))
         }
+        /// `self * a + b`, unfused (as in the builds without relaxed SIMD).
+        #[inline(always)]
+        pub fn mul_add(self, a: Self, b: Self) -> Self {
+            self * a + b
+        }
+        /// `b - self * a`, unfused.
+        #[inline(always)]
+        pub fn neg_mul_add(self, a: Self, b: Self) -> Self {
+            b - self * a
+        }
     }
 
     impl core::ops::Add for F32x4 {
@@ -198,6 +225,14 @@ pub use imp::F32x4;
 /// Whether this build evaluates with wasm simd128.
 pub const SIMD: bool = cfg!(all(target_arch = "wasm32", target_feature = "simd128"));
 
+/// Whether this build also has wasm relaxed SIMD (fused multiply-adds where the processor has
+/// them).
+pub const RELAXED_SIMD: bool = cfg!(all(
+    target_arch = "wasm32",
+    target_feature = "simd128",
+    target_feature = "relaxed-simd"
+));
+
 /// At and above this, `2^-x` is flushed to 0 rather than computed into the denormal range
 /// (which wasm cannot flush and runs slowly): `2^-124` is about 4.7e-38, above the smallest
 /// normal f32. In natural units the flush is at `exp(-86)`.
@@ -226,8 +261,10 @@ impl F32x4 {
         let n = self.round();
         let r = n - self;
         let s = F32x4::splat;
-        let p =
-            ((((s(C[5]) * r + s(C[4])) * r + s(C[3])) * r + s(C[2])) * r + s(C[1])) * r + s(C[0]);
+        let p = C[..5]
+            .iter()
+            .rev()
+            .fold(s(C[5]), |p, &c| p.mul_add(r, s(c)));
         (p * n.pow2i_neg()).keep_where_lt(self, s(EXP2_FLUSH))
     }
 }

@@ -399,20 +399,21 @@ impl Partial {
             // The exponent's gradient at the sample, and the exponent from it:
             // a0 + g.d + d^T Q d / 2 = a0 + (d . (g + Q d) + d . g) / 2.
             let l = &t.line;
-            let eu = s(t.gu) + s(l.quu) * du + s(l.quv) * dv;
-            let ev = s(t.gv) + s(l.quv) * du + s(l.qvv) * dv;
-            let e = s(t.a0) + half * (du * (eu + s(t.gu)) + dv * (ev + s(t.gv)));
+            let eu = s(l.quu).mul_add(du, s(l.quv).mul_add(dv, s(t.gu)));
+            let ev = s(l.quv).mul_add(du, s(l.qvv).mul_add(dv, s(t.gv)));
+            let e = half.mul_add(du.mul_add(eu + s(t.gu), dv * (ev + s(t.gv))), s(t.a0));
             let w = e.exp2_neg();
-            let along = s(l.dir[0]) * du + s(l.dir[1]) * dv;
+            let along = s(l.dir[0]).mul_add(du, s(l.dir[1]) * dv);
             let (weu, wev) = (w * eu, w * ev);
             part.weight = part.weight + w;
             part.grad[0] = part.grad[0] + weu;
             part.grad[1] = part.grad[1] + wev;
             for c in 0..3 {
-                let value = s(t.value[c]) + s(l.slope[c]) * along;
-                part.value[c] = part.value[c] + w * value;
-                part.value_grad[0][c] = part.value_grad[0][c] + (w * s(l.value_u[c]) - value * weu);
-                part.value_grad[1][c] = part.value_grad[1][c] + (w * s(l.value_v[c]) - value * wev);
+                let value = s(l.slope[c]).mul_add(along, s(t.value[c]));
+                part.value[c] = w.mul_add(value, part.value[c]);
+                let [gu, gv] = &mut part.value_grad;
+                gu[c] = value.neg_mul_add(weu, w.mul_add(s(l.value_u[c]), gu[c]));
+                gv[c] = value.neg_mul_add(wev, w.mul_add(s(l.value_v[c]), gv[c]));
             }
         }
         part
