@@ -14,6 +14,10 @@ export CHROMIUM ?= /usr/bin/chromium
 export CHROMEDRIVER ?= /usr/bin/chromedriver
 export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER := wasm-bindgen-test-runner
 export WASM_BINDGEN_TEST_TIMEOUT ?= 600
+# The package's two vector builds: wasm simd128, and simd128 with relaxed SIMD (fused
+# multiply-adds). Each has its own target directory.
+SIMD := RUSTFLAGS="-C target-feature=+simd128"
+RELAXED := RUSTFLAGS="-C target-feature=+simd128,+relaxed-simd"
 
 .PHONY: test demo bench pkg tools browser js-deps lint native-test wasm-test js-test clean
 
@@ -44,15 +48,17 @@ lint: tools
 	cargo fmt --check
 	cargo clippy --all-targets -- -D warnings
 	cargo clippy --target $(TARGET) --lib --tests -- -D warnings
-	RUSTFLAGS="-C target-feature=+simd128" cargo clippy --target $(TARGET) --lib --tests --target-dir target/simd -- -D warnings
+	$(SIMD) cargo clippy --target $(TARGET) --lib --tests --target-dir target/simd -- -D warnings
+	$(RELAXED) cargo clippy --target $(TARGET) --lib --tests --target-dir target/relaxed -- -D warnings
 
 native-test:
 	cargo test
 
-# The math tests in the browser, on both builds the package ships.
+# The math tests in the browser, on the three builds the package ships.
 wasm-test: tools browser
 	cargo test --target $(TARGET)
-	RUSTFLAGS="-C target-feature=+simd128" cargo test --target $(TARGET) --target-dir target/simd
+	$(SIMD) cargo test --target $(TARGET) --target-dir target/simd
+	$(RELAXED) cargo test --target $(TARGET) --target-dir target/relaxed
 
 # The npm package: wasm-bindgen's web target, package.json from pkg.json + Cargo.toml's version.
 MAKE_PACKAGE_JSON := const fs = require("fs"); \
@@ -61,14 +67,18 @@ MAKE_PACKAGE_JSON := const fs = require("fs"); \
   fs.writeFileSync("pkg/package.json", JSON.stringify({ name, version, ...rest }, null, 2) + "\n");
 pkg: tools
 	cargo build --release --target $(TARGET) --lib
-	RUSTFLAGS="-C target-feature=+simd128" cargo build --release --target $(TARGET) --lib --target-dir target/simd
-	rm -rf pkg target/simd/bindgen
+	$(SIMD) cargo build --release --target $(TARGET) --lib --target-dir target/simd
+	$(RELAXED) cargo build --release --target $(TARGET) --lib --target-dir target/relaxed
+	rm -rf pkg target/simd/bindgen target/relaxed/bindgen
 	wasm-bindgen --target web --out-dir pkg --out-name raglines_glue target/$(TARGET)/release/raglines.wasm
-	wasm-bindgen --target web --out-dir target/simd/bindgen --out-name raglines_glue target/simd/$(TARGET)/release/raglines.wasm
-	@# Both builds come from the same source, so they share one glue file.
-	cmp pkg/raglines_glue.js target/simd/bindgen/raglines_glue.js
 	mv pkg/raglines_glue_bg.wasm pkg/raglines_bg.wasm
-	cp target/simd/bindgen/raglines_glue_bg.wasm pkg/raglines_simd_bg.wasm
+	@# The builds come from the same source, so they share one glue file.
+	for build in simd relaxed; do \
+	  wasm-bindgen --target web --out-dir target/$$build/bindgen --out-name raglines_glue \
+	    target/$$build/$(TARGET)/release/raglines.wasm && \
+	  cmp pkg/raglines_glue.js target/$$build/bindgen/raglines_glue.js && \
+	  cp target/$$build/bindgen/raglines_glue_bg.wasm pkg/raglines_$${build}_bg.wasm || exit 1; \
+	done
 	rm -f pkg/raglines_glue_bg.wasm.d.ts
 	node -e '$(MAKE_PACKAGE_JSON)'
 	cp src/js/raglines.js src/js/raglines.d.ts src/js/workers.js src/js/workers.d.ts src/js/worker.js README.md pkg/

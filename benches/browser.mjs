@@ -1,6 +1,6 @@
-// The benchmark scenarios in headless Chromium, the package's real target: each build (simd,
-// baseline, and the exact global sum) on one thread, and the 1,000-line case on 1 and 2
-// workers. Reads target/bench/scenarios.json (written by the native bench), writes
+// The benchmark scenarios in headless Chromium, the package's real target: each build
+// (relaxed SIMD, the one init() picks here; SIMD; baseline; and the exact global sum) on one
+// thread, and the 1,000-line case on 1 and 2 workers. Reads target/bench/scenarios.json (written by the native bench), writes
 // target/bench/browser.json. Run by `make bench`; timings are measured, never asserted.
 import { readFileSync, writeFileSync } from "node:fs";
 import { join } from "node:path";
@@ -52,28 +52,29 @@ async function time(p, s, tolerance) {
     }
     surface.free();
     times.sort((a, b) => a - b);
-    return { ms: times[Math.floor(runs / 2)], pairs: first.pairs, grid: [nu, nv], simd: window.raglines.simd };
+    return { ms: times[Math.floor(runs / 2)], pairs: first.pairs, grid: [nu, nv], simd: window.raglines.simd, relaxed: window.raglines.relaxedSimd };
   }, { s, nu, nv, tolerance, runs: RUNS, warmup: WARMUP_MS });
 }
 
-const builds = [["simd", "raglines_simd_bg.wasm", 1e-9], ["baseline", "raglines_bg.wasm", 1e-9], ["exact", "raglines_simd_bg.wasm", 0]];
-for (const [build, wasm, tolerance] of builds.filter(([b]) => (process.env.BENCH_BUILDS ?? "simd,baseline,exact").split(",").includes(b))) {
+const RELAXED = "raglines_relaxed_bg.wasm";
+const builds = [["relaxed", RELAXED, 1e-9], ["simd", "raglines_simd_bg.wasm", 1e-9], ["baseline", "raglines_bg.wasm", 1e-9], ["exact", RELAXED, 0]];
+for (const [build, wasm, tolerance] of builds.filter(([b]) => (process.env.BENCH_BUILDS ?? "relaxed,simd,baseline,exact").split(",").includes(b))) {
   const p = await page(wasm);
   for (const s of scenarios) {
     const r = await time(p, s, tolerance);
     results.push({ scenario: s.name, n: s.n, sigma: s.sigma, build, threads: 1, ...r });
-    console.error(`${build} ${s.name} sigma=${s.sigma.toPrecision(3)}: ${r.ms.toFixed(2)} ms (${r.grid.join("x")}, simd=${r.simd})`);
+    console.error(`${build} ${s.name} sigma=${s.sigma.toPrecision(3)}: ${r.ms.toFixed(2)} ms (${r.grid.join("x")}, simd=${r.simd}, relaxed=${r.relaxed})`);
   }
   await p.close();
 }
 
-// Workers: the 1,000-line case, dense (sigma 0.1), on 1 and 2 workers of the SIMD build.
+// Workers: the 1,000-line case, dense (sigma 0.1), on 1 and 2 workers of the relaxed build.
 const dense = scenarios.find((s) => s.name === "random-1000" && s.sigma === 0.1);
 for (const workers of dense ? [1, 2] : []) {
-  const p = await page("raglines_simd_bg.wasm");
-  const r = await p.evaluate(async ({ s, workers, runs, warmup }) => {
+  const p = await page(RELAXED);
+  const r = await p.evaluate(async ({ s, workers, runs, warmup, wasm }) => {
     const { SurfaceWorkers } = await import("/pkg/workers.js");
-    const pool = await SurfaceWorkers.create({ workers, wasm: "/pkg/raglines_simd_bg.wasm" });
+    const pool = await SurfaceWorkers.create({ workers, wasm: `/pkg/${wasm}` });
     await pool.setSurface({ p0: s.p0, p1: s.p1, uv0: s.uv0, uv1: s.uv1 }, { topology: s.topology, sigma: s.sigma });
     const first = await pool.evaluateGrid(...s.grid);
     const warm = performance.now();
@@ -86,10 +87,10 @@ for (const workers of dense ? [1, 2] : []) {
     }
     pool.terminate();
     times.sort((a, b) => a - b);
-    return { ms: times[Math.floor(runs / 2)], pairs: first.pairs, grid: s.grid, simd: pool.simd };
-  }, { s: dense, workers, runs: RUNS, warmup: WARMUP_MS });
-  results.push({ scenario: dense.name, n: dense.n, sigma: dense.sigma, build: "simd", threads: workers, workers: true, ...r });
-  console.error(`simd ${workers} worker(s): ${r.ms.toFixed(2)} ms`);
+    return { ms: times[Math.floor(runs / 2)], pairs: first.pairs, grid: s.grid, simd: pool.relaxedSimd };
+  }, { s: dense, workers, runs: RUNS, warmup: WARMUP_MS, wasm: RELAXED });
+  results.push({ scenario: dense.name, n: dense.n, sigma: dense.sigma, build: "relaxed", threads: workers, workers: true, ...r });
+  console.error(`relaxed ${workers} worker(s): ${r.ms.toFixed(2)} ms`);
   await p.close();
 }
 

@@ -1,5 +1,6 @@
 // The browser bench's scenarios in Node (the same V8 as Chromium, without a browser): a quick
-// check between changes. `node benches/node.mjs [name filter] [simd|baseline] [runs]`; reads
+// check between changes. `node benches/node.mjs [name filter] [relaxed|simd|baseline] [runs]`
+// (Node 20 runs the relaxed build with --experimental-wasm-relaxed-simd); reads
 // target/bench/scenarios.json and the package in pkg/ (`make pkg`).
 import { readFileSync } from "node:fs";
 import { join } from "node:path";
@@ -8,7 +9,7 @@ import { initSync, Surface, simdBuild } from "../pkg/raglines_glue.js";
 
 const top = join(fileURLToPath(import.meta.url), "..", "..");
 const [only = "", build = "simd", runs = "10"] = process.argv.slice(2);
-const wasm = build === "simd" ? "raglines_simd_bg.wasm" : "raglines_bg.wasm";
+const wasm = { simd: "raglines_simd_bg.wasm", relaxed: "raglines_relaxed_bg.wasm" }[build] ?? "raglines_bg.wasm";
 initSync({ module: readFileSync(join(top, "pkg", wasm)) });
 const scenarios = JSON.parse(readFileSync(join(top, "target", "bench", "scenarios.json"), "utf8"));
 for (const s of scenarios.filter((s) => `${s.name}/${s.sigma}`.includes(only))) {

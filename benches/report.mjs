@@ -29,13 +29,13 @@ for (const dir of existsSync(criterion) ? readdirSync(criterion) : []) {
 
 // Browser.
 const browser = JSON.parse(readFileSync(join(bench, "browser.json"), "utf8"));
-for (const r of browser.results) rows.push({ ...r, build: r.workers ? `simd, ${r.threads} worker${r.threads > 1 ? "s" : ""}` : r.build });
+for (const r of browser.results) rows.push({ ...r, build: r.workers ? `${r.build}, ${r.threads} worker${r.threads > 1 ? "s" : ""}` : r.build });
 
 // Per scenario: time on the full grid (the exact sum may have run on a coarser one).
 const full = (r) => (r.ms * (256 * 256)) / (r.grid[0] * r.grid[1]);
 const key = (r) => `${r.scenario}/${r.sigma}`;
 const find = (r, build) => rows.find((o) => key(o) === key(r) && o.build === build);
-const order = ["simd", "baseline", "exact", "native culled", "native exact"];
+const order = ["relaxed", "simd", "baseline", "exact", "native culled", "native exact"];
 rows.sort((a, b) => key(a).localeCompare(key(b)) || order.indexOf(a.build) - order.indexOf(b.build));
 
 const fmt = (x, digits = 1) => (x >= 100 ? x.toFixed(0) : x.toFixed(digits));

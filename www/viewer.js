@@ -47,6 +47,7 @@ const hook = {
   lastMs: null,
   error: null,
   simd: false,
+  relaxedSimd: false,
   fullShownAt: 0, // performance.now() when the last full (not coarse) grid was drawn
   progress: [], // every load stage shown: { name, stage, ms } since the load began
   loads: [], // per mesh or image load: { name, lineCount, readMs, parseMs, linesMs, firstSurfaceMs, fullMs }
@@ -1027,7 +1028,7 @@ function updateReadout() {
     "r-lines": d ? String(d.count) : "–",
     "r-grid": mesh ? `${mesh.nu} × ${mesh.nv}${mesh.coarse ? " (coarse)" : ""}` : "–",
     "r-ms": hook.lastMs === null ? "–" : `${hook.lastMs < 10 ? hook.lastMs.toFixed(1) : Math.round(hook.lastMs)} ms`,
-    "r-simd": hook.simd ? "yes" : "no",
+    "r-simd": hook.relaxedSimd ? "relaxed" : hook.simd ? "yes" : "no",
     "r-workers": pool ? String(pool.size) : "–",
   };
   for (const [id, text] of Object.entries(cells)) $(id).textContent = text;
@@ -1300,6 +1301,7 @@ async function start() {
     const workers = Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2));
     pool = await SurfaceWorkers.create({ workers, wasm: module });
     hook.simd = pool.simd;
+    hook.relaxedSimd = pool.relaxedSimd;
     meshes = await MeshInput.create(module);
   } catch (error) {
     showMessage(`Could not start the package: ${error.message}`);

@@ -436,10 +436,16 @@ fn mesh_object(
     Ok(object.into())
 }
 
-/// Whether this module is the simd128 build (the package ships both and picks at `init()`).
+/// Whether this module is a simd128 build (the package ships three and picks at `init()`).
 #[wasm_bindgen(js_name = simdBuild)]
 pub fn simd_build() -> bool {
     crate::simd::SIMD
+}
+
+/// Whether this module is the relaxed-SIMD build (simd128 with fused multiply-adds).
+#[wasm_bindgen(js_name = relaxedSimdBuild)]
+pub fn relaxed_simd_build() -> bool {
+    crate::simd::RELAXED_SIMD
 }
 
 /// Rows per culling tile. Grids split by rows at multiples of this give exactly the values of

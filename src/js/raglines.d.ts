@@ -1,12 +1,19 @@
 export * from "./raglines_glue.js";
 import type { InitInput, InitOutput, SyncInitInput } from "./raglines_glue.js";
 
-/** Whether this engine runs wasm SIMD, so that init() loads the SIMD build. */
+/** Whether this engine runs wasm SIMD, so that init() loads a SIMD build. */
 export const simdSupported: boolean;
-/** The build init() loads by default: raglines_simd_bg.wasm or raglines_bg.wasm. */
+/** Whether this engine also runs wasm relaxed SIMD, so that init() loads the relaxed build. */
+export const relaxedSimdSupported: boolean;
+/**
+ * The build init() loads by default: raglines_relaxed_bg.wasm, raglines_simd_bg.wasm or
+ * raglines_bg.wasm.
+ */
 export const wasmUrl: URL;
-/** Whether the running module is the SIMD build; set by init() and initSync(). */
+/** Whether the running module is a SIMD build (relaxed or not); set by init() and initSync(). */
 export let simd: boolean;
+/** Whether the running module is the relaxed-SIMD build; set by init() and initSync(). */
+export let relaxedSimd: boolean;
 
 /** Loads the wasm module: without arguments `wasmUrl`, else `{ module_or_path }`. */
 export default function init(

@@ -1,36 +1,55 @@
 // The package's entry point: everything of the wasm-bindgen glue, plus an init() that picks
-// the SIMD build where the engine supports wasm SIMD and the baseline build elsewhere.
-import initGlue, { initSync as initSyncGlue, simdBuild } from "./raglines_glue.js";
+// the fastest of the three builds the engine runs: relaxed SIMD (wasm simd128 with fused
+// multiply-adds), SIMD, or the baseline.
+import initGlue, { initSync as initSyncGlue, relaxedSimdBuild, simdBuild } from "./raglines_glue.js";
 
 export * from "./raglines_glue.js";
 
-// The smallest module that uses a v128 instruction: it validates only where wasm SIMD works.
-const SIMD_PROBE = new Uint8Array([
-  0, 97, 115, 109, 1, 0, 0, 0, 1, 5, 1, 96, 0, 1, 123, 3, 2, 1, 0, 10, 10, 1, 8, 0, 65, 0, 253, 15, 253, 98, 11,
-]);
+// The smallest modules that use a v128 instruction (i8x16.popcnt), or a relaxed-SIMD one
+// (f32x4.relaxed_madd): each validates only where the engine runs it.
+const probe = (body) =>
+  new Uint8Array([0, 97, 115, 109, 1, 0, 0, 0, 1, 5, 1, 96, 0, 1, 123, 3, 2, 1, 0,
+    10, body.length + 4, 1, body.length + 2, 0, ...body, 11]);
+const SPLAT = [65, 0, 253, 15];
 
-/** Whether this engine runs wasm SIMD, so that init() loads the SIMD build. */
-export const simdSupported = WebAssembly.validate(SIMD_PROBE);
+/** Whether this engine runs wasm SIMD, so that init() loads a SIMD build. */
+export const simdSupported = WebAssembly.validate(probe([...SPLAT, 253, 98]));
 
-/** The build init() loads by default: raglines_simd_bg.wasm or raglines_bg.wasm. */
-export const wasmUrl = new URL(simdSupported ? "./raglines_simd_bg.wasm" : "./raglines_bg.wasm", import.meta.url);
+/** Whether this engine also runs wasm relaxed SIMD, so that init() loads the relaxed build. */
+export const relaxedSimdSupported = simdSupported &&
+  WebAssembly.validate(probe([...SPLAT, ...SPLAT, ...SPLAT, 253, 133, 2]));
 
-/** Whether the running module is the SIMD build; set by init() and initSync(). */
+/**
+ * The build init() loads by default: raglines_relaxed_bg.wasm, raglines_simd_bg.wasm or
+ * raglines_bg.wasm.
+ */
+export const wasmUrl = new URL(
+  relaxedSimdSupported ? "./raglines_relaxed_bg.wasm"
+    : simdSupported ? "./raglines_simd_bg.wasm" : "./raglines_bg.wasm",
+  import.meta.url,
+);
+
+/** Whether the running module is a SIMD build (relaxed or not); set by init() and initSync(). */
 export let simd = false;
+
+/** Whether the running module is the relaxed-SIMD build; set by init() and initSync(). */
+export let relaxedSimd = false;
+
+function loaded(exports) {
+  simd = simdBuild();
+  relaxedSimd = relaxedSimdBuild();
+  return exports;
+}
 
 /**
  * Loads the wasm module. Without arguments it fetches `wasmUrl`; like wasm-bindgen's init it
  * also takes `{ module_or_path }` (a URL, a Response, bytes or a compiled WebAssembly.Module).
  */
 export default async function init(options) {
-  const exports = await initGlue(options ?? { module_or_path: wasmUrl });
-  simd = simdBuild();
-  return exports;
+  return loaded(await initGlue(options ?? { module_or_path: wasmUrl }));
 }
 
 /** Loads the wasm module synchronously from `{ module }` (bytes or a WebAssembly.Module). */
 export function initSync(options) {
-  const exports = initSyncGlue(options);
-  simd = simdBuild();
-  return exports;
+  return loaded(initSyncGlue(options));
 }

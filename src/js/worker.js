@@ -1,7 +1,7 @@
 // One evaluation worker of SurfaceWorkers (workers.js): holds a Surface or HeightField built
 // from the lines sent once, and evaluates rows of grids on request. Messages are handled in
 // order, one at a time.
-import init, { gridIndices, gridTileRows, HeightField, simdBuild, Surface } from "./raglines.js";
+import init, { gridIndices, gridTileRows, HeightField, relaxedSimdBuild, simdBuild, Surface } from "./raglines.js";
 
 let model = null;
 let queue = Promise.resolve();
@@ -9,7 +9,7 @@ let queue = Promise.resolve();
 const handlers = {
   async init({ module }) {
     await init({ module_or_path: module });
-    return { tileRows: gridTileRows(), simd: simdBuild() };
+    return { tileRows: gridTileRows(), simd: simdBuild(), relaxedSimd: relaxedSimdBuild() };
   },
   lines({ kind, lines, options }) {
     const next = kind === "heightField" ? new HeightField(lines, options) : new Surface(lines, options);

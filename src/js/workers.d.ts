@@ -7,8 +7,10 @@ export class SurfaceWorkers {
   static create(options?: { workers?: number; wasm?: URL | string | WebAssembly.Module }): Promise<SurfaceWorkers>;
   /** Number of workers. */
   readonly size: number;
-  /** Whether the workers run the SIMD build. */
+  /** Whether the workers run a SIMD build (relaxed or not). */
   readonly simd: boolean;
+  /** Whether the workers run the relaxed-SIMD build. */
+  readonly relaxedSimd: boolean;
   /** Sends a parametric surface's lines to every worker; resolves to the line count. */
   setSurface(lines: LineArrays, options: SurfaceOptions): Promise<number>;
   /** Sends a height field's lines to every worker; resolves to the line count. */

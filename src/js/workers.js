@@ -27,11 +27,12 @@ export class SurfaceWorkers {
   #indices = new Map();
   #tileRows = 8;
   #simd = false;
+  #relaxedSimd = false;
 
   /**
    * Starts `workers` module workers and loads the wasm in each.
    * @param {{ workers?: number, wasm?: URL | string | WebAssembly.Module }} [options]
-   *   `wasm`: the wasm file's URL (default: the build `init()` picks, SIMD where supported),
+   *   `wasm`: the wasm file's URL (default: the build `init()` picks, the fastest supported),
    *   or a compiled module.
    */
   static async create({ workers = defaultWorkers(), wasm } = {}) {
@@ -51,6 +52,7 @@ export class SurfaceWorkers {
     const [ready] = await pool.#all(() => ({ type: "init", module }));
     pool.#tileRows = ready.tileRows;
     pool.#simd = ready.simd;
+    pool.#relaxedSimd = ready.relaxedSimd;
     return pool;
   }
 
@@ -59,9 +61,14 @@ export class SurfaceWorkers {
     return this.#workers.length;
   }
 
-  /** Whether the workers run the SIMD build. */
+  /** Whether the workers run a SIMD build (relaxed or not). */
   get simd() {
     return this.#simd;
+  }
+
+  /** Whether the workers run the relaxed-SIMD build. */
+  get relaxedSimd() {
+    return this.#relaxedSimd;
   }
 
   /** Sends the lines of a parametric Surface (same arguments as `new Surface`) to every worker. */

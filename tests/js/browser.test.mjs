@@ -44,6 +44,13 @@ test("the README's browser example runs in Chromium and gives the reference numb
   const want = referencePlane(table1(), 0.02, 0.5, 0.5, 0.5);
   const t = table1();
   for (let c = 0; c < 3; c++) assert.ok(Math.abs(centre[c] - want[c]) <= 1e-5 * t.diagonal, `${centre} vs ${want}`);
+  // Chromium runs relaxed SIMD, so init() loaded that build.
+  const build = await page.evaluate(async () => {
+    const r = await import("raglines");
+    return { simd: r.simd, relaxed: r.relaxedSimd, supported: r.relaxedSimdSupported, url: String(r.wasmUrl) };
+  });
+  assert.deepEqual([build.simd, build.relaxed, build.supported], [true, true, true]);
+  assert.match(build.url, /raglines_relaxed_bg\.wasm$/);
   await page.close();
 });
 
@@ -104,10 +111,11 @@ test("SurfaceWorkers split a grid across workers and give the single-threaded me
     const field = new HeightField({ p0, p1 }, { sigma: 5 });
     const height = sameMesh(await pool.evaluateMesh(-50, 50, -50, 50, 21, 13), field.evaluateMesh(-50, 50, -50, 50, 21, 13));
     pool.terminate();
-    return { count, first, second, failures, after, height, size: pool.size };
+    return { count, first, second, failures, after, height, size: pool.size, builds: [pool.simd, pool.relaxedSimd] };
   }, lines);
   assert.deepEqual(errors, []);
   assert.equal(r.count, 16);
+  assert.deepEqual(r.builds, [true, true], "the workers run the relaxed-SIMD build init() picks");
   assert.ok(r.first && r.second, "pooled grids equal the single-threaded ones");
   assert.ok(r.after, "the pool keeps its last good state after errors");
   assert.ok(r.height, "pooled height-field mesh equals the single-threaded one");

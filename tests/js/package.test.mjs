@@ -7,34 +7,39 @@ import { test } from "node:test";
 import { installPackage, readmeBlocks, referencePlane, table1, top } from "./helpers.mjs";
 
 const { app, files } = installPackage();
-const run = (code) => {
+const run = (code, flags = []) => {
   const file = join(app, `script-${Math.random().toString(36).slice(2)}.mjs`);
   writeFileSync(file, code);
-  return execFileSync("node", [file], { cwd: app, encoding: "utf8" });
+  return execFileSync("node", [...flags, file], { cwd: app, encoding: "utf8" });
 };
 const init = `import { readFileSync } from "node:fs";
 import { initSync, Surface, HeightField } from "raglines";
 initSync({ module: readFileSync(new URL(import.meta.resolve("raglines/raglines_bg.wasm"))) });
 `;
 
-test("both builds load in Node and say which they are", () => {
-  const out = run(`import { readFileSync } from "node:fs";
+// Node 20's V8 runs relaxed SIMD only behind a flag; newer ones have it on.
+const relaxedFlag = execFileSync("node", ["--v8-options"], { encoding: "utf8" }).includes("--experimental-wasm-relaxed-simd")
+  ? ["--experimental-wasm-relaxed-simd"]
+  : [];
+
+test("the three builds load in Node and say which they are", () => {
+  const load = (file, flags = []) => JSON.parse(run(`import { readFileSync } from "node:fs";
 import * as raglines from "raglines";
-const bytes = (file) => readFileSync(new URL(import.meta.resolve("raglines/" + file)));
-const before = raglines.simd;
-raglines.initSync({ module: bytes("raglines_bg.wasm") });
-const baseline = raglines.simd;
-console.log(JSON.stringify({ before, baseline, supported: raglines.simdSupported, url: String(raglines.wasmUrl) }));`);
-  const r = JSON.parse(out);
-  assert.deepEqual([r.before, r.baseline, r.supported], [false, false, true]);
-  assert.match(r.url, /raglines_simd_bg\.wasm$/);
-  const simd = JSON.parse(run(`import { readFileSync } from "node:fs";
-import * as raglines from "raglines";
-raglines.initSync({ module: readFileSync(new URL(import.meta.resolve("raglines/raglines_simd_bg.wasm"))) });
+const before = [raglines.simd, raglines.relaxedSimd];
+raglines.initSync({ module: readFileSync(new URL(import.meta.resolve("raglines/${file}"))) });
 const s = new raglines.Surface({ p0: [0, 0, 0], p1: [1, 0, 1] }, { sigma: 0.1, bounds: [0, 1, -1, 1] });
-console.log(JSON.stringify({ simd: raglines.simd, at: [...s.evaluateAt([0.25], [0.5])] }));`));
-  assert.equal(simd.simd, true);
-  assert.ok(Math.abs(simd.at[0] - 0.25) < 1e-6 && Math.abs(simd.at[2] - 0.25) < 1e-6, String(simd.at));
+console.log(JSON.stringify({ before, simd: raglines.simd, relaxed: raglines.relaxedSimd, at: [...s.evaluateAt([0.25], [0.5])],
+  supported: [raglines.simdSupported, raglines.relaxedSimdSupported], url: String(raglines.wasmUrl) }));`, flags));
+  const builds = [["raglines_bg.wasm", false, false], ["raglines_simd_bg.wasm", true, false], ["raglines_relaxed_bg.wasm", true, true, relaxedFlag]];
+  for (const [file, simd, relaxed, flags] of builds) {
+    const r = load(file, flags);
+    assert.deepEqual([r.before, r.simd, r.relaxed], [[false, false], simd, relaxed], file);
+    assert.ok(Math.abs(r.at[0] - 0.25) < 1e-6 && Math.abs(r.at[2] - 0.25) < 1e-6, `${file}: ${r.at}`);
+    assert.equal(r.supported[0], true);
+    // init() would load the fastest build the engine validates.
+    assert.match(r.url, r.supported[1] ? /raglines_relaxed_bg\.wasm$/ : /raglines_simd_bg\.wasm$/);
+    if (flags) assert.equal(r.supported[1], true, "relaxed SIMD supported with the flag");
+  }
 });
 
 test("the package manifest is complete and matches Cargo.toml", () => {
@@ -47,7 +52,7 @@ test("the package manifest is complete and matches Cargo.toml", () => {
   assert.equal(manifest.sideEffects, false);
   assert.deepEqual([...files].sort(), [...manifest.files, "package.json"].sort());
   const entry = readFileSync(join(app, "node_modules", "raglines", "raglines.d.ts"), "utf8");
-  for (const piece of ['export * from "./raglines_glue.js"', "export let simd: boolean", "export default function init"]) {
+  for (const piece of ['export * from "./raglines_glue.js"', "export let simd: boolean", "export let relaxedSimd: boolean", "export default function init"]) {
     assert.ok(entry.includes(piece), `raglines.d.ts lacks ${piece}`);
   }
   const types = readFileSync(join(app, "node_modules", "raglines", "raglines_glue.d.ts"), "utf8");

@@ -104,7 +104,9 @@ test("the viewer opens on Table 1 with no console error and draws the surface an
     assert.equal(await page.textContent("#r-lines"), "7");
     assert.equal(await page.textContent("#r-grid"), `${v.state.resolution} × ${v.state.resolution}`);
     assert.match(await page.textContent("#r-ms"), /^\d+(\.\d)? ms$/);
-    assert.equal(await page.textContent("#r-simd"), v.simd ? "yes" : "no");
+    // Chromium runs relaxed SIMD: the workers load that build.
+    assert.deepEqual([v.simd, v.relaxedSimd], [true, true]);
+    assert.equal(await page.textContent("#r-simd"), "relaxed");
     assert.equal(await page.locator("#message").isHidden(), true);
     assert.match(new URL(page.url()).hash, /preset=table1&.*sigma=0\.05/);
     const p = await pixels(page);
