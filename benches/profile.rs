@@ -5,8 +5,9 @@
 
 mod scenarios;
 
+use raglines::sphere::{SphereKernel, SphereScratch};
 use raglines::tiles::{for_each_sample, Kernel};
-use raglines::{grid, kernel::Prepared, Smoothness, Surface, DEFAULT_TOLERANCE};
+use raglines::{grid, kernel::Prepared, Smoothness, Surface, Topology, DEFAULT_TOLERANCE};
 use std::hint::black_box;
 
 fn main() {
@@ -33,19 +34,26 @@ fn main() {
     let smoothness = Smoothness::new(scenario.sigma).unwrap();
     let (nu, nv) = scenario.grid;
     let topology = scenario.lines.topology();
-    let prepared = Prepared::new(&scenario.lines, smoothness);
     let us: Vec<f64> = grid::axis(nu, topology.periodic_u()).collect();
     let vs: Vec<f64> = grid::axis(nv, topology.periodic_v()).collect();
-    let stats = for_each_sample(
-        &prepared,
-        &us,
-        &vs,
-        DEFAULT_TOLERANCE,
-        Kernel::Auto,
-        |_, _, s| {
-            black_box(s);
-        },
-    );
+    let visit = |_: usize, _: usize, s: raglines::Sample| {
+        black_box(s);
+    };
+    let stats = if topology == Topology::Sphere {
+        let sphere = SphereKernel::new(&scenario.lines, smoothness);
+        let mut scratch = SphereScratch::default();
+        sphere.for_each_sample(
+            &mut scratch,
+            &us,
+            &vs,
+            DEFAULT_TOLERANCE,
+            Kernel::Auto,
+            visit,
+        )
+    } else {
+        let prepared = Prepared::new(&scenario.lines, smoothness);
+        for_each_sample(&prepared, &us, &vs, DEFAULT_TOLERANCE, Kernel::Auto, visit)
+    };
     eprintln!("{} sigma {}: {stats:?}", scenario.name, scenario.sigma);
     let surface = Surface::new(scenario.lines, smoothness).unwrap();
     let start = std::time::Instant::now();

@@ -1,8 +1,12 @@
 //! The benchmark scenarios of issue 3, built once here and shared by the native benches and
 //! (through `target/bench/scenarios.json`) the browser benches.
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use glam::{DVec2, DVec3};
-use raglines::{Line, LineSet, Topology};
+use raglines::sphere::sphere_point;
+use raglines::{Line, LineSet, Parametrization, Topology};
 use serde::Serialize;
 
 /// One scenario: lines, a grid and a sigma.
@@ -115,6 +119,26 @@ pub fn terrain(k: usize) -> (LineSet, f64) {
     (LineSet::new(lines, Topology::Plane).unwrap(), median)
 }
 
+/// A closed bumpy object: an icosphere subdivided `subdivisions` times, its vertices moved
+/// radially by a smooth bump, parametrized on the sphere; its edges as lines, and their
+/// median chord length on the parameter sphere.
+pub fn bumpy_sphere(subdivisions: u32) -> (LineSet, f64) {
+    let mut mesh = common::icosphere(subdivisions);
+    for p in &mut mesh.positions {
+        *p *= 1.0 + 0.1 * (5.0 * p.x).sin() * (4.0 * p.y).sin() * (3.0 * p.z).cos();
+    }
+    let uv = Parametrization::Spherical(None).apply(&mesh).unwrap();
+    let lines = common::edge_lines(&mesh, &common::face_edges(&mesh), &uv.uv, uv.topology);
+    let mut lengths: Vec<f64> = lines
+        .lines()
+        .iter()
+        .map(|l| (sphere_point(l.uv1) - sphere_point(l.uv0)).length())
+        .collect();
+    lengths.sort_by(f64::total_cmp);
+    let median = lengths[lengths.len() / 2];
+    (lines, median)
+}
+
 fn fixture(text: &str) -> LineSet {
     let json: serde_json::Value = serde_json::from_str(text).unwrap();
     let topology: Topology = json["topology"].as_str().unwrap().parse().unwrap();
@@ -175,6 +199,7 @@ pub fn all() -> Vec<Scenario> {
     let table4 = fixture(include_str!("../tests/fixtures/table4.json"));
     let random = random_lines(1000, 7);
     let (terrain, median) = terrain(100);
+    let (sphere, chord) = bumpy_sphere(5);
     vec![
         scenario("table1", &table1, 0.05),
         scenario("random-1000", &random, 0.005),
@@ -184,5 +209,7 @@ pub fn all() -> Vec<Scenario> {
         scenario("terrain-30k", &terrain, 2.0 * median),
         scenario("table2-cylinder", &table2, 0.05),
         scenario("table4-torus", &table4, 0.05),
+        scenario("sphere-30k", &sphere, 0.5 * chord),
+        scenario("sphere-30k", &sphere, 2.0 * chord),
     ]
 }

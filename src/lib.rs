@@ -46,6 +46,7 @@ mod sample;
 pub mod simd;
 mod smoothness;
 pub mod sphere;
+mod sphere_tile;
 mod sums;
 mod surface;
 mod terrain;

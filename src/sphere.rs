@@ -22,12 +22,15 @@
 //! poles, where `dF/du` itself vanishes, and oriented so that `du x dv` points the way
 //! `dF/du x dF/dv` does everywhere else.
 
-use crate::culling::cull_with;
+use crate::culling::{cull_with, greater};
 use crate::points::cells;
+use crate::sphere_tile::SphereTileTerms;
 use crate::sums::{OnlineSums, Term};
+use crate::tiles::{Kernel, Stats};
 use crate::topology::wrap_unit;
 use crate::{LineSet, Sample, Smoothness, Topology};
 use core::f64::consts::{PI, TAU};
+use core::mem::take;
 use core::ops::Range;
 use glam::{DVec2, DVec3};
 
@@ -35,10 +38,16 @@ use glam::{DVec2, DVec3};
 pub const SPHERE_RADIUS: f64 = 1.0 / TAU;
 
 /// Samples per side of the tiles grid evaluation culls for.
-pub const SPHERE_TILE: usize = 2;
+pub const SPHERE_TILE: usize = 4;
 
-/// Samples per side of the blocks whose tiles are culled in one run: 16 tiles.
+/// Samples per side of the quads a tile is split into when float32 cannot take it whole.
+const SPHERE_QUAD: usize = 2;
+
+/// Samples per side of the blocks whose tiles are culled in one run: 4 tiles.
 const SPHERE_BLOCK: usize = 8;
+
+/// Samples per side of the super-blocks that cull all lines for their blocks: 16 blocks.
+const SPHERE_SUPER: usize = 32;
 
 /// The point of the parameter sphere at longitude `2 pi u` and polar angle `pi v` from the
 /// south pole: `R (cos 2pi u sin pi v, sin 2pi u sin pi v, -cos pi v)`.
@@ -75,15 +84,15 @@ pub fn sphere_uv(direction: DVec3) -> DVec2 {
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct SphereLine {
     mid: DVec3,
-    dir: DVec3,
+    pub(crate) dir: DVec3,
     /// `1 / (2 sigma_along^2)`.
-    along: f64,
+    pub(crate) along: f64,
     /// `1 / (2 sigma^2)`.
-    across: f64,
+    pub(crate) across: f64,
     ln_weight: f64,
     mid_point: DVec3,
     /// `dP / D`: the value's change per unit of `a`; zero for a point.
-    slope: DVec3,
+    pub(crate) slope: DVec3,
 }
 
 impl SphereLine {
@@ -113,16 +122,28 @@ impl SphereLine {
         }
     }
 
-    /// The line's term at the sphere point `s` with tangents `frame`.
-    pub(crate) fn term(&self, s: DVec3, frame: &[DVec3; 2]) -> Term {
+    /// The exponent `E - ln W` at the 3-D point `s` (on the sphere or not) and its gradient.
+    pub(crate) fn exponent_at(&self, s: DVec3) -> (f64, DVec3) {
         let r = s - self.mid;
         let a = r.dot(self.dir);
         let across = r - self.dir * a;
         // dE/ds; `across` is orthogonal to `dir`, so d|across|^2/ds = 2 across.
         let grad = self.dir * (2.0 * self.along * a) + across * (2.0 * self.across);
+        let exponent = a * a * self.along + across.length_squared() * self.across;
+        (exponent - self.ln_weight, grad)
+    }
+
+    /// The linear value at the 3-D point `s`.
+    pub(crate) fn value_at(&self, s: DVec3) -> DVec3 {
+        self.mid_point + self.slope * (s - self.mid).dot(self.dir)
+    }
+
+    /// The line's term at the sphere point `s` with tangents `frame`.
+    pub(crate) fn term(&self, s: DVec3, frame: &[DVec3; 2]) -> Term {
+        let (exponent, grad) = self.exponent_at(s);
         Term {
-            exponent: a * a * self.along + across.length_squared() * self.across - self.ln_weight,
-            value: self.mid_point + self.slope * a,
+            exponent,
+            value: self.value_at(s),
             value_grad: frame.map(|t| self.slope * t.dot(self.dir)),
             exponent_grad: DVec2::new(grad.dot(frame[0]), grad.dot(frame[1])),
         }
@@ -134,7 +155,7 @@ impl SphereLine {
         let r = center - self.mid;
         let a = r.dot(self.dir).abs();
         let b = (r - self.dir * r.dot(self.dir)).length();
-        let gap = |x: f64| (x - radius).max(0.0).powi(2);
+        let gap = |x: f64| greater(x - radius, 0.0).powi(2);
         let lower = gap(a) * self.along + gap(b) * self.across;
         let upper = (a + radius).powi(2) * self.along + (b + radius).powi(2) * self.across;
         (lower - self.ln_weight, upper - self.ln_weight)
@@ -150,19 +171,29 @@ pub struct SphereKernel {
 
 /// Buffers grid evaluation on the sphere reuses.
 #[derive(Debug, Default)]
-pub(crate) struct SphereScratch {
+pub struct SphereScratch {
     bounds: Vec<f64>,
+    super_kept: Vec<u32>,
     run_kept: Vec<u32>,
     kept: Vec<u32>,
+    quad_kept: Vec<u32>,
     /// Sample points and their tangents.
     points: Vec<(DVec3, [DVec3; 2])>,
-    /// Ranges of `points` culled together.
-    groups: Vec<Range<usize>>,
-    /// Ranges of `groups` that cull all lines first, together.
+    /// Ranges of `points` culled together, ...
+    quads: Vec<Range<usize>>,
+    /// ... after the tiles that hold them (ranges of `quads`, their points contiguous) ...
+    tiles: Vec<Range<usize>>,
+    /// ... after the runs of tiles culled together (ranges of `tiles`) ...
     runs: Vec<Range<usize>>,
+    /// ... after the super-runs that cull all lines first (ranges of `runs`).
+    supers: Vec<Range<usize>>,
     balls: Vec<Ball>,
+    run_balls: Vec<Ball>,
+    /// The grid indices of `points`.
+    at: Vec<(usize, usize)>,
     /// `0..N`.
     all: Vec<u32>,
+    terms: SphereTileTerms,
 }
 
 /// A ball of 3-D space holding some sample points.
@@ -216,34 +247,48 @@ impl SphereKernel {
 
     /// Evaluates the grid `us x vs` (longitudes and latitudes) tile by tile, each tile of
     /// [`SPHERE_TILE`]² samples summing only the lines whose weight can reach `tolerance` of
-    /// the best line's there (0: every line), and calls `visit(i, j, sample)`. Returns the
-    /// number of (sample, line) pairs summed. Tiles start at row 0 of `vs` and a tile keeps
+    /// the best line's there (0: every line), and calls `visit(i, j, sample)`. Tiles take the
+    /// float32 kernel ([`crate::sphere_tile`]) where it is exact enough, unless `kernel` says
+    /// float64 or `tolerance` is 0. Returns the pairs summed and the tiles of each kernel.
+    /// Tiles start at row 0 of `vs` and a tile keeps
     /// the same lines, in the same order, whatever else is evaluated, so bands cut at
     /// multiples of [`SPHERE_TILE`] rows give exactly the values of the whole grid.
-    pub(crate) fn for_each_sample(
+    pub fn for_each_sample(
         &self,
         scratch: &mut SphereScratch,
         us: &[f64],
         vs: &[f64],
         tolerance: f64,
+        kernel: Kernel,
         mut visit: impl FnMut(usize, usize, Sample),
-    ) -> u64 {
+    ) -> Stats {
         let slack = self.slack(tolerance);
-        let mut pairs = 0;
-        let mut at = Vec::new();
-        // Block by block, each block's tiles one run of the culling (see `evaluate_groups`).
-        for bj in (0..vs.len()).step_by(SPHERE_BLOCK) {
-            for bi in (0..us.len()).step_by(SPHERE_BLOCK) {
-                scratch.points.clear();
-                scratch.groups.clear();
-                at.clear();
-                for j0 in (bj..(bj + SPHERE_BLOCK).min(vs.len())).step_by(SPHERE_TILE) {
-                    for i0 in (bi..(bi + SPHERE_BLOCK).min(us.len())).step_by(SPHERE_TILE) {
+        // The exact sum (tolerance 0) stays in float64.
+        let float32 = kernel == Kernel::Auto && tolerance > 0.0;
+        let mut stats = Stats::default();
+        let mut at = take(&mut scratch.at);
+        // Block by block, each block's tiles one run of the culling (see `evaluate_groups`),
+        // a tile's points quad by quad.
+        let squares = |is: Range<usize>, js: Range<usize>, side: usize| {
+            js.clone().step_by(side).flat_map(move |j| {
+                let is = is.clone();
+                is.clone()
+                    .step_by(side)
+                    .map(move |i| (i..(i + side).min(is.end), j..(j + side).min(js.end)))
+            })
+        };
+        for (super_u, super_v) in squares(0..us.len(), 0..vs.len(), SPHERE_SUPER) {
+            scratch.points.clear();
+            scratch.quads.clear();
+            scratch.tiles.clear();
+            scratch.runs.clear();
+            at.clear();
+            for (block_u, block_v) in squares(super_u, super_v, SPHERE_BLOCK) {
+                let first_tile = scratch.tiles.len();
+                for (tile_u, tile_v) in squares(block_u, block_v, SPHERE_TILE) {
+                    let first_quad = scratch.quads.len();
+                    for (cols, rows) in squares(tile_u, tile_v, SPHERE_QUAD) {
                         let start = scratch.points.len();
-                        let (rows, cols) = (
-                            j0..(j0 + SPHERE_TILE).min(vs.len()),
-                            i0..(i0 + SPHERE_TILE).min(us.len()),
-                        );
                         for (j, &v) in rows.clone().zip(&vs[rows]) {
                             for (i, &u) in cols.clone().zip(&us[cols.clone()]) {
                                 let uv = DVec2::new(u, v);
@@ -251,18 +296,24 @@ impl SphereKernel {
                                 at.push((i, j));
                             }
                         }
-                        scratch.groups.push(start..scratch.points.len());
+                        scratch.quads.push(start..scratch.points.len());
                     }
+                    scratch.tiles.push(first_quad..scratch.quads.len());
                 }
-                scratch.runs.clear();
-                scratch.runs.push(0..scratch.groups.len());
-                pairs += self.evaluate_groups(scratch, slack, |k, sample| {
-                    let (i, j) = at[k];
-                    visit(i, j, sample)
-                });
+                scratch.runs.push(first_tile..scratch.tiles.len());
             }
+            scratch.supers.clear();
+            scratch.supers.push(0..scratch.runs.len());
+            let block = self.evaluate_groups(scratch, slack, float32, |k, sample| {
+                let (i, j) = at[k];
+                visit(i, j, sample)
+            });
+            stats.pairs += block.pairs;
+            stats.tiles_f32 += block.tiles_f32;
+            stats.tiles_f64 += block.tiles_f64;
         }
-        pairs
+        scratch.at = at;
+        stats
     }
 
     /// Evaluates scattered points `uv`, nearby ones culled together, with `tolerance` as in
@@ -282,17 +333,27 @@ impl SphereKernel {
             let q = uv[k as usize];
             (sphere_point(q), sphere_tangents(q))
         }));
-        scratch.groups.clear();
+        // A cell is a tile of one quad.
+        scratch.quads.clear();
         scratch
-            .groups
+            .quads
             .extend(cells.starts.windows(2).map(|w| w[0]..w[1]));
+        scratch.tiles.clear();
+        scratch
+            .tiles
+            .extend((0..scratch.quads.len()).map(|q| q..q + 1));
         scratch.runs.clear();
         scratch
             .runs
             .extend(cells.runs.windows(2).map(|w| w[0]..w[1]));
-        self.evaluate_groups(scratch, slack, |k, sample| {
+        scratch.supers.clear();
+        scratch
+            .supers
+            .extend((0..scratch.runs.len()).map(|r| r..r + 1));
+        self.evaluate_groups(scratch, slack, false, |k, sample| {
             visit(cells.order[k] as usize, sample)
         })
+        .pairs
     }
 
     /// `ln(N / tolerance)`, or infinity (keep every line) for tolerance 0.
@@ -304,54 +365,106 @@ impl SphereKernel {
         }
     }
 
-    /// Evaluates `scratch.points`, group by group (`scratch.groups`: ranges of points), and
-    /// calls `visit(k, sample)` for point `k`; returns the pairs summed.
+    /// Evaluates `scratch.points` tile by tile (`scratch.tiles`) and calls `visit(k, sample)`
+    /// for point `k`; returns the pairs summed and how. With `float32`, a tile takes the
+    /// float32 kernel ([`crate::sphere_tile`]) where it is exact enough, else each of its
+    /// quads does, culled apart, else float64.
     ///
-    /// Two levels: each run of groups (`scratch.runs`) culls all lines against a ball holding
-    /// the balls of its groups, then each group culls the run's survivors
-    /// against its own ball. The bounds of a ball are never tighter than those of a ball it
-    /// holds, so every line a group would keep from all lines survives its run: a group keeps
-    /// the same lines whatever run it is in.
+    /// Culling: each super-run (`scratch.supers`) culls all lines against a ball holding the
+    /// balls of its runs, each run of tiles (`scratch.runs`) the super-run's survivors
+    /// against a ball holding the balls of its tiles, then each tile the run's survivors
+    /// against its own ball (and a quad the tile's survivors against its own). The bounds of
+    /// a ball are never tighter than those of a ball it holds, so every line a tile would keep
+    /// from all lines, and its best line, survive the levels above: a tile keeps the same
+    /// lines whatever runs hold it.
     fn evaluate_groups(
         &self,
         scratch: &mut SphereScratch,
         slack: f64,
+        float32: bool,
         mut visit: impl FnMut(usize, Sample),
-    ) -> u64 {
-        let mut pairs = 0;
+    ) -> Stats {
+        let mut stats = Stats::default();
         let SphereScratch {
             bounds,
+            super_kept,
             run_kept,
             kept,
+            quad_kept,
             points,
-            groups,
+            quads,
+            tiles,
             runs,
+            supers,
             balls,
+            run_balls,
             all,
+            terms,
+            at: _,
         } = scratch;
         if all.len() != self.lines.len() {
             all.clear();
             all.extend(0..self.lines.len() as u32);
         }
-        for run in runs.iter().map(|r| &groups[r.clone()]) {
+        let points_of = |tile: &Range<usize>| quads[tile.start].start..quads[tile.end - 1].end;
+        let tile_ball = |tile: &Range<usize>| Ball::around(&points[points_of(tile)]);
+        for super_run in supers.iter().map(|r| &runs[r.clone()]) {
+            // The balls of the super-run's tiles (contiguous), of its runs, and of it.
+            let first = super_run[0].start;
+            let last = super_run[super_run.len() - 1].end;
             balls.clear();
-            balls.extend(run.iter().map(|g| Ball::around(&points[g.clone()])));
-            let run_ball = Ball::holding(balls);
-            self.cull(all, run_ball, slack, bounds, run_kept);
-            for (group, ball) in run.iter().zip(balls.iter()) {
-                self.cull(run_kept, *ball, slack, bounds, kept);
-                for k in group.clone() {
-                    let (s, frame) = &points[k];
-                    let mut sums = OnlineSums::default();
-                    for &line in kept.iter() {
-                        sums.add(&self.lines[line as usize].term(*s, frame));
+            balls.extend(tiles[first..last].iter().map(tile_ball));
+            let of_run = |run: &Range<usize>| run.start - first..run.end - first;
+            run_balls.clear();
+            run_balls.extend(super_run.iter().map(|r| Ball::holding(&balls[of_run(r)])));
+            self.cull(all, Ball::holding(run_balls), slack, bounds, super_kept);
+            for (run, run_ball) in super_run.iter().zip(run_balls.iter()) {
+                self.cull(super_kept, *run_ball, slack, bounds, run_kept);
+                for (tile, ball) in tiles[run.clone()].iter().zip(&balls[of_run(run)]) {
+                    let best = self.cull(run_kept, *ball, slack, bounds, kept);
+                    let span = points_of(tile);
+                    if float32 && terms.build(&self.lines, kept, (ball.center, ball.radius), best) {
+                        float32_set(terms, points, span, &mut stats, &mut visit);
+                    } else if tile.len() == 1 {
+                        self.float64_set(points, span, kept, &mut stats, &mut visit);
+                    } else {
+                        // Quad by quad, each culling the tile's lines while it builds.
+                        for quad in quads[tile.clone()].iter().cloned() {
+                            let ball = Ball::around(&points[quad.clone()]);
+                            let at = (ball.center, ball.radius);
+                            if float32 && terms.build_culling(&self.lines, kept, at, slack) {
+                                float32_set(terms, points, quad, &mut stats, &mut visit);
+                            } else {
+                                self.cull(kept, ball, slack, bounds, quad_kept);
+                                self.float64_set(points, quad, quad_kept, &mut stats, &mut visit);
+                            }
+                        }
                     }
-                    visit(k, sums.finish());
                 }
-                pairs += (group.len() * kept.len()) as u64;
             }
         }
-        pairs
+        stats
+    }
+
+    /// Evaluates the points `range` of `points` in float64 on the lines `kept`.
+    fn float64_set(
+        &self,
+        points: &[(DVec3, [DVec3; 2])],
+        range: Range<usize>,
+        kept: &[u32],
+        stats: &mut Stats,
+        visit: &mut impl FnMut(usize, Sample),
+    ) {
+        stats.tiles_f64 += 1;
+        stats.pairs += (range.len() * kept.len()) as u64;
+        for k in range {
+            let (s, frame) = &points[k];
+            let mut sums = OnlineSums::default();
+            for &line in kept {
+                sums.add(&self.lines[line as usize].term(*s, frame));
+            }
+            visit(k, sums.finish());
+        }
     }
 
     /// Keeps in `kept` the lines of `candidates` that can matter on `ball`: a line goes when
@@ -365,9 +478,23 @@ impl SphereKernel {
         slack: f64,
         bounds: &mut Vec<f64>,
         kept: &mut Vec<u32>,
-    ) {
+    ) -> (f64, u32) {
         cull_with(&self.lines, candidates, slack, bounds, kept, |line| {
             line.bounds(ball.center, ball.radius)
-        });
+        })
     }
+}
+
+/// Evaluates the points `range` of `points` with the float32 terms just built for them.
+fn float32_set(
+    terms: &SphereTileTerms,
+    points: &[(DVec3, [DVec3; 2])],
+    range: Range<usize>,
+    stats: &mut Stats,
+    visit: &mut impl FnMut(usize, Sample),
+) {
+    stats.tiles_f32 += 1;
+    stats.pairs += (range.len() * terms.term_count()) as u64;
+    let start = range.start;
+    terms.evaluate(&points[range], |k, sample| visit(start + k, sample));
 }

@@ -340,16 +340,14 @@ impl Surface {
                     kernel,
                     &mut visit,
                 ),
-                Evaluator::Sphere(sphere) => tiles::Stats {
-                    pairs: sphere.for_each_sample(
-                        &mut buffers.sphere,
-                        &axis_u,
-                        band,
-                        tolerance,
-                        &mut visit,
-                    ),
-                    ..tiles::Stats::default()
-                },
+                Evaluator::Sphere(sphere) => sphere.for_each_sample(
+                    &mut buffers.sphere,
+                    &axis_u,
+                    band,
+                    tolerance,
+                    kernel,
+                    &mut visit,
+                ),
             };
             buffers.flat.axes = (axis_u, axis_v);
             stats

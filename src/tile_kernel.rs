@@ -29,7 +29,7 @@ pub const FLUSH_TERMS: usize = 32;
 const GUARD: f64 = 8.0;
 
 /// The widest tile the float32 kernel takes: half-diagonal at most this many sigma.
-const MAX_WIDTH: f64 = 2.0;
+pub(crate) const MAX_WIDTH: f64 = 2.0;
 
 /// The largest spread of exponents across a tile that the float32 sums hold comfortably.
 const MAX_SPREAD: f64 = 20.0;
@@ -44,7 +44,7 @@ const MAX_SPREAD: f64 = 20.0;
 /// The exponential is computed only when the cheap bound `exp(above) >= 1 + above + above^2
 /// / 2` does not decide: most terms of a tile at small sigma are far above the best.
 #[inline(always)]
-fn too_coarse(e_c: f64, variation: f64, best_upper: f64) -> bool {
+pub(crate) fn too_coarse(e_c: f64, variation: f64, best_upper: f64) -> bool {
     let lower = e_c - variation;
     let magnitude = (e_c - best_upper).abs() + variation;
     let above = greater(lower - best_upper, 0.0);
@@ -330,23 +330,36 @@ impl TileTerms {
 
     /// The four samples at offsets `(du, dv)` from the centre.
     fn sum(&self, du: F32x4, dv: F32x4) -> [Sample; 4] {
-        if self.terms.len() <= FLUSH_TERMS {
-            return Partial::sum(&self.terms, du, dv).finish(self.reference_value);
-        }
-        let mut chunks = self.terms.chunks(FLUSH_TERMS);
-        let first = chunks
-            .next()
-            .map_or_else(Partial::zero, |c| Partial::sum(c, du, dv));
-        let mut total = Totals::from(&first);
-        for chunk in chunks {
-            total.add(&Partial::sum(chunk, du, dv));
-        }
-        total.finish(self.reference_value)
+        sum_in_chunks(&self.terms, self.reference_value, |chunk| {
+            Partial::sum(chunk, du, dv)
+        })
     }
 }
 
-/// Float32 sums of up to [`FLUSH_TERMS`] terms.
-struct Partial {
+/// Four samples from the float32 sums `partial` makes of `terms`, [`FLUSH_TERMS`] at a time,
+/// added in float64 when there are more; values relative to `reference`.
+#[inline(always)]
+pub(crate) fn sum_in_chunks<T>(
+    terms: &[T],
+    reference: DVec3,
+    partial: impl Fn(&[T]) -> Partial,
+) -> [Sample; 4] {
+    if terms.len() <= FLUSH_TERMS {
+        return partial(terms).finish(reference);
+    }
+    let mut chunks = terms.chunks(FLUSH_TERMS);
+    let first = chunks.next().map_or_else(Partial::zero, &partial);
+    let mut total = Totals::from(&first);
+    for chunk in chunks {
+        total.add(&partial(chunk));
+    }
+    total.finish(reference)
+}
+
+/// Float32 sums of up to [`FLUSH_TERMS`] terms, four samples to a vector: weights, weighted
+/// values, and what the analytic derivatives need, with exponents and their derivatives in
+/// units of ln 2.
+pub(crate) struct Partial {
     weight: F32x4,
     value: [F32x4; 3],
     grad: [F32x4; 2],
@@ -354,7 +367,7 @@ struct Partial {
 }
 
 impl Partial {
-    fn zero() -> Self {
+    pub(crate) fn zero() -> Self {
         let z = F32x4::splat(0.0);
         Partial {
             weight: z,
@@ -389,6 +402,30 @@ impl Partial {
         })
     }
 
+    /// Adds one term: weight `w`, the exponent's derivatives `(eu, ev)`, the value, and the
+    /// value's derivatives, component `c` along u being `du.0 * du.1[c]` (along v the same
+    /// with `dv`), in units of ln 2 like the exponent's.
+    #[inline(always)]
+    pub(crate) fn add(
+        &mut self,
+        w: F32x4,
+        (eu, ev): (F32x4, F32x4),
+        value: [F32x4; 3],
+        du: (F32x4, [F32x4; 3]),
+        dv: (F32x4, [F32x4; 3]),
+    ) {
+        let (weu, wev) = (w * eu, w * ev);
+        self.weight = self.weight + w;
+        self.grad[0] = self.grad[0] + weu;
+        self.grad[1] = self.grad[1] + wev;
+        for c in 0..3 {
+            self.value[c] = w.mul_add(value[c], self.value[c]);
+            let [gu, gv] = &mut self.value_grad;
+            gu[c] = value[c].neg_mul_add(weu, du.0.mul_add(du.1[c], gu[c]));
+            gv[c] = value[c].neg_mul_add(wev, dv.0.mul_add(dv.1[c], gv[c]));
+        }
+    }
+
     /// The sums of `terms` at the four samples at offsets `(du, dv)` from the tile centre.
     #[inline(always)]
     fn sum(terms: &[Term], du: F32x4, dv: F32x4) -> Self {
@@ -404,17 +441,14 @@ impl Partial {
             let e = half.mul_add(du.mul_add(eu + s(t.gu), dv * (ev + s(t.gv))), s(t.a0));
             let w = e.exp2_neg();
             let along = s(l.dir[0]).mul_add(du, s(l.dir[1]) * dv);
-            let (weu, wev) = (w * eu, w * ev);
-            part.weight = part.weight + w;
-            part.grad[0] = part.grad[0] + weu;
-            part.grad[1] = part.grad[1] + wev;
-            for c in 0..3 {
-                let value = s(l.slope[c]).mul_add(along, s(t.value[c]));
-                part.value[c] = w.mul_add(value, part.value[c]);
-                let [gu, gv] = &mut part.value_grad;
-                gu[c] = value.neg_mul_add(weu, w.mul_add(s(l.value_u[c]), gu[c]));
-                gv[c] = value.neg_mul_add(wev, w.mul_add(s(l.value_v[c]), gv[c]));
-            }
+            let value = [0, 1, 2].map(|c| s(l.slope[c]).mul_add(along, s(t.value[c])));
+            part.add(
+                w,
+                (eu, ev),
+                value,
+                (w, l.value_u.map(s)),
+                (w, l.value_v.map(s)),
+            );
         }
         part
     }

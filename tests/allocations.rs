@@ -29,9 +29,16 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn evaluating_a_grid_again_allocates_only_its_output() {
-    for (name, sigma) in [("table1", 0.05), ("table4", 0.02), ("table2", 1e-3)] {
-        let f = fixture(name);
-        let mut surface = Surface::new(f.lines.clone(), Smoothness::new(sigma).unwrap()).unwrap();
+    // A closed mesh's edges on the sphere, for the sphere's own grid walk.
+    let ball = icosphere(2);
+    let uv = raglines::Parametrization::Spherical(None).apply(&ball).unwrap();
+    let sphere = edge_lines(&ball, &face_edges(&ball), &uv.uv, uv.topology);
+    let mut cases: Vec<_> = [("table1", 0.05), ("table4", 0.02), ("table2", 1e-3)]
+        .map(|(name, sigma)| (name, fixture(name).lines, sigma))
+        .into();
+    cases.extend([("sphere", sphere.clone(), 0.01), ("sphere", sphere, 0.003)]);
+    for (name, lines, sigma) in cases {
+        let mut surface = Surface::new(lines, Smoothness::new(sigma).unwrap()).unwrap();
         let _ = surface.evaluate_grid(96, 80).unwrap();
         let before = ALLOCATIONS.load(Ordering::Relaxed);
         let mesh = surface.evaluate_grid(96, 80).unwrap();

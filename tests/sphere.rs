@@ -5,7 +5,8 @@ mod common;
 
 use common::*;
 use glam::{DMat3, DVec2, DVec3};
-use raglines::sphere::{sphere_point, sphere_uv};
+use raglines::sphere::{sphere_point, sphere_uv, SphereKernel, SphereScratch};
+use raglines::tiles::Kernel;
 use raglines::{
     grid, reference, LineSet, Parametrization, PolygonMesh, Smoothness, Surface, Topology,
 };
@@ -69,6 +70,49 @@ tests! {
             if sigma >= 0.01 {
                 assert!(compared > nu * nv / 2, "sigma={sigma}: only {compared} normals compared");
             }
+        }
+    }
+
+    fn the_float32_sphere_kernel_matches_the_reference_where_it_runs() {
+        let (_, lines) = bumpy_sphere(2, 0.1, 11);
+        let diag = lines.diagonal();
+        // Tiles of 2 x 2 samples are at most 1.4 sigma wide at sigma 0.005.
+        let (nu, nv) = (160, 81);
+        let us: Vec<f64> = grid::axis(nu, true).collect();
+        let vs: Vec<f64> = grid::axis(nv, false).collect();
+        for sigma in [0.005, 0.01, 0.03, 0.1] {
+            let smoothness = Smoothness::new(sigma).unwrap();
+            let sphere = SphereKernel::new(&lines, smoothness);
+            let grid = |kernel| {
+                let mut samples = vec![None; nu * nv];
+                let stats = sphere.for_each_sample(&mut SphereScratch::default(), &us, &vs, raglines::DEFAULT_TOLERANCE, kernel, |i, j, s| samples[j * nu + i] = Some(s));
+                (samples.into_iter().map(Option::unwrap).collect::<Vec<_>>(), stats)
+            };
+            let ((fast, stats), (slow, _)) = (grid(Kernel::Auto), grid(Kernel::Float64));
+            let tiles = stats.tiles_f32 + stats.tiles_f64;
+            assert!(stats.tiles_f32 * 10 >= tiles * 9, "sigma={sigma}: only {} of {tiles} tiles in float32", stats.tiles_f32);
+            let mut worst = (0.0f64, 0.0f64);
+            for (k, (f, s)) in fast.iter().zip(&slow).enumerate() {
+                let label = format!("sigma={sigma} sample {k}");
+                // Every sample against the float64 kernel on the same lines, every 13th also
+                // against the exact global sum; positions as the package stores them.
+                let p = f.position.as_vec3().as_dvec3();
+                let mut exact = vec![*s];
+                if k % 13 == 0 {
+                    exact.push(reference::evaluate(&lines, smoothness, DVec2::new(us[k % nu], vs[k / nu])));
+                }
+                for e in exact {
+                    assert_close3(&label, p, e.position, 1e-5 * diag);
+                    worst.0 = worst.0.max((p - e.position).length() / diag);
+                    if normal_is_defined(&e, diag) {
+                        let angle = angle_degrees(f.normal(), e.normal());
+                        assert!(angle < 0.1, "{label}: normal off by {angle} degrees");
+                        worst.1 = worst.1.max(angle);
+                    }
+                }
+            }
+            eprintln!("sigma={sigma} {stats:?} worst {worst:?}");
+            assert!(worst.0 > 0.0, "sigma={sigma}: float32 gave exactly the float64 results");
         }
     }
 
