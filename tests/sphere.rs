@@ -111,7 +111,6 @@ tests! {
                     }
                 }
             }
-            eprintln!("sigma={sigma} {stats:?} worst {worst:?}");
             assert!(worst.0 > 0.0, "sigma={sigma}: float32 gave exactly the float64 results");
         }
     }
