@@ -31,7 +31,9 @@ static GLOBAL: Counting = Counting;
 fn evaluating_a_grid_again_allocates_only_its_output() {
     // A closed mesh's edges on the sphere, for the sphere's own grid walk.
     let ball = icosphere(2);
-    let uv = raglines::Parametrization::Spherical(None).apply(&ball).unwrap();
+    let uv = raglines::Parametrization::Spherical(None)
+        .apply(&ball)
+        .unwrap();
     let sphere = edge_lines(&ball, &face_edges(&ball), &uv.uv, uv.topology);
     let mut cases: Vec<_> = [("table1", 0.05), ("table4", 0.02), ("table2", 1e-3)]
         .map(|(name, sigma)| (name, fixture(name).lines, sigma))
