@@ -9,7 +9,7 @@
 //! of the tile's best line, and partial sums go to float64 every [`FLUSH_TERMS`] terms, so the
 //! float32 sums stay short.
 
-use crate::culling::{greater, Rect};
+use crate::culling::{greater, lesser, Rect};
 use crate::images::{for_each_image, nearest_offset};
 use crate::kernel::{Prepared, PreparedLine};
 use crate::simd::F32x4;
@@ -35,18 +35,18 @@ const MAX_WIDTH: f64 = 2.0;
 const MAX_SPREAD: f64 = 20.0;
 
 /// Whether float32 is too coarse for an image whose shifted exponent is `e_c` at the tile
-/// centre and stays within `[e_c - down, e_c + up]` over the tile, on a tile whose best upper
-/// bound is `best_upper` and whose terms' exponents are written relative to `shift`.
+/// centre and varies by at most `variation` over the tile, on a tile whose best upper bound
+/// is `best_upper`.
 ///
-/// The float32 rounding of `a0 + g.d + d^T Q d / 2` (`a0 = e_c - shift`) is about eps times
-/// its magnitude `|e_c - shift| + up`; that must stay small wherever the term's weight
-/// counts: `magnitude * exp(-above) <= GUARD`, `above` how far its lower bound is above the
-/// best. The exponential is computed only when the cheap bound `exp(above) >= 1 + above +
-/// above^2 / 2` does not decide: most terms of a tile at small sigma are far above the best.
+/// The float32 rounding of `a0 + g.d + d^T Q d / 2` is about eps times its magnitude
+/// `|e_c - best_upper| + variation`; that must stay small wherever the term's weight counts:
+/// `magnitude * exp(-above) <= GUARD`, `above` how far its lower bound is above the best.
+/// The exponential is computed only when the cheap bound `exp(above) >= 1 + above + above^2
+/// / 2` does not decide: most terms of a tile at small sigma are far above the best.
 #[inline(always)]
-fn too_coarse(e_c: f64, (down, up): (f64, f64), best_upper: f64, shift: f64) -> bool {
-    let lower = e_c - down;
-    let magnitude = (e_c - shift).abs() + greater(up, down);
+fn too_coarse(e_c: f64, variation: f64, best_upper: f64) -> bool {
+    let lower = e_c - variation;
+    let magnitude = (e_c - best_upper).abs() + variation;
     let above = greater(lower - best_upper, 0.0);
     let weighted = |magnitude: f64| {
         magnitude > GUARD * (1.0 + above + 0.5 * above * above)
@@ -55,23 +55,15 @@ fn too_coarse(e_c: f64, (down, up): (f64, f64), best_upper: f64, shift: f64) -> 
     (magnitude > GUARD && weighted(magnitude)) || best_upper - lower > MAX_SPREAD
 }
 
-/// The exponent a tile's terms are written relative to (`a0 = e_c - shift`), from the best
-/// line's exponent `e_best` at the centre and its upper bound `best_upper` over the tile:
-/// halfway, so that neither the best line (whose `|a0|` would be its whole rise over the
-/// tile with `best_upper`) nor the lines above it (with `e_best`) start far from it.
+/// How far below its value at the centre of a rectangle of half-size `half` an exponent with
+/// gradient `g` there can go over it: `g . d` reaches `-(|g_u| h_u + |g_v| h_v)` at a corner,
+/// and the quadratic part `d^T Q d / 2` is never negative (Q is positive semi-definite). The
+/// most it can rise is that plus `|h|^2 / (2 sigma^2)`, Q's largest eigenvalue being at most
+/// `1 / sigma^2`. (Tighter than `|g| |h|`, so culling keeps fewer lines; the float32 guard
+/// keeps the `variation` it was tuned with.)
 #[inline(always)]
-fn tile_shift(e_best: f64, best_upper: f64) -> f64 {
-    0.5 * (e_best + best_upper)
-}
-
-/// How far an exponent with gradient `g` at the centre of `rect` can go down and up over it:
-/// the linear part `g . d` reaches exactly `|g_u| h_u + |g_v| h_v` either way, and the
-/// quadratic part `d^T Q d / 2` lies in `[0, quad]` (Q is positive semi-definite with largest
-/// eigenvalue at most `1 / sigma^2`, so `quad = |h|^2 / (2 sigma^2)` holds).
-#[inline(always)]
-fn spread(g: DVec2, half: DVec2, quad: f64) -> (f64, f64) {
-    let linear = g.x.abs() * half.x + g.y.abs() * half.y;
-    (linear, linear + quad)
+fn drop_over(g: DVec2, half: DVec2) -> f64 {
+    g.x.abs() * half.x + g.y.abs() * half.y
 }
 
 /// The float32 coefficients of a line that do not depend on the tile, in units of ln 2 where
@@ -111,7 +103,7 @@ impl LineTerm {
 /// [`F32x4::exp2_neg`].
 #[derive(Clone, Copy, Debug, Default)]
 struct Term {
-    /// Exponent at the tile centre, minus the tile's shift (see [`tile_shift`]).
+    /// Exponent at the tile centre, minus the tile's best upper bound.
     a0: f32,
     /// Gradient of the exponent at the centre.
     gu: f32,
@@ -124,7 +116,7 @@ struct Term {
 
 impl Term {
     /// The term of line `i`'s image at offset `x` from the tile centre, where the exponent's
-    /// gradient is `g` and the exponent is `shifted` above the tile's shift; values
+    /// gradient is `g` and the exponent is `shifted` above the tile's best upper bound; values
     /// relative to `reference`.
     #[inline(always)]
     fn new(
@@ -150,9 +142,10 @@ impl Term {
 #[derive(Debug, Default)]
 pub struct TileTerms {
     terms: Vec<Term>,
-    /// Per candidate of [`TileTerms::build_culling`]: its exponent at the centre, the largest
-    /// `g . d` over the tile, and its gradient there.
-    ranges: Vec<(f64, f64, DVec2)>,
+    /// Per candidate of [`TileTerms::build_culling`]: its exponent at the centre, how far
+    /// that can go down over the tile ([`drop_over`]), the variation the float32 guard uses,
+    /// and its gradient there.
+    ranges: Vec<(f64, f64, f64, DVec2)>,
     /// Whether `ranges` holds every candidate of the last `build_culling`.
     ranged: bool,
     /// That build's cutoff.
@@ -182,43 +175,44 @@ impl TileTerms {
         if k > MAX_WIDTH {
             return false;
         }
-        let quad = 0.5 * h * h / (prepared.sigma() * prepared.sigma());
-        // An image's exponent at the centre, shifted by ln W, how far it can go down and up
-        // over the tile, and its gradient.
+        let lambda = 1.0 / (prepared.sigma() * prepared.sigma());
+        // The extremes of an image's exponent over the tile, shifted by ln W, from its centre.
         let range = |line: &PreparedLine, x: DVec2| {
-            let g = line.form.gradient(x);
             let e_c = line.form.at(x) - line.ln_weight;
-            (e_c, spread(g, rect.half, quad), g)
+            let variation = line.form.gradient(x).length() * h + 0.5 * lambda * h * h;
+            (e_c, variation)
         };
-        // Values relative to the best line's (its nearest image), differenced in float64, and
-        // exponents relative to its exponent at the centre.
-        let Some(best) = prepared.lines().get(best_line as usize) else {
-            return false;
-        };
-        let best_offset = nearest_offset(topology, rect.center, best.mid);
-        let (e_best, best_spread, _) = range(best, best_offset);
-        let shift = tile_shift(e_best, best_upper);
         // Fail fast: the line with the best bound is the likeliest to vary too much for
         // float32, so it is checked before anything is built (the loop checks it again).
-        if too_coarse(e_best, best_spread, best_upper, shift) {
-            return false;
+        if let Some(line) = prepared.lines().get(best_line as usize) {
+            let (e_c, variation) = range(line, nearest_offset(topology, rect.center, line.mid));
+            if too_coarse(e_c, variation, best_upper) {
+                return false;
+            }
         }
         let cutoff = best_upper + slack;
         self.terms.clear();
         self.center = rect.center;
-        let reference = best.mid_point + best.slope * best_offset.dot(best.dir);
+        // Values relative to the best line's (its nearest image), differenced in float64.
+        let Some(best) = prepared.lines().get(best_line as usize) else {
+            return false;
+        };
+        let reference = best.mid_point
+            + best.slope * nearest_offset(topology, rect.center, best.mid).dot(best.dir);
         self.reference_value = reference;
         let terms = &mut self.terms;
         // Adds the term of line i's image at offset x if it can matter; false if float32 is
         // too coarse for it.
         let mut add = |i: usize, x: DVec2| {
             let line = prepared.line(i);
-            let (e_c, spread, g) = range(line, x);
-            if e_c - spread.0 > cutoff {
+            let g = line.form.gradient(x);
+            let e_c = line.form.at(x) - line.ln_weight;
+            if e_c - drop_over(g, rect.half) > cutoff {
                 return true;
             }
-            terms.push(Term::new(prepared, i, (x, g), e_c - shift, reference));
-            !too_coarse(e_c, spread, best_upper, shift)
+            let variation = g.length() * h + 0.5 * lambda * h * h;
+            terms.push(Term::new(prepared, i, (x, g), e_c - best_upper, reference));
+            !too_coarse(e_c, variation, best_upper)
         };
         let mut ok = true;
         for &i in kept {
@@ -249,11 +243,11 @@ impl TileTerms {
     /// [`TileTerms::build`] for a tile of the plane whose lines `candidates` were culled for a
     /// larger rectangle only: culls them here with the same rule (a line is left out if its
     /// exponent's lower bound over the tile exceeds the smallest upper bound by more than
-    /// `slack`), with the bounds the build computes anyway (the exponent at the centre, and
-    /// how far it can go down and up over the tile, see [`spread`]) instead of a separate
-    /// pass. Returns false, with nothing usable built, where `build` would, or when there are
-    /// no candidates; the caller then culls (with [`TileTerms::culled`] if it can) and
-    /// builds as usual.
+    /// `slack`), with the bounds the build computes anyway (the exponent at the centre, and how
+    /// far it can go down and up over the tile, see [`drop_over`]) instead of a separate pass.
+    /// Returns false, with nothing usable built, where `build` would, or when there are no
+    /// candidates; the caller then culls (with [`TileTerms::culled`] when it can) and builds
+    /// as usual.
     pub fn build_culling(
         &mut self,
         prepared: &Prepared,
@@ -261,14 +255,17 @@ impl TileTerms {
         rect: &Rect,
         slack: f64,
     ) -> bool {
-        self.ranged = false;
         let h = rect.half.length();
+        self.ranged = false;
         if h / prepared.sigma() > MAX_WIDTH || prepared.topology() != Topology::Plane {
             return false;
         }
-        let quad = 0.5 * h * h / (prepared.sigma() * prepared.sigma());
-        let half = rect.half;
+        let lambda = 1.0 / (prepared.sigma() * prepared.sigma());
+        let quad = 0.5 * lambda * h * h;
         self.ranges.clear();
+        // The smallest upper bound, for culling, and the smallest with the guard's
+        // variation, whose line is the tile's best.
+        let mut cull_upper = f64::INFINITY;
         let (mut best_upper, mut best) = (f64::INFINITY, 0);
         for &i in candidates {
             let line = prepared.line(i as usize);
@@ -276,19 +273,20 @@ impl TileTerms {
             // The form is x^T Q x / 2 and its gradient Q x: one from the other.
             let g = line.form.gradient(x);
             let e_c = 0.5 * x.dot(g) - line.ln_weight;
-            let linear = g.x.abs() * half.x + g.y.abs() * half.y;
-            if e_c + linear + quad < best_upper {
-                (best_upper, best) = (e_c + linear + quad, self.ranges.len());
+            let down = drop_over(g, rect.half);
+            let variation = g.length() * h + quad;
+            cull_upper = lesser(cull_upper, e_c + down + quad);
+            if e_c + variation < best_upper {
+                (best_upper, best) = (e_c + variation, self.ranges.len());
             }
-            self.ranges.push((e_c, linear, g));
+            self.ranges.push((e_c, down, variation, g));
         }
         self.ranged = true;
-        self.cutoff = best_upper + slack;
-        let Some(&(e_best, linear, _)) = self.ranges.get(best) else {
+        self.cutoff = cull_upper + slack;
+        let Some(&(e_c, _, variation, _)) = self.ranges.get(best) else {
             return false;
         };
-        let shift = tile_shift(e_best, best_upper);
-        if too_coarse(e_best, (linear, linear + quad), best_upper, shift) {
+        if too_coarse(e_c, variation, best_upper) {
             return false;
         }
         let best_line = prepared.line(candidates[best] as usize);
@@ -298,15 +296,15 @@ impl TileTerms {
         self.reference_value = reference;
         self.terms.clear();
         let cutoff = self.cutoff;
-        for (&i, &(e_c, linear, g)) in candidates.iter().zip(&self.ranges) {
-            if e_c - linear > cutoff {
+        for (&i, &(e_c, down, variation, g)) in candidates.iter().zip(&self.ranges) {
+            if e_c - down > cutoff {
                 continue;
             }
-            if too_coarse(e_c, (linear, linear + quad), best_upper, shift) {
+            if too_coarse(e_c, variation, best_upper) {
                 return false;
             }
             let x = rect.center - prepared.line(i as usize).mid;
-            let term = Term::new(prepared, i as usize, (x, g), e_c - shift, reference);
+            let term = Term::new(prepared, i as usize, (x, g), e_c - best_upper, reference);
             self.terms.push(term);
         }
         true
@@ -325,7 +323,7 @@ impl TileTerms {
             candidates
                 .iter()
                 .zip(&self.ranges)
-                .filter(|(_, &(e_c, linear, _))| e_c - linear <= cutoff)
+                .filter(|(_, &(e_c, down, _, _))| e_c - down <= cutoff)
                 .map(|(&i, _)| i),
         );
         true
