@@ -1,10 +1,10 @@
 //! Grids evaluated tile by tile, each tile summing only the lines that can matter on it.
 //!
-//! Levels: blocks of `BLOCK x BLOCK` samples cull the whole line set, sub-blocks of
-//! `SUB_BLOCK x SUB_BLOCK` cull their block's survivors, tiles of `TILE x TILE` cull their
-//! sub-block's (a line that can matter on a tile can matter on every rectangle holding it, so
-//! nothing is lost between levels, and a tile keeps the same lines whatever the levels above
-//! it). With tolerance 0 every sample sums every line: the exact global sum.
+//! Levels: blocks of `BLOCK x BLOCK` samples cull the whole line set, their quarters of
+//! `HALF_BLOCK x HALF_BLOCK` cull the block's survivors, sub-blocks of `SUB_BLOCK x SUB_BLOCK`
+//! cull their quarter's, tiles of `TILE x TILE` cull their sub-block's (a line that can matter
+//! on a tile can matter on every rectangle holding it, so nothing is lost between levels, and
+//! a tile keeps the same lines whatever the levels above it). With tolerance 0 every sample sums every line: the exact global sum.
 
 use crate::culling::{cull, greater, lesser, slack, Rect};
 use crate::kernel::Prepared;
@@ -16,6 +16,8 @@ use glam::DVec2;
 
 /// Samples per side of a culling block.
 pub const BLOCK: usize = 64;
+/// Samples per side of the quarters of a culling block.
+pub const HALF_BLOCK: usize = 32;
 /// Samples per side of a culling sub-block.
 pub const SUB_BLOCK: usize = 16;
 /// Samples per side of a tile.
@@ -48,6 +50,7 @@ pub struct Stats {
 pub struct Scratch {
     all: Vec<u32>,
     block_kept: Vec<u32>,
+    half_kept: Vec<u32>,
     sub_kept: Vec<u32>,
     bounds: Vec<f64>,
     kept: [Vec<u32>; SPLITS + 1],
@@ -110,8 +113,11 @@ pub fn for_each_sample_with(
     let mut all = take(&mut scratch.all);
     all.clear();
     all.extend(0..prepared.len() as u32);
-    let (mut block_kept, mut sub_kept) =
-        (take(&mut scratch.block_kept), take(&mut scratch.sub_kept));
+    let (mut block_kept, mut half_kept, mut sub_kept) = (
+        take(&mut scratch.block_kept),
+        take(&mut scratch.half_kept),
+        take(&mut scratch.sub_kept),
+    );
     let mut walk = Walk {
         prepared,
         us,
@@ -126,16 +132,21 @@ pub fn for_each_sample_with(
     for (bi, bj) in squares(0..us.len(), 0..vs.len(), BLOCK) {
         let block = walk.rect(bi.start, bi.end, bj.start, bj.end);
         walk.cull(&all, &block, &mut block_kept);
-        for (si, sj) in squares(bi, bj, SUB_BLOCK) {
-            let sub = walk.rect(si.start, si.end, sj.start, sj.end);
-            walk.cull(&block_kept, &sub, &mut sub_kept);
-            for (ti, tj) in squares(si, sj, TILE) {
-                walk.tile(ti, tj, &sub_kept, 0, &mut visit);
+        for (hi, hj) in squares(bi, bj, HALF_BLOCK) {
+            let half = walk.rect(hi.start, hi.end, hj.start, hj.end);
+            walk.cull(&block_kept, &half, &mut half_kept);
+            for (si, sj) in squares(hi, hj, SUB_BLOCK) {
+                let sub = walk.rect(si.start, si.end, sj.start, sj.end);
+                walk.cull(&half_kept, &sub, &mut sub_kept);
+                for (ti, tj) in squares(si, sj, TILE) {
+                    walk.tile(ti, tj, &sub_kept, 0, &mut visit);
+                }
             }
         }
     }
     let stats = walk.stats;
-    (scratch.all, scratch.block_kept, scratch.sub_kept) = (all, block_kept, sub_kept);
+    (scratch.all, scratch.block_kept) = (all, block_kept);
+    (scratch.half_kept, scratch.sub_kept) = (half_kept, sub_kept);
     (scratch.bounds, scratch.kept, scratch.terms) = (walk.scratch, walk.kept, walk.terms);
     stats
 }
@@ -145,8 +156,10 @@ pub fn for_each_sample_with(
 const SPLITS: usize = 2;
 
 /// From this split level on, tiles of the plane try culling inside the tile build
-/// ([`TileTerms::build_culling`]) before culling apart.
-const CULL_IN_BUILD: usize = SPLITS;
+/// ([`TileTerms::build_culling`]) before culling apart. Not at level 0: a tile's lines must
+/// not depend on the sub-block above it (bands of rows start at any multiple of [`TILE`]),
+/// and only the rectangle bounds of [`crate::culling`] shrink with the rectangle.
+const CULL_IN_BUILD: usize = 1;
 
 /// The state of one grid evaluation: the grid, scratch space for culling, and counts.
 struct Walk<'a> {
@@ -221,8 +234,17 @@ impl Walk<'_> {
             return;
         }
         let mut kept = take(&mut self.kept[level]);
-        let (best_upper, best_line) = self.cull(candidates, &rect, &mut kept);
-        if self.kernel == Kernel::Auto
+        // A tile build that culled but found float32 too coarse leaves its own cull to use.
+        let culled = self.kernel == Kernel::Auto
+            && level >= CULL_IN_BUILD
+            && self.terms.culled(candidates, &mut kept);
+        let (best_upper, best_line) = if culled {
+            (f64::INFINITY, 0)
+        } else {
+            self.cull(candidates, &rect, &mut kept)
+        };
+        if !culled
+            && self.kernel == Kernel::Auto
             && self.terms.build(
                 self.prepared,
                 &kept,
