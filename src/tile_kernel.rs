@@ -329,6 +329,12 @@ impl TileTerms {
         true
     }
 
+    /// Whether [`TileTerms::build`] can take the tile `rect` at all: false where it is too
+    /// wide for float32 whatever its lines.
+    pub(crate) fn may_take(prepared: &Prepared, rect: &Rect) -> bool {
+        rect.half.length() / prepared.sigma() <= MAX_WIDTH
+    }
+
     /// How many terms the last successful build kept.
     pub(crate) fn term_count(&self) -> usize {
         self.terms.len()

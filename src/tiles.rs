@@ -103,9 +103,11 @@ pub fn for_each_sample_with(
             ..Stats::default()
         };
     }
+    // The levels above the tiles cull with the largest cutoff a tile uses, `ln(2 N / eps)`
+    // (see `Walk::tile`), so that they keep every line any tile keeps.
     let slack = slack(
         prepared.len(),
-        tolerance,
+        0.5 * tolerance,
         prepared.topology(),
         prepared.max_sigma_along(),
     );
@@ -122,7 +124,8 @@ pub fn for_each_sample_with(
         prepared,
         us,
         vs,
-        slack,
+        tolerance,
+        inner_slack: slack,
         kernel,
         scratch: take(&mut scratch.bounds),
         kept: take(&mut scratch.kept),
@@ -131,13 +134,13 @@ pub fn for_each_sample_with(
     };
     for (bi, bj) in squares(0..us.len(), 0..vs.len(), BLOCK) {
         let block = walk.rect(bi.start, bi.end, bj.start, bj.end);
-        walk.cull(&all, &block, &mut block_kept);
+        walk.cull(&all, &block, slack, &mut block_kept);
         for (hi, hj) in squares(bi, bj, HALF_BLOCK) {
             let half = walk.rect(hi.start, hi.end, hj.start, hj.end);
-            walk.cull(&block_kept, &half, &mut half_kept);
+            walk.cull(&block_kept, &half, slack, &mut half_kept);
             for (si, sj) in squares(hi, hj, SUB_BLOCK) {
                 let sub = walk.rect(si.start, si.end, sj.start, sj.end);
-                walk.cull(&half_kept, &sub, &mut sub_kept);
+                walk.cull(&half_kept, &sub, slack, &mut sub_kept);
                 for (ti, tj) in squares(si, sj, TILE) {
                     walk.tile(ti, tj, &sub_kept, 0, &mut visit);
                 }
@@ -166,7 +169,9 @@ struct Walk<'a> {
     prepared: &'a Prepared,
     us: &'a [f64],
     vs: &'a [f64],
-    slack: f64,
+    tolerance: f64,
+    /// The cutoff of the levels below the tile being evaluated (see [`Walk::tile`]).
+    inner_slack: f64,
     kernel: Kernel,
     scratch: Vec<f64>,
     /// The lines kept at each tile level.
@@ -182,14 +187,20 @@ impl Walk<'_> {
         Rect::spanning(DVec2::new(u_min, v_min), DVec2::new(u_max, v_max))
     }
 
-    fn cull(&mut self, candidates: &[u32], rect: &Rect, kept: &mut Vec<u32>) -> (f64, u32) {
+    fn cull(
+        &mut self,
+        candidates: &[u32],
+        rect: &Rect,
+        slack: f64,
+        kept: &mut Vec<u32>,
+    ) -> (f64, u32) {
         let lines = self.prepared.cull_lines();
         cull(
             self.prepared.topology(),
             lines,
             candidates,
             rect,
-            self.slack,
+            slack,
             &mut self.scratch,
             kept,
         )
@@ -223,12 +234,34 @@ impl Walk<'_> {
     ) {
         let rect = self.rect(is.start, is.end, js.start, js.end);
         let samples = is.len() * js.len();
+        // The tolerance is shared between the lines a tile drops (at most N, each below
+        // `(1 - d) eps / N` of the weight at every sample) and those its quarters drop (at most
+        // the M the tile kept, each below `d eps / M`): less than `eps` in all. Where the tile
+        // may be taken whole (no wider than the float32 kernel takes), `d` is small; where it
+        // will be split, `d = 1/2`: `ln(2 M / eps)` culls its quarters much closer than
+        // `ln(N / eps)` does. Both depend on the tile alone, never on the sub-block above it.
+        let inner = if self.kernel != Kernel::Auto {
+            0.0
+        } else if TileTerms::may_take(self.prepared, &rect) {
+            1.0 / 16.0
+        } else {
+            0.5
+        };
+        let slack = if level == 0 {
+            slack_for(
+                self.prepared,
+                self.prepared.len(),
+                (1.0 - inner) * self.tolerance,
+            )
+        } else {
+            self.inner_slack
+        };
         // The smallest tiles keep most of their parent's lines: they cull while building.
         if self.kernel == Kernel::Auto
             && level >= CULL_IN_BUILD
             && self
                 .terms
-                .build_culling(self.prepared, candidates, &rect, self.slack)
+                .build_culling(self.prepared, candidates, &rect, slack)
         {
             self.evaluate_f32(&is, &js, self.terms.term_count(), visit);
             return;
@@ -241,20 +274,19 @@ impl Walk<'_> {
         let (best_upper, best_line) = if culled {
             (f64::INFINITY, 0)
         } else {
-            self.cull(candidates, &rect, &mut kept)
+            self.cull(candidates, &rect, slack, &mut kept)
         };
         if !culled
             && self.kernel == Kernel::Auto
-            && self.terms.build(
-                self.prepared,
-                &kept,
-                &rect,
-                (best_upper, best_line),
-                self.slack,
-            )
+            && self
+                .terms
+                .build(self.prepared, &kept, &rect, (best_upper, best_line), slack)
         {
             self.evaluate_f32(&is, &js, kept.len(), visit);
         } else if self.kernel == Kernel::Auto && level < SPLITS && samples > 1 {
+            if level == 0 {
+                self.inner_slack = slack_for(self.prepared, kept.len(), inner * self.tolerance);
+            }
             let (mi, mj) = (
                 (is.start + is.end).div_ceil(2),
                 (js.start + js.end).div_ceil(2),
@@ -278,6 +310,16 @@ impl Walk<'_> {
         }
         self.kept[level] = kept;
     }
+}
+
+/// [`slack`] for `lines` lines.
+fn slack_for(prepared: &Prepared, lines: usize, tolerance: f64) -> f64 {
+    slack(
+        lines,
+        tolerance,
+        prepared.topology(),
+        prepared.max_sigma_along(),
+    )
 }
 
 /// The squares of side `side` (smaller at the far edges) that cover `is x js`, rows outer.
