@@ -9,7 +9,7 @@
 //! of the tile's best line, and partial sums go to float64 every [`FLUSH_TERMS`] terms, so the
 //! float32 sums stay short.
 
-use crate::culling::{greater, Rect};
+use crate::culling::{greater, lesser, Rect};
 use crate::images::{for_each_image, nearest_offset};
 use crate::kernel::{Prepared, PreparedLine};
 use crate::simd::F32x4;
@@ -53,6 +53,17 @@ pub(crate) fn too_coarse(e_c: f64, variation: f64, best_upper: f64) -> bool {
             && magnitude * (-above).exp() > GUARD
     };
     (magnitude > GUARD && weighted(magnitude)) || best_upper - lower > MAX_SPREAD
+}
+
+/// How far below its value at the centre of a rectangle of half-size `half` an exponent with
+/// gradient `g` there can go over it: `g . d` reaches `-(|g_u| h_u + |g_v| h_v)` at a corner,
+/// and the quadratic part `d^T Q d / 2` is never negative (Q is positive semi-definite). The
+/// most it can rise is that plus `|h|^2 / (2 sigma^2)`, Q's largest eigenvalue being at most
+/// `1 / sigma^2`. (Tighter than `|g| |h|`, so culling keeps fewer lines; the float32 guard
+/// keeps the `variation` it was tuned with.)
+#[inline(always)]
+fn drop_over(g: DVec2, half: DVec2) -> f64 {
+    g.x.abs() * half.x + g.y.abs() * half.y
 }
 
 /// The float32 coefficients of a line that do not depend on the tile, in units of ln 2 where
@@ -132,8 +143,13 @@ impl Term {
 pub struct TileTerms {
     terms: Vec<Term>,
     /// Per candidate of [`TileTerms::build_culling`]: its exponent at the centre, how far
-    /// that can vary over the tile, and its gradient there.
-    ranges: Vec<(f64, f64, DVec2)>,
+    /// that can go down over the tile ([`drop_over`]), the variation the float32 guard uses,
+    /// and its gradient there.
+    ranges: Vec<(f64, f64, f64, DVec2)>,
+    /// Whether `ranges` holds every candidate of the last `build_culling`.
+    ranged: bool,
+    /// That build's cutoff.
+    cutoff: f64,
     center: DVec2,
     reference_value: DVec3,
 }
@@ -189,11 +205,12 @@ impl TileTerms {
         // too coarse for it.
         let mut add = |i: usize, x: DVec2| {
             let line = prepared.line(i);
-            let (e_c, variation) = range(line, x);
-            if e_c - variation > cutoff {
+            let g = line.form.gradient(x);
+            let e_c = line.form.at(x) - line.ln_weight;
+            if e_c - drop_over(g, rect.half) > cutoff {
                 return true;
             }
-            let g = line.form.gradient(x);
+            let variation = g.length() * h + 0.5 * lambda * h * h;
             terms.push(Term::new(prepared, i, (x, g), e_c - best_upper, reference));
             !too_coarse(e_c, variation, best_upper)
         };
@@ -226,10 +243,11 @@ impl TileTerms {
     /// [`TileTerms::build`] for a tile of the plane whose lines `candidates` were culled for a
     /// larger rectangle only: culls them here with the same rule (a line is left out if its
     /// exponent's lower bound over the tile exceeds the smallest upper bound by more than
-    /// `slack`), with the bounds the build computes anyway (the exponent at the centre, plus or
-    /// minus how far it can vary over the tile's circumscribed disc) instead of a separate
-    /// pass. Returns false, with nothing usable built, where `build` would, or when there are
-    /// no candidates; the caller then culls and builds as usual.
+    /// `slack`), with the bounds the build computes anyway (the exponent at the centre, and how
+    /// far it can go down and up over the tile, see [`drop_over`]) instead of a separate pass.
+    /// Returns false, with nothing usable built, where `build` would, or when there are no
+    /// candidates; the caller then culls (with [`TileTerms::culled`] when it can) and builds
+    /// as usual.
     pub fn build_culling(
         &mut self,
         prepared: &Prepared,
@@ -238,11 +256,16 @@ impl TileTerms {
         slack: f64,
     ) -> bool {
         let h = rect.half.length();
+        self.ranged = false;
         if h / prepared.sigma() > MAX_WIDTH || prepared.topology() != Topology::Plane {
             return false;
         }
         let lambda = 1.0 / (prepared.sigma() * prepared.sigma());
+        let quad = 0.5 * lambda * h * h;
         self.ranges.clear();
+        // The smallest upper bound, for culling, and the smallest with the guard's
+        // variation, whose line is the tile's best.
+        let mut cull_upper = f64::INFINITY;
         let (mut best_upper, mut best) = (f64::INFINITY, 0);
         for &i in candidates {
             let line = prepared.line(i as usize);
@@ -250,13 +273,17 @@ impl TileTerms {
             // The form is x^T Q x / 2 and its gradient Q x: one from the other.
             let g = line.form.gradient(x);
             let e_c = 0.5 * x.dot(g) - line.ln_weight;
-            let variation = g.length() * h + 0.5 * lambda * h * h;
+            let down = drop_over(g, rect.half);
+            let variation = g.length() * h + quad;
+            cull_upper = lesser(cull_upper, e_c + down + quad);
             if e_c + variation < best_upper {
                 (best_upper, best) = (e_c + variation, self.ranges.len());
             }
-            self.ranges.push((e_c, variation, g));
+            self.ranges.push((e_c, down, variation, g));
         }
-        let Some(&(e_c, variation, _)) = self.ranges.get(best) else {
+        self.ranged = true;
+        self.cutoff = cull_upper + slack;
+        let Some(&(e_c, _, variation, _)) = self.ranges.get(best) else {
             return false;
         };
         if too_coarse(e_c, variation, best_upper) {
@@ -268,9 +295,9 @@ impl TileTerms {
         self.center = rect.center;
         self.reference_value = reference;
         self.terms.clear();
-        let cutoff = best_upper + slack;
-        for (&i, &(e_c, variation, g)) in candidates.iter().zip(&self.ranges) {
-            if e_c - variation > cutoff {
+        let cutoff = self.cutoff;
+        for (&i, &(e_c, down, variation, g)) in candidates.iter().zip(&self.ranges) {
+            if e_c - down > cutoff {
                 continue;
             }
             if too_coarse(e_c, variation, best_upper) {
@@ -281,6 +308,31 @@ impl TileTerms {
             self.terms.push(term);
         }
         true
+    }
+
+    /// After a [`TileTerms::build_culling`] of `candidates` that returned false having bounded
+    /// them all: writes to `kept` the candidates its rule keeps (in order) and returns true.
+    /// Returns false, writing nothing, if that build did not get as far.
+    pub fn culled(&self, candidates: &[u32], kept: &mut Vec<u32>) -> bool {
+        if !self.ranged || self.ranges.len() != candidates.len() {
+            return false;
+        }
+        kept.clear();
+        let cutoff = self.cutoff;
+        kept.extend(
+            candidates
+                .iter()
+                .zip(&self.ranges)
+                .filter(|(_, &(e_c, down, _, _))| e_c - down <= cutoff)
+                .map(|(&i, _)| i),
+        );
+        true
+    }
+
+    /// Whether [`TileTerms::build`] can take the tile `rect` at all: false where it is too
+    /// wide for float32 whatever its lines.
+    pub(crate) fn may_take(prepared: &Prepared, rect: &Rect) -> bool {
+        rect.half.length() / prepared.sigma() <= MAX_WIDTH
     }
 
     /// How many terms the last successful build kept.

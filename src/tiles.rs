@@ -1,10 +1,10 @@
 //! Grids evaluated tile by tile, each tile summing only the lines that can matter on it.
 //!
-//! Levels: blocks of `BLOCK x BLOCK` samples cull the whole line set, sub-blocks of
-//! `SUB_BLOCK x SUB_BLOCK` cull their block's survivors, tiles of `TILE x TILE` cull their
-//! sub-block's (a line that can matter on a tile can matter on every rectangle holding it, so
-//! nothing is lost between levels, and a tile keeps the same lines whatever the levels above
-//! it). With tolerance 0 every sample sums every line: the exact global sum.
+//! Levels: blocks of `BLOCK x BLOCK` samples cull the whole line set, their quarters of
+//! `HALF_BLOCK x HALF_BLOCK` cull the block's survivors, sub-blocks of `SUB_BLOCK x SUB_BLOCK`
+//! cull their quarter's, tiles of `TILE x TILE` cull their sub-block's (a line that can matter
+//! on a tile can matter on every rectangle holding it, so nothing is lost between levels, and
+//! a tile keeps the same lines whatever the levels above it). With tolerance 0 every sample sums every line: the exact global sum.
 
 use crate::culling::{cull, greater, lesser, slack, Rect};
 use crate::kernel::Prepared;
@@ -16,6 +16,8 @@ use glam::DVec2;
 
 /// Samples per side of a culling block.
 pub const BLOCK: usize = 64;
+/// Samples per side of the quarters of a culling block.
+pub const HALF_BLOCK: usize = 32;
 /// Samples per side of a culling sub-block.
 pub const SUB_BLOCK: usize = 16;
 /// Samples per side of a tile.
@@ -48,6 +50,7 @@ pub struct Stats {
 pub struct Scratch {
     all: Vec<u32>,
     block_kept: Vec<u32>,
+    half_kept: Vec<u32>,
     sub_kept: Vec<u32>,
     bounds: Vec<f64>,
     kept: [Vec<u32>; SPLITS + 1],
@@ -100,9 +103,11 @@ pub fn for_each_sample_with(
             ..Stats::default()
         };
     }
+    // The levels above the tiles cull with the largest cutoff a tile uses, `ln(2 N / eps)`
+    // (see `Walk::tile`), so that they keep every line any tile keeps.
     let slack = slack(
         prepared.len(),
-        tolerance,
+        0.5 * tolerance,
         prepared.topology(),
         prepared.max_sigma_along(),
     );
@@ -110,13 +115,17 @@ pub fn for_each_sample_with(
     let mut all = take(&mut scratch.all);
     all.clear();
     all.extend(0..prepared.len() as u32);
-    let (mut block_kept, mut sub_kept) =
-        (take(&mut scratch.block_kept), take(&mut scratch.sub_kept));
+    let (mut block_kept, mut half_kept, mut sub_kept) = (
+        take(&mut scratch.block_kept),
+        take(&mut scratch.half_kept),
+        take(&mut scratch.sub_kept),
+    );
     let mut walk = Walk {
         prepared,
         us,
         vs,
-        slack,
+        tolerance,
+        inner_slack: slack,
         kernel,
         scratch: take(&mut scratch.bounds),
         kept: take(&mut scratch.kept),
@@ -125,17 +134,22 @@ pub fn for_each_sample_with(
     };
     for (bi, bj) in squares(0..us.len(), 0..vs.len(), BLOCK) {
         let block = walk.rect(bi.start, bi.end, bj.start, bj.end);
-        walk.cull(&all, &block, &mut block_kept);
-        for (si, sj) in squares(bi, bj, SUB_BLOCK) {
-            let sub = walk.rect(si.start, si.end, sj.start, sj.end);
-            walk.cull(&block_kept, &sub, &mut sub_kept);
-            for (ti, tj) in squares(si, sj, TILE) {
-                walk.tile(ti, tj, &sub_kept, 0, &mut visit);
+        walk.cull(&all, &block, slack, &mut block_kept);
+        for (hi, hj) in squares(bi, bj, HALF_BLOCK) {
+            let half = walk.rect(hi.start, hi.end, hj.start, hj.end);
+            walk.cull(&block_kept, &half, slack, &mut half_kept);
+            for (si, sj) in squares(hi, hj, SUB_BLOCK) {
+                let sub = walk.rect(si.start, si.end, sj.start, sj.end);
+                walk.cull(&half_kept, &sub, slack, &mut sub_kept);
+                for (ti, tj) in squares(si, sj, TILE) {
+                    walk.tile(ti, tj, &sub_kept, 0, &mut visit);
+                }
             }
         }
     }
     let stats = walk.stats;
-    (scratch.all, scratch.block_kept, scratch.sub_kept) = (all, block_kept, sub_kept);
+    (scratch.all, scratch.block_kept) = (all, block_kept);
+    (scratch.half_kept, scratch.sub_kept) = (half_kept, sub_kept);
     (scratch.bounds, scratch.kept, scratch.terms) = (walk.scratch, walk.kept, walk.terms);
     stats
 }
@@ -145,15 +159,19 @@ pub fn for_each_sample_with(
 const SPLITS: usize = 2;
 
 /// From this split level on, tiles of the plane try culling inside the tile build
-/// ([`TileTerms::build_culling`]) before culling apart.
-const CULL_IN_BUILD: usize = SPLITS;
+/// ([`TileTerms::build_culling`]) before culling apart. Not at level 0: a tile's lines must
+/// not depend on the sub-block above it (bands of rows start at any multiple of [`TILE`]),
+/// and only the rectangle bounds of [`crate::culling`] shrink with the rectangle.
+const CULL_IN_BUILD: usize = 1;
 
 /// The state of one grid evaluation: the grid, scratch space for culling, and counts.
 struct Walk<'a> {
     prepared: &'a Prepared,
     us: &'a [f64],
     vs: &'a [f64],
-    slack: f64,
+    tolerance: f64,
+    /// The cutoff of the levels below the tile being evaluated (see [`Walk::tile`]).
+    inner_slack: f64,
     kernel: Kernel,
     scratch: Vec<f64>,
     /// The lines kept at each tile level.
@@ -169,14 +187,20 @@ impl Walk<'_> {
         Rect::spanning(DVec2::new(u_min, v_min), DVec2::new(u_max, v_max))
     }
 
-    fn cull(&mut self, candidates: &[u32], rect: &Rect, kept: &mut Vec<u32>) -> (f64, u32) {
+    fn cull(
+        &mut self,
+        candidates: &[u32],
+        rect: &Rect,
+        slack: f64,
+        kept: &mut Vec<u32>,
+    ) -> (f64, u32) {
         let lines = self.prepared.cull_lines();
         cull(
             self.prepared.topology(),
             lines,
             candidates,
             rect,
-            self.slack,
+            slack,
             &mut self.scratch,
             kept,
         )
@@ -210,29 +234,59 @@ impl Walk<'_> {
     ) {
         let rect = self.rect(is.start, is.end, js.start, js.end);
         let samples = is.len() * js.len();
+        // The tolerance is shared between the lines a tile drops (at most N, each below
+        // `(1 - d) eps / N` of the weight at every sample) and those its quarters drop (at most
+        // the M the tile kept, each below `d eps / M`): less than `eps` in all. Where the tile
+        // may be taken whole (no wider than the float32 kernel takes), `d` is small; where it
+        // will be split, `d = 1/2`: `ln(2 M / eps)` culls its quarters much closer than
+        // `ln(N / eps)` does. Both depend on the tile alone, never on the sub-block above it.
+        let inner = if self.kernel != Kernel::Auto {
+            0.0
+        } else if TileTerms::may_take(self.prepared, &rect) {
+            1.0 / 16.0
+        } else {
+            0.5
+        };
+        let slack = if level == 0 {
+            slack_for(
+                self.prepared,
+                self.prepared.len(),
+                (1.0 - inner) * self.tolerance,
+            )
+        } else {
+            self.inner_slack
+        };
         // The smallest tiles keep most of their parent's lines: they cull while building.
         if self.kernel == Kernel::Auto
             && level >= CULL_IN_BUILD
             && self
                 .terms
-                .build_culling(self.prepared, candidates, &rect, self.slack)
+                .build_culling(self.prepared, candidates, &rect, slack)
         {
             self.evaluate_f32(&is, &js, self.terms.term_count(), visit);
             return;
         }
         let mut kept = take(&mut self.kept[level]);
-        let (best_upper, best_line) = self.cull(candidates, &rect, &mut kept);
-        if self.kernel == Kernel::Auto
-            && self.terms.build(
-                self.prepared,
-                &kept,
-                &rect,
-                (best_upper, best_line),
-                self.slack,
-            )
+        // A tile build that culled but found float32 too coarse leaves its own cull to use.
+        let culled = self.kernel == Kernel::Auto
+            && level >= CULL_IN_BUILD
+            && self.terms.culled(candidates, &mut kept);
+        let (best_upper, best_line) = if culled {
+            (f64::INFINITY, 0)
+        } else {
+            self.cull(candidates, &rect, slack, &mut kept)
+        };
+        if !culled
+            && self.kernel == Kernel::Auto
+            && self
+                .terms
+                .build(self.prepared, &kept, &rect, (best_upper, best_line), slack)
         {
             self.evaluate_f32(&is, &js, kept.len(), visit);
         } else if self.kernel == Kernel::Auto && level < SPLITS && samples > 1 {
+            if level == 0 {
+                self.inner_slack = slack_for(self.prepared, kept.len(), inner * self.tolerance);
+            }
             let (mi, mj) = (
                 (is.start + is.end).div_ceil(2),
                 (js.start + js.end).div_ceil(2),
@@ -256,6 +310,16 @@ impl Walk<'_> {
         }
         self.kept[level] = kept;
     }
+}
+
+/// [`slack`] for `lines` lines.
+fn slack_for(prepared: &Prepared, lines: usize, tolerance: f64) -> f64 {
+    slack(
+        lines,
+        tolerance,
+        prepared.topology(),
+        prepared.max_sigma_along(),
+    )
 }
 
 /// The squares of side `side` (smaller at the far edges) that cover `is x js`, rows outer.
