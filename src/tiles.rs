@@ -161,8 +161,11 @@ const SPLITS: usize = 2;
 /// From this split level on, tiles of the plane try culling inside the tile build
 /// ([`TileTerms::build_culling`]) before culling apart. Not at level 0: a tile's lines must
 /// not depend on the sub-block above it (bands of rows start at any multiple of [`TILE`]),
-/// and only the rectangle bounds of [`crate::culling`] shrink with the rectangle.
-const CULL_IN_BUILD: usize = 1;
+/// and only the rectangle bounds of [`crate::culling`] shrink with the rectangle. Not at
+/// level 1 either: 4 x 4 tiles culled in the build were 4% faster at sigma 0.005, but their
+/// other best upper bound rounds differently, and the worst position error at sigma 0.007
+/// rose from 3.6e-6 to 5.5e-6 of the diagonal (SPEC.md: 1e-5).
+const CULL_IN_BUILD: usize = 2;
 
 /// The state of one grid evaluation: the grid, scratch space for culling, and counts.
 struct Walk<'a> {
