@@ -1,7 +1,8 @@
 // The benchmark scenarios in headless Chromium, the package's real target: each build
-// (relaxed SIMD, the one init() picks here; SIMD; baseline; and the exact global sum) on one
-// thread, and the 1,000-line case on 1 and 2 workers. Reads target/bench/scenarios.json (written by the native bench), writes
-// target/bench/browser.json. Run by `make bench`; timings are measured, never asserted.
+// (relaxed SIMD, the one init() picks here; SIMD; baseline; and the exact global sum) on
+// one thread, and the 1,000-line case on 1 and 2 workers. Reads target/bench/scenarios.json
+// (written by the native bench), writes target/bench/browser.json. Run by `make bench`;
+// timings are measured, never asserted.
 import { readFileSync, writeFileSync } from "node:fs";
 import { join } from "node:path";
 import { launchChromium, top } from "../tests/js/helpers.mjs";
@@ -87,7 +88,7 @@ for (const workers of dense ? [1, 2] : []) {
     }
     pool.terminate();
     times.sort((a, b) => a - b);
-    return { ms: times[Math.floor(runs / 2)], pairs: first.pairs, grid: s.grid, simd: pool.relaxedSimd };
+    return { ms: times[Math.floor(runs / 2)], pairs: first.pairs, grid: s.grid, simd: pool.simd, relaxed: pool.relaxedSimd };
   }, { s: dense, workers, runs: RUNS, warmup: WARMUP_MS, wasm: RELAXED });
   results.push({ scenario: dense.name, n: dense.n, sigma: dense.sigma, build: "relaxed", threads: workers, workers: true, ...r });
   console.error(`relaxed ${workers} worker(s): ${r.ms.toFixed(2)} ms`);

@@ -1,6 +1,6 @@
-//! A four-lane f32 vector, `F32x4`: wasm simd128 where the build has it, a plain array
-//! elsewhere. The kernels are written once against it, so native tests and benches run the
-//! same algorithm as the browser.
+//! A four-lane f32 vector, `F32x4`: wasm simd128 where the build has it (with relaxed SIMD's
+//! fused multiply-adds in the relaxed build), a plain array elsewhere. The kernels are written
+//! once against it, so native tests and benches run the same algorithm as the browser.
 
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
 mod imp {

@@ -26,7 +26,7 @@ use crate::culling::{cull_with, greater};
 use crate::points::cells;
 use crate::sphere_tile::SphereTileTerms;
 use crate::sums::{OnlineSums, Term};
-use crate::tiles::{Kernel, Stats};
+use crate::tiles::{squares, Kernel, Stats, TILE};
 use crate::topology::wrap_unit;
 use crate::{LineSet, Sample, Smoothness, Topology};
 use core::f64::consts::{PI, TAU};
@@ -39,6 +39,10 @@ pub const SPHERE_RADIUS: f64 = 1.0 / TAU;
 
 /// Samples per side of the tiles grid evaluation culls for.
 pub const SPHERE_TILE: usize = 4;
+
+// Workers cut grids into bands at multiples of the plane's tile rows (`gridTileRows`): those
+// must be whole sphere tiles too.
+const _: () = assert!(TILE % SPHERE_TILE == 0);
 
 /// Samples per side of the quads a tile is split into when float32 cannot take it whole.
 const SPHERE_QUAD: usize = 2;
@@ -250,9 +254,9 @@ impl SphereKernel {
     /// the best line's there (0: every line), and calls `visit(i, j, sample)`. Tiles take the
     /// float32 kernel ([`crate::sphere_tile`]) where it is exact enough, unless `kernel` says
     /// float64 or `tolerance` is 0. Returns the pairs summed and the tiles of each kernel.
-    /// Tiles start at row 0 of `vs` and a tile keeps
-    /// the same lines, in the same order, whatever else is evaluated, so bands cut at
-    /// multiples of [`SPHERE_TILE`] rows give exactly the values of the whole grid.
+    /// Tiles start at row 0 of `vs` and a tile keeps the same lines, in the same order,
+    /// whatever else is evaluated, so bands cut at multiples of [`SPHERE_TILE`] rows give
+    /// exactly the values of the whole grid.
     pub fn for_each_sample(
         &self,
         scratch: &mut SphereScratch,
@@ -267,16 +271,8 @@ impl SphereKernel {
         let float32 = kernel == Kernel::Auto && tolerance > 0.0;
         let mut stats = Stats::default();
         let mut at = take(&mut scratch.at);
-        // Block by block, each block's tiles one run of the culling (see `evaluate_groups`),
-        // a tile's points quad by quad.
-        let squares = |is: Range<usize>, js: Range<usize>, side: usize| {
-            js.clone().step_by(side).flat_map(move |j| {
-                let is = is.clone();
-                is.clone()
-                    .step_by(side)
-                    .map(move |i| (i..(i + side).min(is.end), j..(j + side).min(js.end)))
-            })
-        };
+        // Super-block by super-block, each block's tiles one run of the culling (see
+        // `evaluate_groups`), a tile's points quad by quad.
         for (super_u, super_v) in squares(0..us.len(), 0..vs.len(), SPHERE_SUPER) {
             scratch.points.clear();
             scratch.quads.clear();
@@ -308,9 +304,7 @@ impl SphereKernel {
                 let (i, j) = at[k];
                 visit(i, j, sample)
             });
-            stats.pairs += block.pairs;
-            stats.tiles_f32 += block.tiles_f32;
-            stats.tiles_f64 += block.tiles_f64;
+            stats += block;
         }
         scratch.at = at;
         stats
@@ -419,7 +413,12 @@ impl SphereKernel {
             run_balls.extend(super_run.iter().map(|r| Ball::holding(&balls[of_run(r)])));
             self.cull(all, Ball::holding(run_balls), slack, bounds, super_kept);
             for (run, run_ball) in super_run.iter().zip(run_balls.iter()) {
-                self.cull(super_kept, *run_ball, slack, bounds, run_kept);
+                if super_run.len() == 1 {
+                    // The same ball: the same lines.
+                    run_kept.clone_from(super_kept);
+                } else {
+                    self.cull(super_kept, *run_ball, slack, bounds, run_kept);
+                }
                 for (tile, ball) in tiles[run.clone()].iter().zip(&balls[of_run(run)]) {
                     let best = self.cull(run_kept, *ball, slack, bounds, kept);
                     let span = points_of(tile);

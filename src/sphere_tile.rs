@@ -75,17 +75,13 @@ impl SphereTileTerms {
         let Some(best) = lines.get(best_line as usize) else {
             return false;
         };
-        // All lines share beta = 1 / (2 sigma^2).
-        let beta = best.across;
-        if radius * (2.0 * beta).sqrt() > MAX_WIDTH {
+        if too_wide(best, radius) {
             return false;
         }
-        self.start(best, center, beta);
+        self.start(best, center);
         for &i in kept {
             let line = &lines[i as usize];
-            let (exponent, grad) = line.exponent_at(center);
-            let variation = grad.length() * radius + line.along.max(beta) * radius * radius;
-            if !self.push(line, (exponent, variation, grad), best_upper) {
+            if !self.push(line, range(line, center, radius), best_upper) {
                 return false;
             }
         }
@@ -108,16 +104,13 @@ impl SphereTileTerms {
         let Some(first) = candidates.first().map(|&i| &lines[i as usize]) else {
             return false;
         };
-        let beta = first.across;
-        if radius * (2.0 * beta).sqrt() > MAX_WIDTH {
+        if too_wide(first, radius) {
             return false;
         }
         self.ranges.clear();
         let (mut best_upper, mut best) = (f64::INFINITY, 0);
         for &i in candidates {
-            let line = &lines[i as usize];
-            let (exponent, grad) = line.exponent_at(center);
-            let variation = grad.length() * radius + line.along.max(beta) * radius * radius;
+            let (exponent, variation, grad) = range(&lines[i as usize], center, radius);
             if exponent + variation < best_upper {
                 (best_upper, best) = (exponent + variation, self.ranges.len());
             }
@@ -127,7 +120,7 @@ impl SphereTileTerms {
         if too_coarse(exponent, variation, best_upper) {
             return false;
         }
-        self.start(&lines[candidates[best] as usize], center, beta);
+        self.start(&lines[candidates[best] as usize], center);
         let cutoff = best_upper + slack;
         for (k, &i) in candidates.iter().enumerate() {
             let range = self.ranges[k];
@@ -139,11 +132,12 @@ impl SphereTileTerms {
     }
 
     /// Starts a build on the ball around `center`, values relative to line `best`'s there.
-    fn start(&mut self, best: &SphereLine, center: DVec3, beta: f64) {
+    fn start(&mut self, best: &SphereLine, center: DVec3) {
         self.terms.clear();
         self.center = center;
         self.reference_value = best.value_at(center);
-        self.beta = beta * LOG2_E;
+        // All lines share beta = 1 / (2 sigma^2).
+        self.beta = best.across * LOG2_E;
     }
 
     /// Adds the term of `line`, whose exponent at the centre is `exponent`, varying by at most
@@ -209,6 +203,23 @@ impl SphereTileTerms {
             }
         }
     }
+}
+
+/// Whether a ball of `radius` is wider than the float32 kernel takes (all lines share sigma).
+fn too_wide(line: &SphereLine, radius: f64) -> bool {
+    radius * (2.0 * line.across).sqrt() > MAX_WIDTH
+}
+
+/// A line's exponent at `center`, how far it can vary over the ball of `radius` around it
+/// (the Hessian's eigenvalues are `2 alpha` and `2 beta`), and its gradient there.
+fn range(line: &SphereLine, center: DVec3, radius: f64) -> (f64, f64, DVec3) {
+    let (exponent, grad) = line.exponent_at(center);
+    let curvature = line.along.max(line.across);
+    (
+        exponent,
+        grad.length() * radius + curvature * radius * radius,
+        grad,
+    )
 }
 
 /// `a . x + init`, with `a` the same in every lane.

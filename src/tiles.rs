@@ -4,7 +4,8 @@
 //! `HALF_BLOCK x HALF_BLOCK` cull the block's survivors, sub-blocks of `SUB_BLOCK x SUB_BLOCK`
 //! cull their quarter's, tiles of `TILE x TILE` cull their sub-block's (a line that can matter
 //! on a tile can matter on every rectangle holding it, so nothing is lost between levels, and
-//! a tile keeps the same lines whatever the levels above it). With tolerance 0 every sample sums every line: the exact global sum.
+//! a tile keeps the same lines whatever the levels above it). With tolerance 0 every sample
+//! sums every line: the exact global sum.
 
 use crate::culling::{cull, greater, lesser, slack, Rect};
 use crate::kernel::Prepared;
@@ -42,6 +43,14 @@ pub struct Stats {
     pub tiles_f32: u64,
     /// Tiles evaluated by the float64 kernel.
     pub tiles_f64: u64,
+}
+
+impl core::ops::AddAssign for Stats {
+    fn add_assign(&mut self, more: Stats) {
+        self.pairs += more.pairs;
+        self.tiles_f32 += more.tiles_f32;
+        self.tiles_f64 += more.tiles_f64;
+    }
 }
 
 /// Buffers a grid evaluation reuses: evaluating again with the same `Scratch` allocates
@@ -243,8 +252,8 @@ impl Walk<'_> {
         // may be taken whole (no wider than the float32 kernel takes), `d` is small; where it
         // will be split, `d = 1/2`: `ln(2 M / eps)` culls its quarters much closer than
         // `ln(N / eps)` does. Both depend on the tile alone, never on the sub-block above it.
-        let inner = if self.kernel != Kernel::Auto {
-            0.0
+        let inner = if self.kernel != Kernel::Auto || level > 0 {
+            0.0 // Unused below level 0 (quarters inherit `inner_slack`).
         } else if TileTerms::may_take(self.prepared, &rect) {
             1.0 / 16.0
         } else {
@@ -326,7 +335,7 @@ fn slack_for(prepared: &Prepared, lines: usize, tolerance: f64) -> f64 {
 }
 
 /// The squares of side `side` (smaller at the far edges) that cover `is x js`, rows outer.
-fn squares(
+pub(crate) fn squares(
     is: Range<usize>,
     js: Range<usize>,
     side: usize,

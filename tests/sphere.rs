@@ -76,7 +76,8 @@ tests! {
     fn the_float32_sphere_kernel_matches_the_reference_where_it_runs() {
         let (_, lines) = bumpy_sphere(2, 0.1, 11);
         let diag = lines.diagonal();
-        // Tiles of 2 x 2 samples are at most 1.4 sigma wide at sigma 0.005.
+        // At sigma 0.005 tiles of 4 x 4 samples are too wide for float32 and their 2 x 2
+        // quads take it; from sigma 0.01 the tiles take it whole.
         let (nu, nv) = (160, 81);
         let us: Vec<f64> = grid::axis(nu, true).collect();
         let vs: Vec<f64> = grid::axis(nv, false).collect();
@@ -94,8 +95,9 @@ tests! {
             let mut worst = (0.0f64, 0.0f64);
             for (k, (f, s)) in fast.iter().zip(&slow).enumerate() {
                 let label = format!("sigma={sigma} sample {k}");
-                // Every sample against the float64 kernel on the same lines, every 13th also
-                // against the exact global sum; positions as the package stores them.
+                // Every sample against the float64 kernel (culled alike, but quads cull with
+                // the bounds of the float32 build), every 13th also against the exact global
+                // sum; positions as the package stores them.
                 let p = f.position.as_vec3().as_dvec3();
                 let mut exact = vec![*s];
                 if k % 13 == 0 {
@@ -224,18 +226,28 @@ tests! {
 tests! {
     fn sphere_bands_cut_at_tile_rows_give_the_whole_grid() {
         let (_, lines) = bumpy_sphere(3, 0.05, 21);
-        let surface = Surface::new(lines, Smoothness::new(0.01).unwrap()).unwrap();
         let (nu, nv) = (70, 37);
-        let whole = surface.evaluate_grid(nu, nv).unwrap();
-        let tile = raglines::sphere::SPHERE_TILE;
-        let mut pairs = 0;
-        for band in [0..tile, tile..4 * tile, 4 * tile..nv] {
-            let part = surface.evaluate_rows(nu, nv, band.clone()).unwrap();
-            let range = 3 * nu * band.start..3 * nu * band.end;
-            assert_eq!(part.positions, whole.positions[range.clone()], "band {band:?}");
-            assert_eq!(part.normals, whole.normals[range], "band {band:?}");
-            pairs += part.pairs;
+        // Quads in float32 and float64 at sigma 0.01, whole tiles in float32 at 0.03.
+        for (sigma, whole_tiles) in [(0.01, false), (0.03, true)] {
+            let smoothness = Smoothness::new(sigma).unwrap();
+            let surface = Surface::new(lines.clone(), smoothness).unwrap();
+            let whole = surface.evaluate_grid(nu, nv).unwrap();
+            let us: Vec<f64> = grid::axis(nu, true).collect();
+            let vs: Vec<f64> = grid::axis(nv, false).collect();
+            let stats = SphereKernel::new(&lines, smoothness).for_each_sample(&mut SphereScratch::default(), &us, &vs, raglines::DEFAULT_TOLERANCE, Kernel::Auto, |_, _, _| {});
+            let tiles = (nu.div_ceil(4) * nv.div_ceil(4)) as u64;
+            assert_eq!(stats.tiles_f32 == tiles, whole_tiles, "sigma={sigma}: {stats:?} of {tiles} tiles");
+            assert!(stats.tiles_f32 > 0, "sigma={sigma}: {stats:?}");
+            let tile = raglines::sphere::SPHERE_TILE;
+            let mut pairs = 0;
+            for band in [0..tile, tile..4 * tile, 4 * tile..nv] {
+                let part = surface.evaluate_rows(nu, nv, band.clone()).unwrap();
+                let range = 3 * nu * band.start..3 * nu * band.end;
+                assert_eq!(part.positions, whole.positions[range.clone()], "sigma={sigma} band {band:?}");
+                assert_eq!(part.normals, whole.normals[range], "sigma={sigma} band {band:?}");
+                pairs += part.pairs;
+            }
+            assert_eq!(pairs, whole.pairs);
         }
-        assert_eq!(pairs, whole.pairs);
     }
 }

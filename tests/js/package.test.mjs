@@ -38,7 +38,8 @@ console.log(JSON.stringify({ before, simd: raglines.simd, relaxed: raglines.rela
     assert.equal(r.supported[0], true);
     // init() would load the fastest build the engine validates.
     assert.match(r.url, r.supported[1] ? /raglines_relaxed_bg\.wasm$/ : /raglines_simd_bg\.wasm$/);
-    if (flags) assert.equal(r.supported[1], true, "relaxed SIMD supported with the flag");
+    // Where the flag exists, relaxed SIMD is off without it and on with it.
+    if (relaxedFlag.length > 0) assert.equal(r.supported[1], Boolean(flags), `${file}: relaxed SIMD supported`);
   }
 });
 
