@@ -57,23 +57,6 @@ mod imp {
         pub fn keep_where_lt(self, a: Self, b: Self) -> Self {
             F32x4(v128_and(self.0, f32x4_lt(a.0, b.0)))
         }
-        /// `self * a + b`, fused (one rounding) in the relaxed-SIMD build where the processor
-        /// has fused multiply-adds, else a multiplication and an addition.
-        #[inline(always)]
-        pub fn mul_add(self, a: Self, b: Self) -> Self {
-            #[cfg(target_feature = "relaxed-simd")]
-            return F32x4(f32x4_relaxed_madd(self.0, a.0, b.0));
-            #[cfg(not(target_feature = "relaxed-simd"))]
-            return self * a + b;
-        }
-        /// `b - self * a`, fused like [`F32x4::mul_add`].
-        #[inline(always)]
-        pub fn neg_mul_add(self, a: Self, b: Self) -> Self {
-            #[cfg(target_feature = "relaxed-simd")]
-            return F32x4(f32x4_relaxed_nmadd(self.0, a.0, b.0));
-            #[cfg(not(target_feature = "relaxed-simd"))]
-            return b - self * a;
-        }
     }
 
     impl core::ops::Add for F32x4 {
@@ -175,16 +158,6 @@ mod imp {
                 }
             }))
         }
-        /// `self * a + b`, unfused (as in the builds without relaxed SIMD).
-        #[inline(always)]
-        pub fn mul_add(self, a: Self, b: Self) -> Self {
-            self * a + b
-        }
-        /// `b - self * a`, unfused.
-        #[inline(always)]
-        pub fn neg_mul_add(self, a: Self, b: Self) -> Self {
-            b - self * a
-        }
     }
 
     impl core::ops::Add for F32x4 {
@@ -239,6 +212,25 @@ pub const RELAXED_SIMD: bool = cfg!(all(
 pub const EXP2_FLUSH: f32 = 124.0;
 
 impl F32x4 {
+    /// `self * a + b`: one rounding in the relaxed-SIMD build where the processor fuses
+    /// multiply-adds, else a multiplication and an addition.
+    #[inline(always)]
+    pub fn mul_add(self, a: Self, b: Self) -> Self {
+        #[cfg(all(target_arch = "wasm32", target_feature = "relaxed-simd"))]
+        return F32x4(core::arch::wasm32::f32x4_relaxed_madd(self.0, a.0, b.0));
+        #[cfg(not(all(target_arch = "wasm32", target_feature = "relaxed-simd")))]
+        return self * a + b;
+    }
+
+    /// `b - self * a`, fused like [`F32x4::mul_add`].
+    #[inline(always)]
+    pub fn neg_mul_add(self, a: Self, b: Self) -> Self {
+        #[cfg(all(target_arch = "wasm32", target_feature = "relaxed-simd"))]
+        return F32x4(core::arch::wasm32::f32x4_relaxed_nmadd(self.0, a.0, b.0));
+        #[cfg(not(all(target_arch = "wasm32", target_feature = "relaxed-simd")))]
+        return b - self * a;
+    }
+
     /// `2^-x` for `x >= -127`, relative error below 2e-7 (see the tests); exactly 0 for
     /// `x >= EXP2_FLUSH`, for infinity and for NaN.
     ///

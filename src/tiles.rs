@@ -114,12 +114,7 @@ pub fn for_each_sample_with(
     }
     // The levels above the tiles cull with the largest cutoff a tile uses, `ln(2 N / eps)`
     // (see `Walk::tile`), so that they keep every line any tile keeps.
-    let slack = slack(
-        prepared.len(),
-        0.5 * tolerance,
-        prepared.topology(),
-        prepared.max_sigma_along(),
-    );
+    let slack = slack_for(prepared, prepared.len(), 0.5 * tolerance);
 
     let mut all = take(&mut scratch.all);
     all.clear();
