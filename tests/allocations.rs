@@ -1,5 +1,8 @@
 //! Evaluating a grid again allocates nothing but its output (native only: the count comes
 //! from a global allocator wrapper).
+//!
+//! Only this thread's allocations count: the test harness's main thread allocates while the
+//! test runs (its timeout queue, its channel), and on a loaded machine that lands in the window.
 #![cfg(not(target_arch = "wasm32"))]
 
 mod common;
@@ -7,15 +10,24 @@ mod common;
 use common::*;
 use raglines::{Smoothness, Surface};
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    // A const-initialized Cell has no destructor, so reading it never allocates.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// How many allocations this thread has made so far.
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // try_with: the allocator also serves threads whose locals are being torn down.
+        let _ = ALLOCATIONS.try_with(|count| count.set(count.get() + 1));
         unsafe { System.alloc(layout) }
     }
 
@@ -42,9 +54,9 @@ fn evaluating_a_grid_again_allocates_only_its_output() {
     for (name, lines, sigma) in cases {
         let mut surface = Surface::new(lines, Smoothness::new(sigma).unwrap()).unwrap();
         let _ = surface.evaluate_grid(96, 80).unwrap();
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = allocations();
         let mesh = surface.evaluate_grid(96, 80).unwrap();
-        let count = ALLOCATIONS.load(Ordering::Relaxed) - before;
+        let count = allocations() - before;
         // positions, normals, indices
         assert_eq!(
             count, 3,
@@ -56,12 +68,8 @@ fn evaluating_a_grid_again_allocates_only_its_output() {
             .set_smoothness(Smoothness::new(sigma * 2.0).unwrap())
             .unwrap();
         let _ = surface.evaluate_grid(96, 80).unwrap();
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = allocations();
         let _ = surface.evaluate_grid(96, 80).unwrap();
-        assert_eq!(
-            ALLOCATIONS.load(Ordering::Relaxed) - before,
-            3,
-            "{name} after a new sigma"
-        );
+        assert_eq!(allocations() - before, 3, "{name} after a new sigma");
     }
 }
