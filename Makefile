@@ -81,7 +81,7 @@ pkg: tools
 	done
 	rm -f pkg/raglines_glue_bg.wasm.d.ts
 	node -e '$(MAKE_PACKAGE_JSON)'
-	cp src/js/raglines.js src/js/raglines.d.ts src/js/workers.js src/js/workers.d.ts src/js/worker.js README.md pkg/
+	cp src/js/raglines.js src/js/raglines.d.ts src/js/workers.js src/js/workers.d.ts src/js/worker.js src/js/messages.js README.md pkg/
 
 js-test: pkg js-deps browser
 	node --test tests/js/

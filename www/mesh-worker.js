@@ -1,11 +1,11 @@
 // The viewer's input worker: reads meshes, height images and depth images with the package
 // and turns them into lines, off the main thread, so a large file never freezes the page.
 // It holds the open meshes by id until the viewer releases them; messages run one at a time.
+import { serve } from "/pkg/messages.js";
 import init, * as raglines from "/pkg/raglines.js";
 
 const meshes = new Map(); // id -> InputMesh
 let nextId = 1;
-let queue = Promise.resolve();
 
 /** A function of the package, or an error saying this build does not have it. */
 function need(name) {
@@ -129,18 +129,4 @@ const handlers = {
   },
 };
 
-self.onmessage = ({ data }) => {
-  queue = queue.then(async () => {
-    try {
-      const result = await handlers[data.type](data);
-      const transfer = [];
-      for (const part of [result, result.lines ?? {}]) {
-        // only arrays that own their whole buffer: never a view into the wasm memory
-        for (const v of Object.values(part)) if (ArrayBuffer.isView(v) && v.byteLength === v.buffer.byteLength) transfer.push(v.buffer);
-      }
-      self.postMessage({ id: data.id, result }, transfer);
-    } catch (error) {
-      self.postMessage({ id: data.id, error: String(error?.message ?? error) });
-    }
-  });
-};
+serve(handlers);

@@ -1,6 +1,7 @@
 // The main thread's side of mesh-worker.js: open a mesh or image file, derive its lines, and
 // the options the viewer's controls map to. Every call returns a promise; a failure rejects
 // with the package's message (it names the file position) and leaves the last input open.
+import { Requests } from "/pkg/messages.js";
 
 /** Which reader a file name asks for: "lines" (JSON, CSV), "mesh", "image", or null. */
 export function fileKind(name) {
@@ -42,18 +43,14 @@ export function suggestedSigma({ uv0, uv1, topology }) {
 
 export class MeshInput {
   #worker;
-  #pending = new Map();
-  #nextId = 0;
+  #requests = new Requests();
 
   /** Starts the worker with the page's compiled wasm module. */
   static async create(module) {
     const input = new MeshInput();
     input.#worker = new Worker(new URL("./mesh-worker.js", import.meta.url), { type: "module" });
-    input.#worker.onmessage = ({ data }) => input.#settle(data);
-    input.#worker.onerror = (event) => {
-      for (const { reject } of input.#pending.values()) reject(new Error(`input worker: ${event.message ?? "failed"}`));
-      input.#pending.clear();
-    };
+    input.#worker.onmessage = ({ data }) => input.#requests.settle(data);
+    input.#worker.onerror = (event) => input.#requests.fail(new Error(`input worker: ${event.message ?? "failed"}`));
     await input.#call({ type: "init", module });
     return input;
   }
@@ -79,18 +76,6 @@ export class MeshInput {
   }
 
   #call(message, transfer = []) {
-    const id = this.#nextId++;
-    return new Promise((resolve, reject) => {
-      this.#pending.set(id, { resolve, reject });
-      this.#worker.postMessage({ ...message, id }, transfer);
-    });
-  }
-
-  #settle({ id, result, error }) {
-    const pending = this.#pending.get(id);
-    if (!pending) return;
-    this.#pending.delete(id);
-    if (error) pending.reject(new Error(error));
-    else pending.resolve(result);
+    return this.#requests.send(this.#worker, message, transfer);
   }
 }

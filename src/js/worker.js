@@ -1,10 +1,10 @@
 // One evaluation worker of SurfaceWorkers (workers.js): holds a Surface or HeightField built
 // from the lines sent once, and evaluates rows of grids on request. Messages are handled in
 // order, one at a time.
+import { serve } from "./messages.js";
 import init, { gridIndices, gridTileRows, HeightField, relaxedSimdBuild, simdBuild, Surface } from "./raglines.js";
 
 let model = null;
-let queue = Promise.resolve();
 
 const handlers = {
   async init({ module }) {
@@ -45,17 +45,8 @@ const handlers = {
   },
 };
 
-self.onmessage = ({ data }) => {
-  queue = queue.then(async () => {
-    try {
-      if (!model && data.type !== "init" && data.type !== "lines" && data.type !== "indices") {
-        throw new Error("no lines yet: call setSurface or setHeightField first");
-      }
-      const result = await handlers[data.type](data);
-      const transfer = Object.values(result).filter((v) => ArrayBuffer.isView(v)).map((v) => v.buffer);
-      self.postMessage({ id: data.id, result }, transfer);
-    } catch (error) {
-      self.postMessage({ id: data.id, error: String(error?.message ?? error) });
-    }
-  });
-};
+serve(handlers, ({ type }) => {
+  if (!model && type !== "init" && type !== "lines" && type !== "indices") {
+    throw new Error("no lines yet: call setSurface or setHeightField first");
+  }
+});

@@ -11,6 +11,7 @@
 // each worker's rows come back as transferred buffers (not copied) and are laid into one mesh.
 // Every method returns a promise; one that fails rejects with an Error naming the problem and
 // leaves the pool working, with the last good state.
+import { Requests } from "./messages.js";
 import { wasmUrl } from "./raglines.js";
 
 /** A sensible default: one worker per core, at most 8. */
@@ -21,8 +22,7 @@ function defaultWorkers() {
 
 export class SurfaceWorkers {
   #workers = [];
-  #pending = new Map();
-  #nextId = 0;
+  #requests = new Requests();
   #topology = "plane";
   #indices = new Map();
   #tileRows = 8;
@@ -45,8 +45,8 @@ export class SurfaceWorkers {
     const pool = new SurfaceWorkers();
     for (let k = 0; k < workers; k++) {
       const worker = new Worker(new URL("./worker.js", import.meta.url), { type: "module" });
-      worker.onmessage = ({ data }) => pool.#settle(data);
-      worker.onerror = (event) => pool.#fail(new Error(`worker ${k}: ${event.message ?? "failed to start"}`));
+      worker.onmessage = ({ data }) => pool.#requests.settle(data);
+      worker.onerror = (event) => pool.#requests.fail(new Error(`worker ${k}: ${event.message ?? "failed to start"}`));
       pool.#workers.push(worker);
     }
     const [ready] = await pool.#all(() => ({ type: "init", module }));
@@ -112,7 +112,7 @@ export class SurfaceWorkers {
   terminate() {
     for (const w of this.#workers) w.terminate();
     this.#workers = [];
-    this.#fail(new Error("SurfaceWorkers: terminated"));
+    this.#requests.fail(new Error("SurfaceWorkers: terminated"));
   }
 
   async #grid(grid) {
@@ -142,27 +142,10 @@ export class SurfaceWorkers {
 
   #call(k, message) {
     if (!this.#workers[k]) return Promise.reject(new Error("SurfaceWorkers: terminated"));
-    const id = this.#nextId++;
-    return new Promise((resolve, reject) => {
-      this.#pending.set(id, { resolve, reject });
-      this.#workers[k].postMessage({ ...message, id });
-    });
+    return this.#requests.send(this.#workers[k], message);
   }
 
   #all(message) {
     return Promise.all(this.#workers.map((_, k) => this.#call(k, message())));
-  }
-
-  #settle({ id, result, error }) {
-    const pending = this.#pending.get(id);
-    if (!pending) return;
-    this.#pending.delete(id);
-    if (error) pending.reject(new Error(error));
-    else pending.resolve(result);
-  }
-
-  #fail(error) {
-    for (const { reject } of this.#pending.values()) reject(error);
-    this.#pending.clear();
   }
 }
