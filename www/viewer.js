@@ -1007,7 +1007,10 @@ function syncInputControls() {
     $("zscale").placeholder = used ? `auto (${fmt(used, 3)})` : "auto";
   }
   $("mesh-row").hidden = s.kind !== "mesh";
-  if (s.kind !== "mesh") return;
+  if (s.kind !== "mesh") {
+    $("param-used").textContent = ""; // no parametrization to report for an image's lines
+    return;
+  }
   $("parametrization").value = input.parametrization;
   $("parametrization").querySelector("option[value=texcoords]").disabled = !s.hasTexcoords;
   const used = state.data.parametrization;
@@ -1017,7 +1020,11 @@ function syncInputControls() {
   box.hidden = input.edges === "all";
   if (input.edges === "creases") Object.assign(box.dataset, { rule: "an angle from 0 to 180 degrees" });
   if (input.edges === "fraction") Object.assign(box.dataset, { rule: "a fraction above 0, at most 1" });
-  if (document.activeElement !== box) box.value = input.edges === "creases" ? fmt(input.angle, 4) : input.edges === "fraction" ? fmt(input.fraction, 4) : "";
+  // Not while the box is being typed in, unless it still shows the other subset's value.
+  if (document.activeElement !== box || box.dataset.edges !== input.edges) {
+    box.value = input.edges === "creases" ? fmt(input.angle, 4) : input.edges === "fraction" ? fmt(input.fraction, 4) : "";
+    box.dataset.edges = input.edges;
+  }
 }
 
 const topologyName = (t) => ({ plane: "plane", cylinder: "cylinder: u wraps", torus: "torus: u and v wrap", sphere: "sphere: closed" })[t] ?? t;
@@ -1126,13 +1133,15 @@ function installControls() {
   });
   $("edges-value").addEventListener("change", () => {
     const input = state.input, box = $("edges-value"), x = Number(box.value.trim());
-    const ok = box.value.trim() !== "" && Number.isFinite(x) && (input.edges === "creases" ? x >= 0 && x <= 180 : x > 0 && x <= 1);
+    const key = input.edges === "creases" ? "angle" : "fraction";
+    const ok = box.value.trim() !== "" && Number.isFinite(x) && (key === "angle" ? x >= 0 && x <= 180 : x > 0 && x <= 1);
     if (!ok) {
-      showMessage(`${input.edges === "creases" ? "crease angle" : "edge fraction"}: "${box.value}" is not a valid value (${box.dataset.rule}).`, "input");
-      syncControls();
+      showMessage(`${key === "angle" ? "crease angle" : "edge fraction"}: "${box.value}" is not a valid value (${box.dataset.rule}).`, "input");
+      box.value = fmt(input[key], 4); // the value in use, even while the box keeps the focus
       return;
     }
-    const key = input.edges === "creases" ? "angle" : "fraction", previous = { [key]: input[key] };
+    clearMessage("input");
+    const previous = { [key]: input[key] };
     input[key] = x;
     syncControls();
     track(rederive(previous));

@@ -617,6 +617,7 @@ test("a PNG opens as a height grid, or as a depth map by its name or by the swit
     const ridgeDepth = readDepthImage(ridge, { scale: v.state.input.summary.scale });
     assert.equal(v.lineCount, depthLines(ridgeDepth.depth, 49, 49).lineCount);
     assert.equal(await page.textContent("#r-distance-label"), "pixel distance");
+    assert.equal(await page.textContent("#param-used"), "", "a depth map's lines have no parametrization to report");
     // a depth map by its name: the boxes, at half a pixel's sigma and stretch 0.1
     v = await openFile(page, "boxes-depth.png", boxes);
     assert.equal(v.error, null);
@@ -757,6 +758,13 @@ test("the parametrization and edge controls re-derive the lines", async () => {
     assert.equal(v.lineCount, mesh.lines({ edges: { minDihedral: 8 } }).lineCount);
     assert.ok(v.lineCount > 0);
     assert.match(new URL(page.url()).hash, /edges=creases:8/);
+    // an angle out of range: a message naming the rule, the box back at the angle in use
+    // (it keeps the focus after Enter), the lines unchanged
+    await page.fill("#edges-value", "500");
+    await page.press("#edges-value", "Enter");
+    assert.match(await page.textContent("#message-text"), /^crease angle: "500" is not a valid value \(an angle from 0 to 180 degrees\)/);
+    assert.equal(await page.inputValue("#edges-value"), "8");
+    assert.equal((await viewer(page)).lineCount, v.lineCount);
     // a random half
     await page.selectOption("#edges", "fraction");
     await page.waitForFunction(() => window.raglinesViewer.state.input.edges === "fraction");
@@ -764,6 +772,7 @@ test("the parametrization and edge controls re-derive the lines", async () => {
     v = await viewer(page);
     assert.equal(v.lineCount, mesh.lines({ edges: { fraction: 0.5, seed: 1 } }).lineCount);
     assert.ok(Math.abs(v.lineCount - 960) <= 1, `${v.lineCount} of 1920 edges`);
+    assert.equal(await page.inputValue("#edges-value"), "0.5", "the box shows the fraction, not the old angle");
     await page.selectOption("#edges", "all");
     await page.waitForFunction(() => window.raglinesViewer.lineCount === 1920);
     // by hand: cylindrical on the closed sphere
