@@ -830,9 +830,11 @@ test("a 50,000-edge mesh loads in stages with a progress indication while the pa
     });
     const start = await page.evaluate(() => performance.now());
     await page.setInputFiles("#file", { name: "big-tube.obj", mimeType: "model/obj", buffer: bytes });
-    // a click while the surface is still being made
+    // input while the surface is still being made: the wireframe key, which clicks the
+    // checkbox (one input event; page.click waits for the controls to stop moving as the
+    // mesh's rows appear, which on a loaded machine outlasts the load)
     await page.waitForFunction(() => window.progressSeen.length > 0);
-    await page.click("#wireframe");
+    await page.keyboard.press("w");
     await page.waitForFunction(() => window.raglinesViewer.loads.length > 0 || window.raglinesViewer.error, null, { timeout: 60000 });
     await idle(page);
     const v = await viewer(page);
