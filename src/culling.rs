@@ -180,7 +180,9 @@ pub fn cull(
 /// [`cull`] with the bounds `bound` (one loop per topology). A line is written to `kept` with
 /// its lower bound when that is within `slack` of the best upper bound so far, and the few so
 /// written are filtered again against the final best: the same lines as filtering all of them
-/// once, in the same order.
+/// once, in the same order. Both passes write every line and advance past the ones they keep,
+/// without branching on them: about half of a tile's candidates go, in no pattern a branch
+/// predictor learns.
 #[inline(always)]
 pub(crate) fn cull_with<L>(
     lines: &[L],
@@ -192,24 +194,24 @@ pub(crate) fn cull_with<L>(
 ) -> (f64, u32) {
     bounds.clear();
     kept.clear();
+    bounds.resize(candidates.len(), 0.0);
+    kept.resize(candidates.len(), 0);
     let (mut best_upper, mut best_line) = (f64::INFINITY, 0);
+    let mut written = 0;
     for &i in candidates {
         let (lower, upper) = bound(&lines[i as usize]);
         if upper < best_upper {
             (best_upper, best_line) = (upper, i);
         }
-        if lower <= best_upper + slack {
-            bounds.push(lower);
-            kept.push(i);
-        }
+        bounds[written] = lower;
+        kept[written] = i;
+        written += usize::from(lower <= best_upper + slack);
     }
     let cutoff = best_upper + slack;
     let mut write = 0;
-    for read in 0..kept.len() {
-        if bounds[read] <= cutoff {
-            kept[write] = kept[read];
-            write += 1;
-        }
+    for read in 0..written {
+        kept[write] = kept[read];
+        write += usize::from(bounds[read] <= cutoff);
     }
     kept.truncate(write);
     (best_upper, best_line)
