@@ -42,17 +42,17 @@ const MAX_SPREAD: f64 = 20.0;
 /// `|e_c - best_upper| + variation`; that must stay small wherever the term's weight counts:
 /// `magnitude * exp(-above) <= GUARD`, `above` how far its lower bound is above the best.
 /// The exponential is computed only when the cheap bound `exp(above) >= 1 + above + above^2
-/// / 2` does not decide: most terms of a tile at small sigma are far above the best.
+/// / 2` does not decide: most terms of a tile at small sigma are far above the best. (That
+/// bound is at least 1, so it also covers `magnitude <= GUARD`; tested first, without a
+/// branch on `magnitude > GUARD`, which holds for about two terms in three, unpredictably.)
 #[inline(always)]
 pub(crate) fn too_coarse(e_c: f64, variation: f64, best_upper: f64) -> bool {
     let lower = e_c - variation;
     let magnitude = (e_c - best_upper).abs() + variation;
     let above = greater(lower - best_upper, 0.0);
-    let weighted = |magnitude: f64| {
-        magnitude > GUARD * (1.0 + above + 0.5 * above * above)
-            && magnitude * (-above).exp() > GUARD
-    };
-    (magnitude > GUARD && weighted(magnitude)) || best_upper - lower > MAX_SPREAD
+    let spread = best_upper - lower > MAX_SPREAD;
+    let weighted = magnitude > GUARD * (1.0 + above + 0.5 * above * above);
+    spread | (weighted && magnitude * (-above).exp() > GUARD)
 }
 
 /// How far below its value at the centre of a rectangle of half-size `half` an exponent with
