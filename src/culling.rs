@@ -49,9 +49,17 @@ pub struct Rect {
 }
 
 /// The smaller of two numbers that are not NaN. A compare and select: Rust's `f64::min` has
-/// NaN rules wasm's `f64.min` lacks, so in wasm it is a call to a library function.
+/// NaN rules wasm's `f64.min` lacks, so in wasm it is a call to a library function. In the
+/// simd128 builds it is a vector `pmin` (the same rule) on lane 0: V8 compiles a float
+/// `select` to a branch, which the bounds' clamps and minima take in no predictable pattern.
 #[inline(always)]
 pub(crate) fn lesser(a: f64, b: f64) -> f64 {
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    {
+        use core::arch::wasm32::{f64x2_extract_lane, f64x2_pmin, f64x2_splat};
+        f64x2_extract_lane::<0>(f64x2_pmin(f64x2_splat(a), f64x2_splat(b)))
+    }
+    #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
     if b < a {
         b
     } else {
@@ -62,11 +70,25 @@ pub(crate) fn lesser(a: f64, b: f64) -> f64 {
 /// The larger of two numbers that are not NaN (see [`lesser`]).
 #[inline(always)]
 pub(crate) fn greater(a: f64, b: f64) -> f64 {
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    {
+        use core::arch::wasm32::{f64x2_extract_lane, f64x2_pmax, f64x2_splat};
+        f64x2_extract_lane::<0>(f64x2_pmax(f64x2_splat(a), f64x2_splat(b)))
+    }
+    #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
     if b > a {
         b
     } else {
         a
     }
+}
+
+/// `a` if `condition`, else `b`, computed without a branch (a new best comes in no pattern a
+/// predictor learns).
+#[inline(always)]
+pub(crate) fn select(condition: bool, a: u32, b: u32) -> u32 {
+    let mask = u32::from(condition).wrapping_neg();
+    (a & mask) | (b & !mask)
 }
 
 /// Squared distance from 0 to the interval `[c - h, c + h]`.
@@ -200,9 +222,8 @@ pub(crate) fn cull_with<L>(
     let mut written = 0;
     for &i in candidates {
         let (lower, upper) = bound(&lines[i as usize]);
-        if upper < best_upper {
-            (best_upper, best_line) = (upper, i);
-        }
+        best_line = select(upper < best_upper, i, best_line);
+        best_upper = lesser(best_upper, upper);
         bounds[written] = lower;
         kept[written] = i;
         written += usize::from(lower <= best_upper + slack);

@@ -9,7 +9,7 @@
 //! of the tile's best line, and partial sums go to float64 every [`FLUSH_TERMS`] terms, so the
 //! float32 sums stay short.
 
-use crate::culling::{greater, lesser, Rect};
+use crate::culling::{greater, lesser, select, Rect};
 use crate::images::{for_each_image, nearest_offset};
 use crate::kernel::{Prepared, PreparedLine};
 use crate::simd::F32x4;
@@ -276,13 +276,14 @@ impl TileTerms {
             let down = drop_over(g, rect.half);
             let variation = g.length() * h + quad;
             cull_upper = lesser(cull_upper, e_c + down + quad);
-            if e_c + variation < best_upper {
-                (best_upper, best) = (e_c + variation, self.ranges.len());
-            }
+            let index = self.ranges.len() as u32;
+            best = select(e_c + variation < best_upper, index, best);
+            best_upper = lesser(best_upper, e_c + variation);
             self.ranges.push((e_c, down, variation, g));
         }
         self.ranged = true;
         self.cutoff = cull_upper + slack;
+        let best = best as usize;
         let Some(&(e_c, _, variation, _)) = self.ranges.get(best) else {
             return false;
         };
