@@ -96,6 +96,11 @@ impl Prepared {
         self.sigma
     }
 
+    /// `1 / sigma^2`.
+    pub(crate) fn lambda(&self) -> f64 {
+        1.0 / (self.sigma * self.sigma)
+    }
+
     pub(crate) fn line(&self, i: usize) -> &PreparedLine {
         &self.lines[i]
     }

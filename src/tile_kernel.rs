@@ -15,6 +15,7 @@ use crate::kernel::{Prepared, PreparedLine};
 use crate::simd::F32x4;
 use crate::{Sample, Topology};
 use core::f64::consts::LOG2_E;
+use core::mem::take;
 use glam::{DVec2, DVec3};
 
 /// Terms summed in float32 before the partial sums are added to float64 totals.
@@ -146,6 +147,9 @@ pub struct TileTerms {
     /// that can go down over the tile ([`drop_over`]), the variation the float32 guard uses,
     /// and its gradient there.
     ranges: Vec<(f64, f64, f64, DVec2)>,
+    /// Per line of a [`TileTerms::build`] on the plane that can matter on the tile: the line,
+    /// its offset to the centre, its exponent's gradient there, and the exponent.
+    plane_ranges: Vec<(u32, DVec2, DVec2, f64)>,
     /// Whether `ranges` holds every candidate of the last `build_culling`.
     ranged: bool,
     /// That build's cutoff.
@@ -200,6 +204,9 @@ impl TileTerms {
         let reference = best.mid_point
             + best.slope * nearest_offset(topology, rect.center, best.mid).dot(best.dir);
         self.reference_value = reference;
+        if topology == Topology::Plane {
+            return self.build_plane(prepared, kept, rect, best_upper, cutoff);
+        }
         let terms = &mut self.terms;
         // Adds the term of line i's image at offset x if it can matter; false if float32 is
         // too coarse for it.
@@ -238,6 +245,48 @@ impl TileTerms {
             }
         }
         !self.terms.is_empty()
+    }
+
+    /// The rest of [`TileTerms::build`] on the plane, in two passes: every line through the
+    /// guard, then the terms. Most tiles it refuses at small sigma fail the guard for some line
+    /// other than the best (three in four of the 4 x 4 tiles at sigma 0.005, after six terms
+    /// on average), and so build nothing before they are refused.
+    fn build_plane(
+        &mut self,
+        prepared: &Prepared,
+        kept: &[u32],
+        rect: &Rect,
+        best_upper: f64,
+        cutoff: f64,
+    ) -> bool {
+        let h = rect.half.length();
+        let quad = 0.5 * prepared.lambda() * h * h;
+        let mut ranges = take(&mut self.plane_ranges);
+        ranges.clear();
+        let mut ok = true;
+        for &i in kept {
+            let line = prepared.line(i as usize);
+            let x = rect.center - line.mid;
+            let g = line.form.gradient(x);
+            let e_c = line.form.at(x) - line.ln_weight;
+            if e_c - drop_over(g, rect.half) > cutoff {
+                continue;
+            }
+            if too_coarse(e_c, g.length() * h + quad, best_upper) {
+                ok = false;
+                break;
+            }
+            ranges.push((i, x, g, e_c));
+        }
+        self.terms.clear();
+        if ok {
+            let reference = self.reference_value;
+            self.terms.extend(ranges.iter().map(|&(i, x, g, e_c)| {
+                Term::new(prepared, i as usize, (x, g), e_c - best_upper, reference)
+            }));
+        }
+        self.plane_ranges = ranges;
+        ok && !self.terms.is_empty()
     }
 
     /// [`TileTerms::build`] for a tile of the plane whose lines `candidates` were culled for a
