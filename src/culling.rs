@@ -199,12 +199,10 @@ pub fn cull(
     }
 }
 
-/// [`cull`] with the bounds `bound` (one loop per topology). A line is written to `kept` with
-/// its lower bound when that is within `slack` of the best upper bound so far, and the few so
-/// written are filtered again against the final best: the same lines as filtering all of them
-/// once, in the same order. Both passes write every line and advance past the ones they keep,
-/// without branching on them: about half of a tile's candidates go, in no pattern a branch
-/// predictor learns.
+/// [`cull`] with the bounds `bound` (one loop per topology). Every line is written to `kept`
+/// with its lower bound, and filtered once the best upper bound is known, in order; neither
+/// pass branches on a line (about half of a tile's candidates go, in no pattern a predictor
+/// learns).
 #[inline(always)]
 pub(crate) fn cull_with<L>(
     lines: &[L],
@@ -216,21 +214,17 @@ pub(crate) fn cull_with<L>(
 ) -> (f64, u32) {
     bounds.clear();
     kept.clear();
-    bounds.resize(candidates.len(), 0.0);
-    kept.resize(candidates.len(), 0);
     let (mut best_upper, mut best_line) = (f64::INFINITY, 0);
-    let mut written = 0;
     for &i in candidates {
         let (lower, upper) = bound(&lines[i as usize]);
         best_line = select(upper < best_upper, i, best_line);
         best_upper = lesser(best_upper, upper);
-        bounds[written] = lower;
-        kept[written] = i;
-        written += usize::from(lower <= best_upper + slack);
+        bounds.push(lower);
+        kept.push(i);
     }
     let cutoff = best_upper + slack;
     let mut write = 0;
-    for read in 0..written {
+    for read in 0..kept.len() {
         kept[write] = kept[read];
         write += usize::from(bounds[read] <= cutoff);
     }
