@@ -41,16 +41,12 @@ mod imp {
         pub fn min(self, o: Self) -> Self {
             F32x4(f32x4_pmin(self.0, o.0))
         }
-        /// Round to the nearest integer, ties to even.
+        /// `2^-n` for lanes holding `n + ROUNDER` with `n` an integer in [-127, 126], built
+        /// in the exponent field from the integer in the low bits.
         #[inline(always)]
-        pub fn round(self) -> Self {
-            F32x4(f32x4_nearest(self.0))
-        }
-        /// `2^-n` for lanes holding integers in [-127, 126], built in the exponent field.
-        #[inline(always)]
-        pub fn pow2i_neg(self) -> Self {
-            let n = i32x4_trunc_sat_f32x4(self.0);
-            F32x4(i32x4_shl(i32x4_sub(i32x4_splat(127), n), 23))
+        pub fn pow2i_neg_rounded(self) -> Self {
+            let bias = i32x4_splat(127 + super::ROUNDER.to_bits() as i32);
+            F32x4(i32x4_shl(i32x4_sub(bias, self.0), 23))
         }
         /// Each lane of `self` where `a < b`, else 0.
         #[inline(always)]
@@ -133,19 +129,15 @@ mod imp {
         pub fn min(self, o: Self) -> Self {
             self.map2(o, |a, b| if b < a { b } else { a })
         }
-        /// Round to the nearest integer, ties to even.
+        /// `2^-n` for lanes holding `n + ROUNDER` with `n` an integer in [-127, 126], built
+        /// in the exponent field (other lanes give some float, as wasm's integer ops would:
+        /// they wrap).
         #[inline(always)]
-        pub fn round(self) -> Self {
-            F32x4(self.0.map(f32::round_ties_even))
-        }
-        /// `2^-n` for lanes holding integers in [-127, 126], built in the exponent field
-        /// (other lanes give some float, as wasm's integer ops would: they wrap).
-        #[inline(always)]
-        pub fn pow2i_neg(self) -> Self {
-            F32x4(
-                self.0
-                    .map(|n| f32::from_bits(127i32.wrapping_sub(n as i32).wrapping_shl(23) as u32)),
-            )
+        pub fn pow2i_neg_rounded(self) -> Self {
+            let bias = 127i32.wrapping_add(super::ROUNDER.to_bits() as i32);
+            F32x4(self.0.map(|t| {
+                f32::from_bits(bias.wrapping_sub(t.to_bits() as i32).wrapping_shl(23) as u32)
+            }))
         }
         /// Each lane of `self` where `a < b`, else 0.
         #[inline(always)]
@@ -211,6 +203,10 @@ pub const RELAXED_SIMD: bool = cfg!(all(
 /// normal f32. In natural units the flush is at `exp(-86)`.
 pub const EXP2_FLUSH: f32 = 124.0;
 
+/// `1.5 * 2^23`: adding it to a float32 of magnitude below `2^22` rounds that to an integer
+/// (to nearest, ties to even), which the low bits of the sum then hold.
+const ROUNDER: f32 = 12_582_912.0;
+
 impl F32x4 {
     /// `self * a + b`: one rounding in the relaxed-SIMD build where the processor fuses
     /// multiply-adds, else a multiplication and an addition.
@@ -238,7 +234,9 @@ impl F32x4 {
     /// `2^r` is a degree-5 polynomial fitted for the least relative error over [-1/2, 1/2]
     /// (1.8e-7 with its float32 coefficients and Horner rounding), and `2^-n` is built in the
     /// exponent field. The kernels fold `log2(e)` into their coefficients, so that this costs
-    /// neither a multiplication by it nor a Cody-Waite reduction.
+    /// neither a multiplication by it nor a Cody-Waite reduction. `n` comes from adding
+    /// [`ROUNDER`], whose sum also holds it as an integer: V8 compiles wasm's saturating
+    /// float-to-integer conversion to several instructions, this to one addition.
     #[inline(always)]
     pub fn exp2_neg(self) -> F32x4 {
         const C: [f32; 6] = [
@@ -250,13 +248,14 @@ impl F32x4 {
             0.009_675_541,
             0.001_327_647_2,
         ];
-        let n = self.round();
+        let rounded = self + F32x4::splat(ROUNDER);
+        let n = rounded - F32x4::splat(ROUNDER);
         let r = n - self;
         let s = F32x4::splat;
         let p = C[..5]
             .iter()
             .rev()
             .fold(s(C[5]), |p, &c| p.mul_add(r, s(c)));
-        (p * n.pow2i_neg()).keep_where_lt(self, s(EXP2_FLUSH))
+        (p * rounded.pow2i_neg_rounded()).keep_where_lt(self, s(EXP2_FLUSH))
     }
 }
