@@ -179,7 +179,7 @@ impl TileTerms {
         if k > MAX_WIDTH {
             return false;
         }
-        let lambda = 1.0 / (prepared.sigma() * prepared.sigma());
+        let lambda = prepared.lambda();
         // The extremes of an image's exponent over the tile, shifted by ln W, from its centre.
         let range = |line: &PreparedLine, x: DVec2| {
             let e_c = line.form.at(x) - line.ln_weight;
@@ -309,7 +309,7 @@ impl TileTerms {
         if h / prepared.sigma() > MAX_WIDTH || prepared.topology() != Topology::Plane {
             return false;
         }
-        let lambda = 1.0 / (prepared.sigma() * prepared.sigma());
+        let lambda = prepared.lambda();
         let quad = 0.5 * lambda * h * h;
         self.ranges.clear();
         // The smallest upper bound, for culling, and the smallest with the guard's
