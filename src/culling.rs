@@ -49,9 +49,17 @@ pub struct Rect {
 }
 
 /// The smaller of two numbers that are not NaN. A compare and select: Rust's `f64::min` has
-/// NaN rules wasm's `f64.min` lacks, so in wasm it is a call to a library function.
+/// NaN rules wasm's `f64.min` lacks, so in wasm it is a call to a library function. In the
+/// simd128 builds it is a vector `pmin` (the same rule) on lane 0: V8 compiles a float
+/// `select` to a branch, which the bounds' clamps and minima take in no predictable pattern.
 #[inline(always)]
 pub(crate) fn lesser(a: f64, b: f64) -> f64 {
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    {
+        use core::arch::wasm32::{f64x2_extract_lane, f64x2_pmin, f64x2_splat};
+        f64x2_extract_lane::<0>(f64x2_pmin(f64x2_splat(a), f64x2_splat(b)))
+    }
+    #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
     if b < a {
         b
     } else {
@@ -62,11 +70,25 @@ pub(crate) fn lesser(a: f64, b: f64) -> f64 {
 /// The larger of two numbers that are not NaN (see [`lesser`]).
 #[inline(always)]
 pub(crate) fn greater(a: f64, b: f64) -> f64 {
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    {
+        use core::arch::wasm32::{f64x2_extract_lane, f64x2_pmax, f64x2_splat};
+        f64x2_extract_lane::<0>(f64x2_pmax(f64x2_splat(a), f64x2_splat(b)))
+    }
+    #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
     if b > a {
         b
     } else {
         a
     }
+}
+
+/// `a` if `condition`, else `b`, computed without a branch (a new best comes in no pattern a
+/// predictor learns).
+#[inline(always)]
+pub(crate) fn select(condition: bool, a: u32, b: u32) -> u32 {
+    let mask = u32::from(condition).wrapping_neg();
+    (a & mask) | (b & !mask)
 }
 
 /// Squared distance from 0 to the interval `[c - h, c + h]`.
@@ -177,10 +199,10 @@ pub fn cull(
     }
 }
 
-/// [`cull`] with the bounds `bound` (one loop per topology). A line is written to `kept` with
-/// its lower bound when that is within `slack` of the best upper bound so far, and the few so
-/// written are filtered again against the final best: the same lines as filtering all of them
-/// once, in the same order.
+/// [`cull`] with the bounds `bound` (one loop per topology). Every line is written to `kept`
+/// with its lower bound, and filtered once the best upper bound is known, in order; neither
+/// pass branches on a line (about half of a tile's candidates go, in no pattern a predictor
+/// learns).
 #[inline(always)]
 pub(crate) fn cull_with<L>(
     lines: &[L],
@@ -195,21 +217,16 @@ pub(crate) fn cull_with<L>(
     let (mut best_upper, mut best_line) = (f64::INFINITY, 0);
     for &i in candidates {
         let (lower, upper) = bound(&lines[i as usize]);
-        if upper < best_upper {
-            (best_upper, best_line) = (upper, i);
-        }
-        if lower <= best_upper + slack {
-            bounds.push(lower);
-            kept.push(i);
-        }
+        best_line = select(upper < best_upper, i, best_line);
+        best_upper = lesser(best_upper, upper);
+        bounds.push(lower);
+        kept.push(i);
     }
     let cutoff = best_upper + slack;
     let mut write = 0;
     for read in 0..kept.len() {
-        if bounds[read] <= cutoff {
-            kept[write] = kept[read];
-            write += 1;
-        }
+        kept[write] = kept[read];
+        write += usize::from(bounds[read] <= cutoff);
     }
     kept.truncate(write);
     (best_upper, best_line)

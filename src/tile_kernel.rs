@@ -9,12 +9,13 @@
 //! of the tile's best line, and partial sums go to float64 every [`FLUSH_TERMS`] terms, so the
 //! float32 sums stay short.
 
-use crate::culling::{greater, lesser, Rect};
+use crate::culling::{greater, lesser, select, Rect};
 use crate::images::{for_each_image, nearest_offset};
 use crate::kernel::{Prepared, PreparedLine};
 use crate::simd::F32x4;
 use crate::{Sample, Topology};
 use core::f64::consts::LOG2_E;
+use core::mem::take;
 use glam::{DVec2, DVec3};
 
 /// Terms summed in float32 before the partial sums are added to float64 totals.
@@ -42,17 +43,17 @@ const MAX_SPREAD: f64 = 20.0;
 /// `|e_c - best_upper| + variation`; that must stay small wherever the term's weight counts:
 /// `magnitude * exp(-above) <= GUARD`, `above` how far its lower bound is above the best.
 /// The exponential is computed only when the cheap bound `exp(above) >= 1 + above + above^2
-/// / 2` does not decide: most terms of a tile at small sigma are far above the best.
+/// / 2` does not decide: most terms of a tile at small sigma are far above the best. (That
+/// bound is at least 1, so it also covers `magnitude <= GUARD`; tested first, without a
+/// branch on `magnitude > GUARD`, which holds for about two terms in three, unpredictably.)
 #[inline(always)]
 pub(crate) fn too_coarse(e_c: f64, variation: f64, best_upper: f64) -> bool {
     let lower = e_c - variation;
     let magnitude = (e_c - best_upper).abs() + variation;
     let above = greater(lower - best_upper, 0.0);
-    let weighted = |magnitude: f64| {
-        magnitude > GUARD * (1.0 + above + 0.5 * above * above)
-            && magnitude * (-above).exp() > GUARD
-    };
-    (magnitude > GUARD && weighted(magnitude)) || best_upper - lower > MAX_SPREAD
+    let spread = best_upper - lower > MAX_SPREAD;
+    let weighted = magnitude > GUARD * (1.0 + above + 0.5 * above * above);
+    spread | (weighted && magnitude * (-above).exp() > GUARD)
 }
 
 /// How far below its value at the centre of a rectangle of half-size `half` an exponent with
@@ -146,6 +147,9 @@ pub struct TileTerms {
     /// that can go down over the tile ([`drop_over`]), the variation the float32 guard uses,
     /// and its gradient there.
     ranges: Vec<(f64, f64, f64, DVec2)>,
+    /// Per line of a [`TileTerms::build`] on the plane that can matter on the tile: the line,
+    /// its offset to the centre, its exponent's gradient there, and the exponent.
+    plane_ranges: Vec<(u32, DVec2, DVec2, f64)>,
     /// Whether `ranges` holds every candidate of the last `build_culling`.
     ranged: bool,
     /// That build's cutoff.
@@ -175,7 +179,7 @@ impl TileTerms {
         if k > MAX_WIDTH {
             return false;
         }
-        let lambda = 1.0 / (prepared.sigma() * prepared.sigma());
+        let lambda = prepared.lambda();
         // The extremes of an image's exponent over the tile, shifted by ln W, from its centre.
         let range = |line: &PreparedLine, x: DVec2| {
             let e_c = line.form.at(x) - line.ln_weight;
@@ -200,6 +204,9 @@ impl TileTerms {
         let reference = best.mid_point
             + best.slope * nearest_offset(topology, rect.center, best.mid).dot(best.dir);
         self.reference_value = reference;
+        if topology == Topology::Plane {
+            return self.build_plane(prepared, kept, rect, best_upper, cutoff);
+        }
         let terms = &mut self.terms;
         // Adds the term of line i's image at offset x if it can matter; false if float32 is
         // too coarse for it.
@@ -240,6 +247,48 @@ impl TileTerms {
         !self.terms.is_empty()
     }
 
+    /// The rest of [`TileTerms::build`] on the plane, in two passes: every line through the
+    /// guard, then the terms. Most tiles it refuses at small sigma fail the guard for some line
+    /// other than the best (three in four of the 4 x 4 tiles at sigma 0.005, after six terms
+    /// on average), and so build nothing before they are refused.
+    fn build_plane(
+        &mut self,
+        prepared: &Prepared,
+        kept: &[u32],
+        rect: &Rect,
+        best_upper: f64,
+        cutoff: f64,
+    ) -> bool {
+        let h = rect.half.length();
+        let quad = 0.5 * prepared.lambda() * h * h;
+        let mut ranges = take(&mut self.plane_ranges);
+        ranges.clear();
+        let mut ok = true;
+        for &i in kept {
+            let line = prepared.line(i as usize);
+            let x = rect.center - line.mid;
+            let g = line.form.gradient(x);
+            let e_c = line.form.at(x) - line.ln_weight;
+            if e_c - drop_over(g, rect.half) > cutoff {
+                continue;
+            }
+            if too_coarse(e_c, g.length() * h + quad, best_upper) {
+                ok = false;
+                break;
+            }
+            ranges.push((i, x, g, e_c));
+        }
+        self.terms.clear();
+        if ok {
+            let reference = self.reference_value;
+            self.terms.extend(ranges.iter().map(|&(i, x, g, e_c)| {
+                Term::new(prepared, i as usize, (x, g), e_c - best_upper, reference)
+            }));
+        }
+        self.plane_ranges = ranges;
+        ok && !self.terms.is_empty()
+    }
+
     /// [`TileTerms::build`] for a tile of the plane whose lines `candidates` were culled for a
     /// larger rectangle only: culls them here with the same rule (a line is left out if its
     /// exponent's lower bound over the tile exceeds the smallest upper bound by more than
@@ -260,7 +309,7 @@ impl TileTerms {
         if h / prepared.sigma() > MAX_WIDTH || prepared.topology() != Topology::Plane {
             return false;
         }
-        let lambda = 1.0 / (prepared.sigma() * prepared.sigma());
+        let lambda = prepared.lambda();
         let quad = 0.5 * lambda * h * h;
         self.ranges.clear();
         // The smallest upper bound, for culling, and the smallest with the guard's
@@ -276,13 +325,14 @@ impl TileTerms {
             let down = drop_over(g, rect.half);
             let variation = g.length() * h + quad;
             cull_upper = lesser(cull_upper, e_c + down + quad);
-            if e_c + variation < best_upper {
-                (best_upper, best) = (e_c + variation, self.ranges.len());
-            }
+            let index = self.ranges.len() as u32;
+            best = select(e_c + variation < best_upper, index, best);
+            best_upper = lesser(best_upper, e_c + variation);
             self.ranges.push((e_c, down, variation, g));
         }
         self.ranged = true;
         self.cutoff = cull_upper + slack;
+        let best = best as usize;
         let Some(&(e_c, _, variation, _)) = self.ranges.get(best) else {
             return false;
         };
