@@ -35,26 +35,33 @@ async function page(wasm) {
   return p;
 }
 
-// One scenario on one build: median of RUNS grid evaluations.
+// Each run of a grid faster than this is a batch of grids lasting about this long, timed
+// together: a page's performance.now() counts in steps of 0.1 ms (it is coarsened where a
+// page is not cross-origin isolated), which is 3% of Table 1.
+const BATCH_MS = 20;
+
+// One scenario on one build: median of RUNS runs (each the mean of its batch).
 async function time(p, s, tolerance) {
   let [nu, nv] = s.grid;
   if (tolerance === 0) while (nu * nv * s.n > EXACT_PAIRS_LIMIT) [nu, nv] = [nu / 2, nv / 2];
-  return p.evaluate(async ({ s, nu, nv, tolerance, runs, warmup }) => {
+  return p.evaluate(async ({ s, nu, nv, tolerance, runs, warmup, batchMs }) => {
     const { Surface } = window.raglines;
     const surface = new Surface({ p0: s.p0, p1: s.p1, uv0: s.uv0, uv1: s.uv1 }, { topology: s.topology, sigma: s.sigma, tolerance });
     const first = surface.evaluateGrid(nu, nv);
     const warm = performance.now();
-    while (performance.now() - warm < warmup) surface.evaluateGrid(nu, nv);
+    let warmRuns = 0;
+    for (; performance.now() - warm < warmup; warmRuns++) surface.evaluateGrid(nu, nv);
+    const batch = Math.max(1, Math.ceil((batchMs * warmRuns) / (performance.now() - warm)));
     const times = [];
     for (let k = 0; k < runs; k++) {
       const t0 = performance.now();
-      surface.evaluateGrid(nu, nv);
-      times.push(performance.now() - t0);
+      for (let b = 0; b < batch; b++) surface.evaluateGrid(nu, nv);
+      times.push((performance.now() - t0) / batch);
     }
     surface.free();
     times.sort((a, b) => a - b);
-    return { ms: times[Math.floor(runs / 2)], pairs: first.pairs, grid: [nu, nv], simd: window.raglines.simd, relaxed: window.raglines.relaxedSimd };
-  }, { s, nu, nv, tolerance, runs: RUNS, warmup: WARMUP_MS });
+    return { ms: times[Math.floor(runs / 2)], batch, pairs: first.pairs, grid: [nu, nv], simd: window.raglines.simd, relaxed: window.raglines.relaxedSimd };
+  }, { s, nu, nv, tolerance, runs: RUNS, warmup: WARMUP_MS, batchMs: BATCH_MS });
 }
 
 const RELAXED = "raglines_relaxed_bg.wasm";
@@ -64,7 +71,7 @@ for (const [build, wasm, tolerance] of builds.filter(([b]) => (process.env.BENCH
   for (const s of scenarios) {
     const r = await time(p, s, tolerance);
     results.push({ scenario: s.name, n: s.n, sigma: s.sigma, build, threads: 1, ...r });
-    console.error(`${build} ${s.name} sigma=${s.sigma.toPrecision(3)}: ${r.ms.toFixed(2)} ms (${r.grid.join("x")}, simd=${r.simd}, relaxed=${r.relaxed})`);
+    console.error(`${build} ${s.name} sigma=${s.sigma.toPrecision(3)}: ${r.ms.toFixed(2)} ms (${r.grid.join("x")}, batches of ${r.batch}, simd=${r.simd}, relaxed=${r.relaxed})`);
   }
   await p.close();
 }

@@ -52,9 +52,17 @@ impl GridRows {
     }
 
     pub(crate) fn set(&mut self, vertex: usize, position: DVec3, normal: DVec3) {
+        self.set_f32(
+            vertex,
+            position.as_vec3().to_array(),
+            normal.as_vec3().to_array(),
+        );
+    }
+
+    pub(crate) fn set_f32(&mut self, vertex: usize, position: [f32; 3], normal: [f32; 3]) {
         let k = 3 * vertex;
-        self.positions[k..k + 3].copy_from_slice(&position.as_vec3().to_array());
-        self.normals[k..k + 3].copy_from_slice(&normal.as_vec3().to_array());
+        self.positions[k..k + 3].copy_from_slice(&position);
+        self.normals[k..k + 3].copy_from_slice(&normal);
     }
 }
 
@@ -90,8 +98,13 @@ pub fn resolution(argument: &'static str, value: f64, periodic: bool) -> Result<
 /// The sample coordinates along one axis of the unit domain: `i / (n - 1)` on an open axis
 /// (both ends included), `i / n` on a periodic one.
 pub fn axis(n: usize, periodic: bool) -> impl Iterator<Item = f64> + Clone {
+    (0..n).map(move |i| axis_value(i, n, periodic))
+}
+
+/// Sample `i` of [`axis`]`(n, periodic)`.
+pub fn axis_value(i: usize, n: usize, periodic: bool) -> f64 {
     let steps = if periodic { n } else { n - 1 } as f64;
-    (0..n).map(move |i| i as f64 / steps)
+    i as f64 / steps
 }
 
 /// Triangle indices of an `nu x nv` grid on `topology`, as documented on [`Mesh`].

@@ -125,13 +125,17 @@ impl HeightField {
         let nx = grid::resolution("nx", nx as f64, false)?;
         let ny = grid::resolution("ny", ny as f64, false)?;
         grid::check_rows(&rows, ny)?;
-        let xs = grid::axis(nx, false).map(|s| domain.x_min + s * (domain.x_max - domain.x_min));
-        let ys = grid::axis(ny, false).map(|t| domain.y_min + t * (domain.y_max - domain.y_min));
-        let stats = self
-            .surface
-            .for_each_grid_sample(xs, ys, rows, |i, j, x, y, sample| {
-                visit(j * nx + i, x, y, sample)
-            });
+        let x_at =
+            |i| domain.x_min + grid::axis_value(i, nx, false) * (domain.x_max - domain.x_min);
+        let y_at =
+            |j| domain.y_min + grid::axis_value(j, ny, false) * (domain.y_max - domain.y_min);
+        let start = rows.start;
+        let stats = self.surface.for_each_grid_sample(
+            (0..nx).map(x_at),
+            (0..ny).map(y_at),
+            rows,
+            |i, j, sample| visit(j * nx + i, x_at(i), y_at(start + j), sample),
+        );
         Ok(stats.pairs)
     }
 }

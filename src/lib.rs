@@ -53,6 +53,7 @@ mod terrain;
 pub mod tile_kernel;
 pub mod tiles;
 mod topology;
+pub mod visit;
 
 #[cfg(target_arch = "wasm32")]
 pub mod bindings;

@@ -41,6 +41,16 @@ mod imp {
         pub fn min(self, o: Self) -> Self {
             F32x4(f32x4_pmin(self.0, o.0))
         }
+        /// Lane-wise square root.
+        #[inline(always)]
+        pub fn sqrt(self) -> Self {
+            F32x4(f32x4_sqrt(self.0))
+        }
+        /// Lane-wise absolute value.
+        #[inline(always)]
+        pub fn abs(self) -> Self {
+            F32x4(f32x4_abs(self.0))
+        }
         /// `2^-n` for lanes holding `n + ROUNDER` with `n` an integer in [-127, 126], built
         /// in the exponent field from the integer in the low bits.
         #[inline(always)]
@@ -128,6 +138,16 @@ mod imp {
         #[inline(always)]
         pub fn min(self, o: Self) -> Self {
             self.map2(o, |a, b| if b < a { b } else { a })
+        }
+        /// Lane-wise square root.
+        #[inline(always)]
+        pub fn sqrt(self) -> Self {
+            F32x4(self.0.map(f32::sqrt))
+        }
+        /// Lane-wise absolute value.
+        #[inline(always)]
+        pub fn abs(self) -> Self {
+            F32x4(self.0.map(f32::abs))
         }
         /// `2^-n` for lanes holding `n + ROUNDER` with `n` an integer in [-127, 126], built
         /// in the exponent field (other lanes give some float, as wasm's integer ops would:

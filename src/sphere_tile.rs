@@ -198,8 +198,8 @@ impl SphereTileTerms {
             let samples = sum_in_chunks(&self.terms, self.reference_value, |terms| {
                 sum(terms, &lanes)
             });
-            for (k, sample) in samples.into_iter().take(chunk.len()).enumerate() {
-                visit(start + k, sample);
+            for k in 0..chunk.len() {
+                visit(start + k, samples.sample(k));
             }
         }
     }

@@ -8,6 +8,7 @@ use crate::lines::check_finite_at;
 use crate::points::cells;
 use crate::sphere::{SphereKernel, SphereScratch};
 use crate::tiles::{self, Kernel, Scratch};
+use crate::visit::{FourSamples, GridVisit};
 use crate::{DistanceReport, Error, LineSet, Sample, Smoothness, Topology};
 use core::mem::take;
 use core::ops::Range;
@@ -304,24 +305,22 @@ impl Surface {
         let mut out = GridRows::zeroed(nu * rows.len());
         let us = grid::axis(nu, topology.periodic_u());
         let vs = grid::axis(nv, topology.periodic_v());
-        let stats = self.for_each_grid_sample(us, vs, rows, |i, j, _, _, sample| {
-            out.set(j * nu + i, sample.position, sample.normal())
-        });
+        let stats = self.for_each_grid_sample(us, vs, rows, RowsWriter { out: &mut out, nu });
         out.pairs = stats.pairs;
         Ok(out)
     }
 
     /// Evaluates the grid `us x vs[rows]` tile by tile, with this surface's tolerance and
-    /// kernel and its reused buffers, calling `visit(i, j, u, v, sample)` (`j` counted from
+    /// kernel and its reused buffers, giving `visit` sample `(i, j)` (`j` counted from
     /// `rows.start`).
     pub(crate) fn for_each_grid_sample(
         &self,
         us: impl Iterator<Item = f64>,
         vs: impl Iterator<Item = f64>,
         rows: Range<usize>,
-        mut visit: impl FnMut(usize, usize, f64, f64, Sample),
+        mut visit: impl GridVisit,
     ) -> tiles::Stats {
-        let evaluate = |buffers: &mut Buffers| {
+        let evaluate = move |buffers: &mut Buffers| {
             let (mut axis_u, mut axis_v) = take(&mut buffers.flat.axes);
             axis_u.clear();
             axis_u.extend(us);
@@ -329,7 +328,6 @@ impl Surface {
             axis_v.extend(vs);
             let band = &axis_v[rows];
             let (tolerance, kernel) = (self.tolerance, self.kernel);
-            let mut visit = |i, j, s| visit(i, j, axis_u[i], band[j], s);
             let stats = match &self.prepared {
                 Evaluator::Flat(prepared) => tiles::for_each_sample_with(
                     &mut buffers.flat,
@@ -338,7 +336,7 @@ impl Surface {
                     band,
                     tolerance,
                     kernel,
-                    &mut visit,
+                    visit,
                 ),
                 Evaluator::Sphere(sphere) => sphere.for_each_sample(
                     &mut buffers.sphere,
@@ -346,7 +344,7 @@ impl Surface {
                     band,
                     tolerance,
                     kernel,
-                    &mut visit,
+                    |i, j, s| visit.sample(i, j, s),
                 ),
             };
             buffers.flat.axes = (axis_u, axis_v);
@@ -356,6 +354,26 @@ impl Surface {
         match self.scratch.try_lock() {
             Ok(mut buffers) => evaluate(&mut buffers),
             Err(_) => evaluate(&mut Buffers::default()),
+        }
+    }
+}
+
+/// Writes a grid's samples into rows of a mesh; four at a time, it forms the float32 kernel's
+/// normals in its vector lanes.
+struct RowsWriter<'a> {
+    out: &'a mut GridRows,
+    nu: usize,
+}
+
+impl GridVisit for RowsWriter<'_> {
+    fn sample(&mut self, i: usize, j: usize, sample: Sample) {
+        self.out
+            .set(j * self.nu + i, sample.position, sample.normal());
+    }
+
+    fn four(&mut self, at: &[(usize, usize)], samples: &FourSamples) {
+        for (&(i, j), (position, normal)) in at.iter().zip(samples.positions_normals()) {
+            self.out.set_f32(j * self.nu + i, position, normal);
         }
     }
 }

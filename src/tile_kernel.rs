@@ -13,6 +13,7 @@ use crate::culling::{greater, lesser, select, Rect};
 use crate::images::{for_each_image, nearest_offset};
 use crate::kernel::{Prepared, PreparedLine};
 use crate::simd::F32x4;
+use crate::visit::{FourSamples, GridVisit};
 use crate::{Sample, Topology};
 use core::f64::consts::LOG2_E;
 use core::mem::take;
@@ -390,16 +391,16 @@ impl TileTerms {
         self.terms.len()
     }
 
-    /// Evaluates the samples `(us[i], vs[j])` of the tile and calls `visit(i, j, sample)`.
-    /// The samples go four to a vector in row-major order across rows, so that a 2 x 2 tile
-    /// fills one vector.
+    /// Evaluates the samples `(us[i], vs[j])` of the tile and gives them to `visit` as
+    /// samples `(i0 + i, j0 + j)`, four at a time. The samples go four to a vector in
+    /// row-major order across rows, so that a 2 x 2 tile fills one vector.
     pub fn evaluate(
         &self,
         us: &[f64],
         vs: &[f64],
         i0: usize,
         j0: usize,
-        mut visit: impl FnMut(usize, usize, Sample),
+        visit: &mut impl GridVisit,
     ) {
         let (width, count) = (us.len(), us.len() * vs.len());
         let next = |(i, j): (usize, usize)| {
@@ -424,14 +425,13 @@ impl TileTerms {
             let du = F32x4::from_array(lanes.map(|(i, _)| (us[i] - self.center.x) as f32));
             let dv = F32x4::from_array(lanes.map(|(_, j)| (vs[j] - self.center.y) as f32));
             let samples = self.sum(du, dv);
-            for (&(i, j), sample) in lanes.iter().zip(samples).take(count - start) {
-                visit(i0 + i, j0 + j, sample);
-            }
+            let at = lanes.map(|(i, j)| (i0 + i, j0 + j));
+            visit.four(&at[..(count - start).min(4)], &samples);
         }
     }
 
     /// The four samples at offsets `(du, dv)` from the centre.
-    fn sum(&self, du: F32x4, dv: F32x4) -> [Sample; 4] {
+    fn sum(&self, du: F32x4, dv: F32x4) -> FourSamples {
         sum_in_chunks(&self.terms, self.reference_value, |chunk| {
             Partial::sum(chunk, du, dv)
         })
@@ -445,7 +445,7 @@ pub(crate) fn sum_in_chunks<T>(
     terms: &[T],
     reference: DVec3,
     partial: impl Fn(&[T]) -> Partial,
-) -> [Sample; 4] {
+) -> FourSamples {
     if terms.len() <= FLUSH_TERMS {
         return partial(terms).finish(reference);
     }
@@ -484,24 +484,19 @@ impl Partial {
     /// exponents', see [`GUARD`]) already holds; values are relative to `reference`, so the
     /// quotient rule's two parts do not cancel from large magnitudes.
     #[inline(always)]
-    fn finish(&self, reference: DVec3) -> [Sample; 4] {
+    fn finish(&self, reference: DVec3) -> FourSamples {
         let inverse = F32x4::splat(1.0) / self.weight;
-        let relative = self.value.map(|x| x * inverse);
+        let position = self.value.map(|x| x * inverse);
         let scale = inverse * F32x4::splat(core::f32::consts::LN_2);
         let derivative = |axis: usize| {
-            [0, 1, 2].map(|c| {
-                ((self.value_grad[axis][c] + relative[c] * self.grad[axis]) * scale).to_array()
-            })
+            [0, 1, 2].map(|c| (self.value_grad[axis][c] + position[c] * self.grad[axis]) * scale)
         };
-        let (relative, du, dv) = (relative.map(F32x4::to_array), derivative(0), derivative(1));
-        let lane = |x: &[[f32; 4]; 3], k: usize| {
-            DVec3::new(x[0][k].into(), x[1][k].into(), x[2][k].into())
-        };
-        [0, 1, 2, 3].map(|k| Sample {
-            position: reference + lane(&relative, k),
-            du: lane(&du, k),
-            dv: lane(&dv, k),
-        })
+        FourSamples::Lanes {
+            reference,
+            position,
+            du: derivative(0),
+            dv: derivative(1),
+        }
     }
 
     /// Adds one term: weight `w`, the exponent's derivatives `(eu, ev)`, the value, and the
@@ -593,8 +588,8 @@ impl Totals {
     }
 
     /// The samples: the sums' ratios, with the derivatives back from units of ln 2.
-    fn finish(&self, reference: DVec3) -> [Sample; 4] {
-        [0, 1, 2, 3].map(|k| {
+    fn finish(&self, reference: DVec3) -> FourSamples {
+        FourSamples::Samples([0, 1, 2, 3].map(|k| {
             let w = self.weight[k];
             let relative = self.value[k] / w;
             let scale = 1.0 / (w * LOG2_E);
@@ -603,6 +598,6 @@ impl Totals {
                 du: (self.value_grad[0][k] + relative * self.grad[k].x) * scale,
                 dv: (self.value_grad[1][k] + relative * self.grad[k].y) * scale,
             }
-        })
+        }))
     }
 }

@@ -10,7 +10,7 @@
 use crate::culling::{cull, greater, lesser, slack, Rect};
 use crate::kernel::Prepared;
 use crate::tile_kernel::TileTerms;
-use crate::Sample;
+use crate::visit::GridVisit;
 use core::mem::take;
 use core::ops::Range;
 use glam::DVec2;
@@ -69,7 +69,7 @@ pub struct Scratch {
 }
 
 /// Evaluates the grid `us x vs` (sample `(i, j)` at `(us[i], vs[j])`) and calls
-/// `visit(i, j, sample)` once per sample, in tile order. `tolerance` is the relative weight
+/// `visit` each sample `(i, j)` once, in tile order. `tolerance` is the relative weight
 /// culling may drop (see [`crate::culling`]); 0 sums every line at every sample in float64.
 pub fn for_each_sample(
     prepared: &Prepared,
@@ -77,7 +77,7 @@ pub fn for_each_sample(
     vs: &[f64],
     tolerance: f64,
     kernel: Kernel,
-    visit: impl FnMut(usize, usize, Sample),
+    visit: impl GridVisit,
 ) -> Stats {
     for_each_sample_with(
         &mut Scratch::default(),
@@ -98,12 +98,12 @@ pub fn for_each_sample_with(
     vs: &[f64],
     tolerance: f64,
     kernel: Kernel,
-    mut visit: impl FnMut(usize, usize, Sample),
+    mut visit: impl GridVisit,
 ) -> Stats {
     if tolerance <= 0.0 {
         for (j, &v) in vs.iter().enumerate() {
             for (i, &u) in us.iter().enumerate() {
-                visit(i, j, prepared.evaluate(DVec2::new(u, v)));
+                visit.sample(i, j, prepared.evaluate(DVec2::new(u, v)));
             }
         }
         let pairs = (us.len() * vs.len() * prepared.len()) as u64;
@@ -220,7 +220,7 @@ impl Walk<'_> {
         is: &Range<usize>,
         js: &Range<usize>,
         lines: usize,
-        visit: &mut impl FnMut(usize, usize, Sample),
+        visit: &mut impl GridVisit,
     ) {
         self.stats.tiles_f32 += 1;
         self.stats.pairs += (is.len() * js.len() * lines) as u64;
@@ -237,7 +237,7 @@ impl Walk<'_> {
         js: Range<usize>,
         candidates: &[u32],
         level: usize,
-        visit: &mut impl FnMut(usize, usize, Sample),
+        visit: &mut impl GridVisit,
     ) {
         let rect = self.rect(is.start, is.end, js.start, js.end);
         let samples = is.len() * js.len();
@@ -311,7 +311,7 @@ impl Walk<'_> {
             for j in js.clone() {
                 for i in is.clone() {
                     let q = DVec2::new(self.us[i], self.vs[j]);
-                    visit(i, j, self.prepared.evaluate_subset(q, &kept));
+                    visit.sample(i, j, self.prepared.evaluate_subset(q, &kept));
                 }
             }
         }

@@ -142,7 +142,7 @@ tests! {
         let prepared = Prepared::new(&lines, Smoothness::new(0.005).unwrap());
         let axis: Vec<f64> = grid::axis(192, false).collect();
         let mut count = 0;
-        let pairs = tiles::for_each_sample(&prepared, &axis, &axis, 1e-9, tiles::Kernel::Auto, |_, _, s| {
+        let pairs = tiles::for_each_sample(&prepared, &axis, &axis, 1e-9, tiles::Kernel::Auto, |_, _, s: raglines::Sample| {
             assert!(s.position.is_finite());
             count += 1;
         })

@@ -8,6 +8,7 @@ use glam::{DVec2, DVec3};
 use raglines::kernel::Prepared;
 use raglines::simd::{F32x4, EXP2_FLUSH};
 use raglines::tiles::{self, Kernel};
+use raglines::visit::FourSamples;
 use raglines::{grid, reference, Smoothness, Topology};
 
 #[cfg(target_arch = "wasm32")]
@@ -58,7 +59,7 @@ tests! {
             let vs: Vec<f64> = grid::axis(nv, topology.periodic_v()).collect();
             let diag = lines.diagonal();
             let mut worst = (0.0f64, 0.0f64);
-            let stats = tiles::for_each_sample(&prepared, &us, &vs, raglines::DEFAULT_TOLERANCE, Kernel::Auto, |i, j, s| {
+            let stats = tiles::for_each_sample(&prepared, &us, &vs, raglines::DEFAULT_TOLERANCE, Kernel::Auto, |i, j, s: raglines::Sample| {
                 let exact = reference::evaluate(&lines, smoothness, DVec2::new(us[i], vs[j]));
                 // The float32 results as the package stores them.
                 let p = s.position.as_vec3().as_dvec3();
@@ -83,10 +84,54 @@ tests! {
         let f = fixture("table1");
         let prepared = Prepared::new(&f.lines, Smoothness::new(1e-3).unwrap());
         let axis: Vec<f64> = grid::axis(64, false).collect();
-        let stats = tiles::for_each_sample(&prepared, &axis, &axis, 1e-9, Kernel::Auto, |_, _, s| assert!(s.position.is_finite()));
+        let stats = tiles::for_each_sample(&prepared, &axis, &axis, 1e-9, Kernel::Auto, |_, _, s: raglines::Sample| assert!(s.position.is_finite()));
         assert_eq!(stats.tiles_f32, 0);
         // Each 8 x 8 tile was split twice, down to 2 x 2, before giving up on float32.
         assert_eq!(stats.tiles_f64, 32 * 32);
         let _ = DVec3::ZERO;
+    }
+
+    fn lane_normals_match_float64_normals_of_the_same_derivatives() {
+        // Random derivatives over 60 orders of magnitude, where float32 products of the raw
+        // components would overflow or underflow, against the float64 normal of the same
+        // (float32) numbers; then the degenerate cases.
+        let mut rng = Rng::new(17);
+        let component = |rng: &mut Rng| ((rng.unit() - 0.5) * 2.0) as f32;
+        let mut worst: f64 = 0.0;
+        for round in 0..2000 {
+            let scale = |rng: &mut Rng| 10f32.powf((rng.unit() as f32 - 0.5) * 60.0);
+            let (su, sv) = (scale(&mut rng), scale(&mut rng));
+            let lanes = |s: f32, rng: &mut Rng| {
+                [0, 1, 2].map(|_| F32x4::from_array([0, 1, 2, 3].map(|_| s * component(rng))))
+            };
+            let (du, dv) = (lanes(su, &mut rng), lanes(sv, &mut rng));
+            let position = lanes(1.0, &mut rng);
+            let reference = DVec3::new(3.0, -2.0, 0.5) * round as f64;
+            let four = FourSamples::Lanes { reference, position, du, dv };
+            for (k, (p, n)) in four.positions_normals().into_iter().enumerate() {
+                let sample = four.sample(k);
+                assert_eq!(p, sample.position.as_vec3().to_array(), "the position is the float64 sum's");
+                let exact = sample.normal();
+                let n = DVec3::new(n[0].into(), n[1].into(), n[2].into());
+                let sine = sample.du.normalize().cross(sample.dv.normalize()).length();
+                // (The float64 rule also drops normals of derivatives whose lengths differ by
+                // more than about 1e10, relative to the larger; the lanes scale each first.)
+                if sine > 1e-3 && exact != DVec3::ZERO {
+                    let angle = angle_degrees(n, exact);
+                    assert!(angle < 1e-3 && (n.length() - 1.0).abs() < 1e-6, "du {} dv {}: {angle} degrees", sample.du, sample.dv);
+                    worst = worst.max(angle);
+                }
+            }
+        }
+        eprintln!("worst lane normal: {worst:e} degrees");
+        // A zero derivative, and derivatives exactly parallel: no normal, as in float64.
+        let v = |x: [f32; 3]| x.map(F32x4::splat);
+        for (du, dv) in [([0.0; 3], [1.0, 2.0, 3.0]), ([1.0, 2.0, 3.0], [-2.0, -4.0, -6.0]), ([0.0; 3], [0.0; 3])] {
+            let four = FourSamples::Lanes { reference: DVec3::ZERO, position: v([0.0; 3]), du: v(du), dv: v(dv) };
+            assert_eq!(four.sample(0).normal(), DVec3::ZERO);
+            for (_, n) in four.positions_normals() {
+                assert_eq!(n, [0.0; 3], "du {du:?} dv {dv:?}");
+            }
+        }
     }
 }
