@@ -18,8 +18,9 @@ pub const MAX_RESOLUTION: usize = 4096;
 pub struct Mesh {
     /// `3 * nu * nv` coordinates.
     pub positions: Vec<f32>,
-    /// `3 * nu * nv` unit normal components; `(0, 0, 0)` where the normal is undefined
-    /// (see [`Sample::normal`](crate::Sample::normal)).
+    /// `3 * nu * nv` unit normal components; `(0, 0, 0)` where the normal is undefined (see
+    /// [`Sample::normal`](crate::Sample::normal); where the float32 kernel finished the
+    /// samples, [`FourSamples::positions_normals`](crate::visit::FourSamples::positions_normals)).
     pub normals: Vec<f32>,
     /// Triangle vertex indices, 3 per triangle.
     pub indices: Vec<u32>,
@@ -101,7 +102,7 @@ pub fn axis(n: usize, periodic: bool) -> impl Iterator<Item = f64> + Clone {
     (0..n).map(move |i| axis_value(i, n, periodic))
 }
 
-/// Sample `i` of [`axis`]`(n, periodic)`.
+/// Sample `i` of [`axis`]`(n, periodic)`; `n` at least 2 (1 on a periodic axis).
 pub fn axis_value(i: usize, n: usize, periodic: bool) -> f64 {
     let steps = if periodic { n } else { n - 1 } as f64;
     i as f64 / steps

@@ -19,7 +19,9 @@ impl Sample {
     /// Degenerate case: where the cross product vanishes, the normal is `(0, 0, 0)`. It
     /// vanishes where the surface is locally ruled or flat in one direction, as it is along a
     /// line at small sigma (the paper's flat spots); "vanishes" means below `1e-10` of
-    /// `|dF/du|^2 + |dF/dv|^2`, where its direction is rounding noise.
+    /// `|dF/du|^2 + |dF/dv|^2`, where its direction is rounding noise. (Grids of the float32
+    /// kernel form their normals in its lanes, with a threshold for float32's rounding:
+    /// [`crate::visit::FourSamples::positions_normals`].)
     pub fn normal(&self) -> DVec3 {
         let n = self.du.cross(self.dv);
         let len = n.length();

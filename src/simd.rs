@@ -54,7 +54,7 @@ mod imp {
         /// `2^-n` for lanes holding `n + ROUNDER` with `n` an integer in [-127, 126], built
         /// in the exponent field from the integer in the low bits.
         #[inline(always)]
-        pub fn pow2i_neg_rounded(self) -> Self {
+        pub(crate) fn pow2i_neg_rounded(self) -> Self {
             let bias = i32x4_splat(127 + super::ROUNDER.to_bits() as i32);
             F32x4(i32x4_shl(i32x4_sub(bias, self.0), 23))
         }
@@ -153,7 +153,7 @@ mod imp {
         /// in the exponent field (other lanes give some float, as wasm's integer ops would:
         /// they wrap).
         #[inline(always)]
-        pub fn pow2i_neg_rounded(self) -> Self {
+        pub(crate) fn pow2i_neg_rounded(self) -> Self {
             let bias = 127i32.wrapping_add(super::ROUNDER.to_bits() as i32);
             F32x4(self.0.map(|t| {
                 f32::from_bits(bias.wrapping_sub(t.to_bits() as i32).wrapping_shl(23) as u32)

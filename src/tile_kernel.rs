@@ -226,21 +226,18 @@ impl TileTerms {
         for &i in kept {
             let line = prepared.line(i as usize);
             let r0 = nearest_offset(topology, rect.center, line.mid);
-            if topology == Topology::Plane {
-                ok &= add(i as usize, r0);
-            } else {
-                // Over the tile an image's exponent drops at most |g| h + lambda h^2 / 2 with
-                // |g| <= sqrt(2 lambda E), that is k sqrt(2 E) + k^2 / 2 for h = k sigma; so
-                // images whose unshifted exponent at the centre exceeds y = C + k sqrt(2 C) +
-                // 2.5 k^2, C = cutoff + ln W, stay above the cutoff everywhere
-                // (y - k sqrt(2 y) - k^2 / 2 >= C, as sqrt(2 y) <= sqrt(2 C) + 2 k).
-                let form = line.form;
-                let c = greater(cutoff + line.ln_weight, 0.0);
-                let y = c + k * (2.0 * c).sqrt() + 2.5 * k * k;
-                for_each_image(topology, &form, r0, greater(y - form.at(r0), 0.0), |x| {
-                    ok &= add(i as usize, x)
-                });
-            }
+            // (The plane went to `build_plane` above.) Over the tile an image's exponent
+            // drops at most |g| h + lambda h^2 / 2 with |g| <= sqrt(2 lambda E), that is
+            // k sqrt(2 E) + k^2 / 2 for h = k sigma; so images whose unshifted exponent at the
+            // centre exceeds y = C + k sqrt(2 C) + 2.5 k^2, C = cutoff + ln W, stay above the
+            // cutoff everywhere (y - k sqrt(2 y) - k^2 / 2 >= C, as sqrt(2 y) <= sqrt(2 C) +
+            // 2 k).
+            let form = line.form;
+            let c = greater(cutoff + line.ln_weight, 0.0);
+            let y = c + k * (2.0 * c).sqrt() + 2.5 * k * k;
+            for_each_image(topology, &form, r0, greater(y - form.at(r0), 0.0), |x| {
+                ok &= add(i as usize, x)
+            });
             if !ok {
                 return false;
             }

@@ -54,12 +54,14 @@ impl FourSamples {
         }
     }
 
-    /// The positions and unit normals of the four samples, in float32, as
-    /// [`Sample::normal`] defines them (`(0, 0, 0)` where the cross product vanishes). The
-    /// lanes' normals are formed in float32 vectors, from derivatives the float32 sums
-    /// already rounded: each derivative is first scaled to a largest component of 1, which
-    /// turns no normal and keeps the products in range, and "vanishes" means below
-    /// [`LANE_DEGENERATE`] of the scale, where float32's own rounding would set the direction.
+    /// The positions and unit normals of the four samples, in float32, `(0, 0, 0)` where
+    /// the cross product vanishes or is not finite. [`FourSamples::Samples`] follow
+    /// [`Sample::normal`]. The lanes' normals are formed in float32 vectors, from derivatives
+    /// the float32 sums already rounded: each derivative is first scaled to a largest
+    /// component of 1, which turns no normal and keeps the products in range, and "vanishes"
+    /// means below [`LANE_DEGENERATE`] of the scale, where float32's own rounding would set
+    /// the direction (a sine below about 1e-6; the float64 rule keeps them down to about
+    /// 1e-10, and drops them where the two derivatives' lengths differ by more than 1e10).
     #[inline(always)]
     pub fn positions_normals(&self) -> [([f32; 3], [f32; 3]); 4] {
         match self {
@@ -86,10 +88,11 @@ impl FourSamples {
                 };
                 let length = dot(&n, &n).sqrt();
                 let scale = dot(&a, &a) + dot(&b, &b);
-                // 1 / length where the length is above its threshold, else 0.
+                // The unit normal where the length is above its threshold, else 0: masked
+                // after the division, so that a NaN (from a non-finite derivative) goes too.
                 let threshold = scale * F32x4::splat(LANE_DEGENERATE);
-                let inverse = (F32x4::splat(1.0) / length).keep_where_lt(threshold, length);
-                let normal = n.map(|c| (c * inverse).to_array());
+                let inverse = F32x4::splat(1.0) / length;
+                let normal = n.map(|c| (c * inverse).keep_where_lt(threshold, length).to_array());
                 let relative = position.map(F32x4::to_array);
                 core::array::from_fn(|k| {
                     let p = *reference

@@ -8,11 +8,30 @@ use glam::{DVec2, DVec3};
 use raglines::kernel::Prepared;
 use raglines::simd::{F32x4, EXP2_FLUSH};
 use raglines::tiles::{self, Kernel};
-use raglines::visit::FourSamples;
-use raglines::{grid, reference, Smoothness, Topology};
+use raglines::visit::{FourSamples, GridVisit};
+use raglines::{grid, reference, Sample, Smoothness, Topology};
 
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+
+/// The float32 results as the package stores them (the mesh writer's way: four lanes at a
+/// time where the float32 kernel finished them), given to a check of `(i, j, position,
+/// normal)`.
+struct Stored<'a>(&'a mut dyn FnMut(usize, usize, DVec3, DVec3));
+
+impl GridVisit for Stored<'_> {
+    fn sample(&mut self, i: usize, j: usize, s: Sample) {
+        let stored = |x: DVec3| x.as_vec3().as_dvec3();
+        (self.0)(i, j, stored(s.position), stored(s.normal()));
+    }
+
+    fn four(&mut self, at: &[(usize, usize)], samples: &FourSamples) {
+        let wide = |x: [f32; 3]| DVec3::new(x[0].into(), x[1].into(), x[2].into());
+        for (&(i, j), (p, n)) in at.iter().zip(samples.positions_normals()) {
+            (self.0)(i, j, wide(p), wide(n));
+        }
+    }
+}
 
 tests! {
     fn exp2_neg_has_relative_error_below_2e_7_and_no_denormals() {
@@ -59,19 +78,19 @@ tests! {
             let vs: Vec<f64> = grid::axis(nv, topology.periodic_v()).collect();
             let diag = lines.diagonal();
             let mut worst = (0.0f64, 0.0f64);
-            let stats = tiles::for_each_sample(&prepared, &us, &vs, raglines::DEFAULT_TOLERANCE, Kernel::Auto, |i, j, s: raglines::Sample| {
+            let mut check = |i: usize, j: usize, p: DVec3, n: DVec3| {
                 let exact = reference::evaluate(&lines, smoothness, DVec2::new(us[i], vs[j]));
-                // The float32 results as the package stores them.
-                let p = s.position.as_vec3().as_dvec3();
                 let label = format!("{topology:?} sigma={sigma} ({i}, {j})");
                 assert_close3(&label, p, exact.position, 1e-5 * diag);
                 worst.0 = worst.0.max((p - exact.position).length() / diag);
                 if normal_is_defined(&exact, diag) {
-                    let angle = angle_degrees(s.normal().as_vec3().as_dvec3(), exact.normal());
+                    let angle = angle_degrees(n, exact.normal());
                     assert!(angle < 0.1, "{label}: normal off by {angle} degrees");
                     worst.1 = worst.1.max(angle);
                 }
-            });
+            };
+            let stats = tiles::for_each_sample(&prepared, &us, &vs, raglines::DEFAULT_TOLERANCE, Kernel::Auto, Stored(&mut check));
+            eprintln!("{topology:?} sigma={sigma}: worst position {:e} of the diagonal, normal {:e} degrees", worst.0, worst.1);
             let tiles = stats.tiles_f32 + stats.tiles_f64;
             assert!(stats.tiles_f32 * 10 >= tiles * 9, "{topology:?} sigma={sigma}: only {} of {tiles} tiles in float32", stats.tiles_f32);
             assert!(worst.0 < 1e-5 && worst.1 < 0.1, "{worst:?}");
@@ -124,6 +143,23 @@ tests! {
             }
         }
         eprintln!("worst lane normal: {worst:e} degrees");
+        // Nearly parallel: a sine of 1e-4 keeps its normal, 1e-8 is float32 noise and has none.
+        for (sine, defined) in [(1e-4f32, true), (1e-8, false)] {
+            let (du, dv) = ([1.0f32, 0.0, 0.0], [1.0f32, sine, 0.0]);
+            let v = |x: [f32; 3]| x.map(F32x4::splat);
+            let four = FourSamples::Lanes { reference: DVec3::ZERO, position: v([0.0; 3]), du: v(du), dv: v(dv) };
+            let [(_, n), ..] = four.positions_normals();
+            let want = if defined { 1.0 } else { 0.0 };
+            assert!(n[0] == 0.0 && n[1] == 0.0 && (n[2] - want).abs() < 1e-6, "sine {sine}: {n:?}");
+        }
+        // Non-finite derivatives: no normal, never a NaN.
+        for bad in [f32::INFINITY, f32::NAN] {
+            let v = |x: [f32; 3]| x.map(F32x4::splat);
+            let four = FourSamples::Lanes { reference: DVec3::ZERO, position: v([0.0; 3]), du: v([bad, 1.0, 0.0]), dv: v([0.0, 1.0, 2.0]) };
+            for (_, n) in four.positions_normals() {
+                assert_eq!(n, [0.0; 3], "du with {bad}");
+            }
+        }
         // A zero derivative, and derivatives exactly parallel: no normal, as in float64.
         let v = |x: [f32; 3]| x.map(F32x4::splat);
         for (du, dv) in [([0.0; 3], [1.0, 2.0, 3.0]), ([1.0, 2.0, 3.0], [-2.0, -4.0, -6.0]), ([0.0; 3], [0.0; 3])] {

@@ -21,7 +21,7 @@ export class Requests {
     const pending = this.#pending.get(id);
     if (!pending) return;
     this.#pending.delete(id);
-    if (error) pending.reject(new Error(error));
+    if (error !== undefined) pending.reject(new Error(error || "the worker failed without a message"));
     else pending.resolve(result);
   }
 
