@@ -148,9 +148,9 @@ pub struct TileTerms {
     /// that can go down over the tile ([`drop_over`]), the variation the float32 guard uses,
     /// and its gradient there.
     ranges: Vec<(f64, f64, f64, DVec2)>,
-    /// Per line of a [`TileTerms::build`] on the plane that can matter on the tile: the line,
-    /// its offset to the centre, its exponent's gradient there, and the exponent.
-    plane_ranges: Vec<(u32, DVec2, DVec2, f64)>,
+    /// Per image of a line that can matter on the tile of a [`TileTerms::build`]: the line,
+    /// the image's offset to the centre, its exponent's gradient there, and the exponent.
+    images: Vec<(u32, DVec2, DVec2, f64)>,
     /// Whether `ranges` holds every candidate of the last `build_culling`.
     ranged: bool,
     /// That build's cutoff.
@@ -205,85 +205,54 @@ impl TileTerms {
         let reference = best.mid_point
             + best.slope * nearest_offset(topology, rect.center, best.mid).dot(best.dir);
         self.reference_value = reference;
-        if topology == Topology::Plane {
-            return self.build_plane(prepared, kept, rect, best_upper, cutoff);
-        }
-        let terms = &mut self.terms;
-        // Adds the term of line i's image at offset x if it can matter; false if float32 is
-        // too coarse for it.
-        let mut add = |i: usize, x: DVec2| {
-            let line = prepared.line(i);
+        // Two passes: every image that can matter through the guard, then the terms. Most
+        // tiles refused at small sigma fail the guard for some line other than the best
+        // (three in four of the 4 x 4 tiles at sigma 0.005, after six terms on average), and
+        // so build nothing before they are refused.
+        let quad = 0.5 * lambda * h * h;
+        let mut images = take(&mut self.images);
+        images.clear();
+        // Keeps line i's image at offset x if it can matter; false if float32 is too coarse
+        // for it.
+        let mut keep = |i: u32, x: DVec2| {
+            let line = prepared.line(i as usize);
             let g = line.form.gradient(x);
             let e_c = line.form.at(x) - line.ln_weight;
             if e_c - drop_over(g, rect.half) > cutoff {
                 return true;
             }
-            let variation = g.length() * h + 0.5 * lambda * h * h;
-            terms.push(Term::new(prepared, i, (x, g), e_c - best_upper, reference));
-            !too_coarse(e_c, variation, best_upper)
+            images.push((i, x, g, e_c));
+            !too_coarse(e_c, g.length() * h + quad, best_upper)
         };
         let mut ok = true;
         for &i in kept {
             let line = prepared.line(i as usize);
             let r0 = nearest_offset(topology, rect.center, line.mid);
-            // (The plane went to `build_plane` above.) Over the tile an image's exponent
-            // drops at most |g| h + lambda h^2 / 2 with |g| <= sqrt(2 lambda E), that is
-            // k sqrt(2 E) + k^2 / 2 for h = k sigma; so images whose unshifted exponent at the
-            // centre exceeds y = C + k sqrt(2 C) + 2.5 k^2, C = cutoff + ln W, stay above the
-            // cutoff everywhere (y - k sqrt(2 y) - k^2 / 2 >= C, as sqrt(2 y) <= sqrt(2 C) +
-            // 2 k).
-            let form = line.form;
-            let c = greater(cutoff + line.ln_weight, 0.0);
-            let y = c + k * (2.0 * c).sqrt() + 2.5 * k * k;
-            for_each_image(topology, &form, r0, greater(y - form.at(r0), 0.0), |x| {
-                ok &= add(i as usize, x)
-            });
+            if topology == Topology::Plane {
+                ok = keep(i, r0);
+            } else {
+                // Over the tile an image's exponent drops at most |g| h + lambda h^2 / 2 with
+                // |g| <= sqrt(2 lambda E), that is k sqrt(2 E) + k^2 / 2 for h = k sigma; so
+                // images whose unshifted exponent at the centre exceeds y = C + k sqrt(2 C) +
+                // 2.5 k^2, C = cutoff + ln W, stay above the cutoff everywhere
+                // (y - k sqrt(2 y) - k^2 / 2 >= C, as sqrt(2 y) <= sqrt(2 C) + 2 k).
+                let form = line.form;
+                let c = greater(cutoff + line.ln_weight, 0.0);
+                let y = c + k * (2.0 * c).sqrt() + 2.5 * k * k;
+                for_each_image(topology, &form, r0, greater(y - form.at(r0), 0.0), |x| {
+                    ok &= keep(i, x)
+                });
+            }
             if !ok {
-                return false;
-            }
-        }
-        !self.terms.is_empty()
-    }
-
-    /// The rest of [`TileTerms::build`] on the plane, in two passes: every line through the
-    /// guard, then the terms. Most tiles it refuses at small sigma fail the guard for some line
-    /// other than the best (three in four of the 4 x 4 tiles at sigma 0.005, after six terms
-    /// on average), and so build nothing before they are refused.
-    fn build_plane(
-        &mut self,
-        prepared: &Prepared,
-        kept: &[u32],
-        rect: &Rect,
-        best_upper: f64,
-        cutoff: f64,
-    ) -> bool {
-        let h = rect.half.length();
-        let quad = 0.5 * prepared.lambda() * h * h;
-        let mut ranges = take(&mut self.plane_ranges);
-        ranges.clear();
-        let mut ok = true;
-        for &i in kept {
-            let line = prepared.line(i as usize);
-            let x = rect.center - line.mid;
-            let g = line.form.gradient(x);
-            let e_c = line.form.at(x) - line.ln_weight;
-            if e_c - drop_over(g, rect.half) > cutoff {
-                continue;
-            }
-            if too_coarse(e_c, g.length() * h + quad, best_upper) {
-                ok = false;
                 break;
             }
-            ranges.push((i, x, g, e_c));
         }
-        self.terms.clear();
         if ok {
-            let reference = self.reference_value;
-            self.terms.extend(ranges.iter().map(|&(i, x, g, e_c)| {
+            self.terms.extend(images.iter().map(|&(i, x, g, e_c)| {
                 Term::new(prepared, i as usize, (x, g), e_c - best_upper, reference)
             }));
         }
-        self.plane_ranges = ranges;
+        self.images = images;
         ok && !self.terms.is_empty()
     }
 
