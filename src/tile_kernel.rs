@@ -3,9 +3,10 @@
 //! formed in float64 per tile.
 //!
 //! Float32 is only used where it is exact enough: [`TileTerms::build`] refuses a tile (and the
-//! caller falls back to the float64 kernel) unless every term that can matter varies little
-//! across it, so that the rounding of `a0 + g . d + d^T Q d / 2` stays below about 1e-6 in the
-//! exponent: a relative error of 1e-6 in each weight. Values are summed relative to the value
+//! caller splits it, or falls back to the float64 kernel) unless every term that can matter
+//! varies little across it (or, on a 4 x 4 tile, across the quarter it is built for), so that
+//! the rounding of `a0 + g . d + d^T Q d / 2` stays below about 1e-6 in the exponent: a
+//! relative error of 1e-6 in each weight. Values are summed relative to the value
 //! of the tile's best line, and partial sums go to float64 every [`FLUSH_TERMS`] terms, so the
 //! float32 sums stay short.
 
@@ -151,6 +152,17 @@ pub struct TileTerms {
     /// Per image of a line that can matter on the tile of a [`TileTerms::build`]: the line,
     /// the image's offset to the centre, its exponent's gradient there, and the exponent.
     images: Vec<(u32, DVec2, DVec2, f64)>,
+    /// The terms of the images float32 is too coarse for on the whole tile, built again at
+    /// the centre of each quarter of a 4 x 4 tile (see [`TileTerms::build`]), quarter after
+    /// quarter; `quarter_ends[q]` is where quarter `q`'s end.
+    quarter_terms: Vec<Term>,
+    quarter_ends: [usize; 4],
+    quarter_centers: [DVec2; 4],
+    /// Whether the last build was of a 4 x 4 tile with quarter terms.
+    quartered: bool,
+    /// The images float32 is too coarse for on the whole tile: the line and the image's
+    /// offset to the centre.
+    steep: Vec<(u32, DVec2)>,
     /// Whether `ranges` holds every candidate of the last `build_culling`.
     ranged: bool,
     /// That build's cutoff.
@@ -162,8 +174,16 @@ pub struct TileTerms {
 impl TileTerms {
     /// Builds the terms of the lines `kept` (as culled for `rect` with cutoff `best_upper +
     /// slack`, `best_line` the line with that best bound) and checks that float32 is exact
-    /// enough for them. Returns false (and the caller uses float64) when it is not. Reuses its
-    /// buffers.
+    /// enough for them. Returns false (and the caller splits the tile or uses float64) when
+    /// it is not. Reuses its buffers.
+    ///
+    /// `quarters`, for a tile of 4 x 4 samples, are the rectangles of its 2 x 2 quarters: the
+    /// images float32 is too coarse for over the whole tile (steep exponents where their
+    /// weight counts) are then built again at each quarter's centre, under the same guard
+    /// for the quarter's smaller size, and each quarter's vector sums the tile's terms and
+    /// its own. At small sigma most 4 x 4 tiles have a few such images among many that
+    /// vary little: this builds the many once instead of once per quarter. Shift and
+    /// reference value are the tile's, so the sums are what the tile's terms would be.
     pub fn build(
         &mut self,
         prepared: &Prepared,
@@ -171,8 +191,11 @@ impl TileTerms {
         rect: &Rect,
         (best_upper, best_line): (f64, u32),
         slack: f64,
+        quarters: Option<&[Rect; 4]>,
     ) -> bool {
         let topology = prepared.topology();
+        self.quartered = false;
+        self.quarter_terms.clear();
         let h = rect.half.length();
         // Tiles much wider than sigma vary too much for float32 anyway; the image budget
         // below is derived for h <= MAX_WIDTH sigma.
@@ -188,8 +211,13 @@ impl TileTerms {
             (e_c, variation)
         };
         // Fail fast: the line with the best bound is the likeliest to vary too much for
-        // float32, so it is checked before anything is built (the loop checks it again).
-        if let Some(line) = prepared.lines().get(best_line as usize) {
+        // float32, so it is checked before anything is built (the loop checks it again),
+        // unless quarters can take it.
+        if let Some(line) = prepared
+            .lines()
+            .get(best_line as usize)
+            .filter(|_| quarters.is_none())
+        {
             let (e_c, variation) = range(line, nearest_offset(topology, rect.center, line.mid));
             if too_coarse(e_c, variation, best_upper) {
                 return false;
@@ -211,9 +239,11 @@ impl TileTerms {
         // so build nothing before they are refused.
         let quad = 0.5 * lambda * h * h;
         let mut images = take(&mut self.images);
+        let mut steep = take(&mut self.steep);
         images.clear();
-        // Keeps line i's image at offset x if it can matter; false if float32 is too coarse
-        // for it.
+        steep.clear();
+        // Keeps line i's image at offset x if it can matter, apart if float32 is too coarse
+        // for it on the whole tile; false then, unless the tile has quarters.
         let mut keep = |i: u32, x: DVec2| {
             let line = prepared.line(i as usize);
             let g = line.form.gradient(x);
@@ -221,8 +251,12 @@ impl TileTerms {
             if e_c - drop_over(g, rect.half) > cutoff {
                 return true;
             }
-            images.push((i, x, g, e_c));
-            !too_coarse(e_c, g.length() * h + quad, best_upper)
+            if !too_coarse(e_c, g.length() * h + quad, best_upper) {
+                images.push((i, x, g, e_c));
+                return true;
+            }
+            steep.push((i, x));
+            quarters.is_some()
         };
         let mut ok = true;
         for &i in kept {
@@ -253,7 +287,63 @@ impl TileTerms {
             }));
         }
         self.images = images;
-        ok && !self.terms.is_empty()
+        if ok && !steep.is_empty() {
+            ok = quarters.is_some_and(|quarters| {
+                self.build_quarters(prepared, &steep, quarters, (best_upper, cutoff))
+            });
+        }
+        self.steep = steep;
+        // No terms, no weight; with quarters, the best line is in every quarter.
+        ok && !(self.terms.is_empty() && self.quarter_terms.is_empty())
+    }
+
+    /// The terms of the images `steep` (line, offset to the tile centre) for each quarter of
+    /// a 4 x 4 tile, at the quarter's centre, with the tile's shift and reference value;
+    /// false if float32 is too coarse for one of them even there.
+    fn build_quarters(
+        &mut self,
+        prepared: &Prepared,
+        steep: &[(u32, DVec2)],
+        quarters: &[Rect; 4],
+        (best_upper, cutoff): (f64, f64),
+    ) -> bool {
+        self.quarter_terms.clear();
+        let lambda = prepared.lambda();
+        for (q, quarter) in quarters.iter().enumerate() {
+            let h = quarter.half.length();
+            let quad = 0.5 * lambda * h * h;
+            let shift = quarter.center - self.center;
+            for &(i, x) in steep {
+                let line = prepared.line(i as usize);
+                let x = x + shift;
+                let g = line.form.gradient(x);
+                let e_c = line.form.at(x) - line.ln_weight;
+                if e_c - drop_over(g, quarter.half) > cutoff {
+                    continue;
+                }
+                if too_coarse(e_c, g.length() * h + quad, best_upper) {
+                    return false;
+                }
+                let term = Term::new(
+                    prepared,
+                    i as usize,
+                    (x, g),
+                    e_c - best_upper,
+                    self.reference_value,
+                );
+                self.quarter_terms.push(term);
+            }
+            self.quarter_ends[q] = self.quarter_terms.len();
+            self.quarter_centers[q] = quarter.center;
+        }
+        self.quartered = true;
+        true
+    }
+
+    /// The (sample, term) pairs an evaluation of the last build sums, if it built quarters.
+    pub(crate) fn quartered_pairs(&self) -> Option<u64> {
+        let pairs = 16 * self.terms.len() + 4 * self.quarter_terms.len();
+        self.quartered.then_some(pairs as u64)
     }
 
     /// [`TileTerms::build`] for a tile of the plane whose lines `candidates` were culled for a
@@ -273,6 +363,7 @@ impl TileTerms {
     ) -> bool {
         let h = rect.half.length();
         self.ranged = false;
+        self.quartered = false;
         if h / prepared.sigma() > MAX_WIDTH || prepared.topology() != Topology::Plane {
             return false;
         }
@@ -368,6 +459,9 @@ impl TileTerms {
         j0: usize,
         visit: &mut impl GridVisit,
     ) {
+        if self.quartered {
+            return self.evaluate_quarters(us, vs, i0, j0, visit);
+        }
         let (width, count) = (us.len(), us.len() * vs.len());
         let next = |(i, j): (usize, usize)| {
             if i + 1 < width {
@@ -393,6 +487,49 @@ impl TileTerms {
             let samples = self.sum(du, dv);
             let at = lanes.map(|(i, j)| (i0 + i, j0 + j));
             visit.four(&at[..(count - start).min(4)], &samples);
+        }
+    }
+
+    /// [`TileTerms::evaluate`] for a 4 x 4 tile with quarter terms: a vector per quarter,
+    /// summing the tile's terms and then the quarter's.
+    fn evaluate_quarters(
+        &self,
+        us: &[f64],
+        vs: &[f64],
+        i0: usize,
+        j0: usize,
+        visit: &mut impl GridVisit,
+    ) {
+        let mut start = 0;
+        for (q, &end) in self.quarter_ends.iter().enumerate() {
+            let (qi, qj) = (2 * (q % 2), 2 * (q / 2));
+            let lanes = [(qi, qj), (qi + 1, qj), (qi, qj + 1), (qi + 1, qj + 1)];
+            let offsets = |center: DVec2| {
+                (
+                    F32x4::from_array(lanes.map(|(i, _)| (us[i] - center.x) as f32)),
+                    F32x4::from_array(lanes.map(|(_, j)| (vs[j] - center.y) as f32)),
+                )
+            };
+            let (du, dv) = offsets(self.center);
+            let (qu, qv) = offsets(self.quarter_centers[q]);
+            let own = &self.quarter_terms[start..end];
+            start = end;
+            let samples = if self.terms.len() + own.len() <= FLUSH_TERMS {
+                let mut part = Partial::sum(&self.terms, du, dv);
+                part.add_terms(own, qu, qv);
+                part.finish(self.reference_value)
+            } else {
+                let mut total = Totals::zero();
+                for chunk in self.terms.chunks(FLUSH_TERMS) {
+                    total.add(&Partial::sum(chunk, du, dv));
+                }
+                for chunk in own.chunks(FLUSH_TERMS) {
+                    total.add(&Partial::sum(chunk, qu, qv));
+                }
+                total.finish(self.reference_value)
+            };
+            let at = lanes.map(|(i, j)| (i0 + i, j0 + j));
+            visit.four(&at, &samples);
         }
     }
 
@@ -493,6 +630,13 @@ impl Partial {
     #[inline(always)]
     fn sum(terms: &[Term], du: F32x4, dv: F32x4) -> Self {
         let mut part = Partial::zero();
+        part.add_terms(terms, du, dv);
+        part
+    }
+
+    /// Adds `terms` at the four samples at offsets `(du, dv)` from their centre.
+    #[inline(always)]
+    fn add_terms(&mut self, terms: &[Term], du: F32x4, dv: F32x4) {
         let half = F32x4::splat(0.5);
         for t in terms {
             let s = F32x4::splat;
@@ -505,7 +649,7 @@ impl Partial {
             let w = e.exp2_neg();
             let along = s(l.dir[0]).mul_add(du, s(l.dir[1]) * dv);
             let value = [0, 1, 2].map(|c| s(l.slope[c]).mul_add(along, s(t.value[c])));
-            part.add(
+            self.add(
                 w,
                 (eu, ev),
                 value,
@@ -513,7 +657,6 @@ impl Partial {
                 (w, l.value_v.map(s)),
             );
         }
-        part
     }
 }
 
@@ -539,6 +682,15 @@ impl Totals {
             value: vec3(&p.value),
             grad: [0, 1, 2, 3].map(|k| DVec2::new(gu[k], gv[k])),
             value_grad: [vec3(&p.value_grad[0]), vec3(&p.value_grad[1])],
+        }
+    }
+
+    fn zero() -> Self {
+        Totals {
+            weight: [0.0; 4],
+            value: [DVec3::ZERO; 4],
+            grad: [DVec2::ZERO; 4],
+            value_grad: [[DVec3::ZERO; 4]; 2],
         }
     }
 

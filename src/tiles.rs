@@ -41,6 +41,9 @@ pub struct Stats {
     pub pairs: u64,
     /// Tiles evaluated by the float32 kernel.
     pub tiles_f32: u64,
+    /// Of those, 4 x 4 tiles that summed some lines at the centres of their quarters (see
+    /// [`TileTerms::build`]).
+    pub tiles_quartered: u64,
     /// Tiles evaluated by the float64 kernel.
     pub tiles_f64: u64,
 }
@@ -49,6 +52,7 @@ impl core::ops::AddAssign for Stats {
     fn add_assign(&mut self, more: Stats) {
         self.pairs += more.pairs;
         self.tiles_f32 += more.tiles_f32;
+        self.tiles_quartered += more.tiles_quartered;
         self.tiles_f64 += more.tiles_f64;
     }
 }
@@ -223,7 +227,9 @@ impl Walk<'_> {
         visit: &mut impl GridVisit,
     ) {
         self.stats.tiles_f32 += 1;
-        self.stats.pairs += (is.len() * js.len() * lines) as u64;
+        let quartered = self.terms.quartered_pairs();
+        self.stats.tiles_quartered += u64::from(quartered.is_some());
+        self.stats.pairs += quartered.unwrap_or((is.len() * js.len() * lines) as u64);
         let (us, vs) = (&self.us[is.clone()], &self.vs[js.clone()]);
         self.terms.evaluate(us, vs, is.start, js.start, visit);
     }
@@ -283,11 +289,22 @@ impl Walk<'_> {
         } else {
             self.cull(candidates, &rect, slack, &mut kept)
         };
+        // A 4 x 4 tile may sum the lines float32 is too coarse for on it at its quarters.
+        let quarters = (is.len() == 4 && js.len() == 4).then(|| {
+            let (i, j) = (is.start, js.start);
+            [(i, j), (i + 2, j), (i, j + 2), (i + 2, j + 2)]
+                .map(|(i, j)| self.rect(i, i + 2, j, j + 2))
+        });
         if !culled
             && self.kernel == Kernel::Auto
-            && self
-                .terms
-                .build(self.prepared, &kept, &rect, (best_upper, best_line), slack)
+            && self.terms.build(
+                self.prepared,
+                &kept,
+                &rect,
+                (best_upper, best_line),
+                slack,
+                quarters.as_ref(),
+            )
         {
             self.evaluate_f32(&is, &js, kept.len(), visit);
         } else if self.kernel == Kernel::Auto && level < SPLITS && samples > 1 {

@@ -136,6 +136,28 @@ tests! {
         }
     }
 
+    fn tiles_with_quarter_terms_match_the_reference() {
+        // At sigma 1.1 to 1.6 grid spacings, 4 x 4 tiles (half-diagonal 2.1 spacings) are
+        // narrow enough for float32 but most have a few lines too steep for it across the
+        // whole tile: those are built again at each 2 x 2 quarter.
+        let mut rng = Rng::new(34);
+        let n = 96;
+        for topology in [Topology::Plane, Topology::Cylinder, Topology::Torus] {
+            let lines = random_lines(&mut rng, 300, topology, 0.05);
+            for spacings in [1.1, 1.3, 1.6] {
+                let sigma = spacings / (n - 1) as f64;
+                let prepared = Prepared::new(&lines, Smoothness::new(sigma).unwrap());
+                let us: Vec<f64> = grid::axis(n, topology.periodic_u()).collect();
+                let vs: Vec<f64> = grid::axis(n, topology.periodic_v()).collect();
+                let stats = tiles::for_each_sample(&prepared, &us, &vs, 1e-9, Kernel::Auto, |_, _, _| {});
+                let fours = (n / 4) * (n / 4);
+                assert!(stats.tiles_quartered * 4 > fours as u64, "{topology:?} sigma={sigma}: {stats:?}");
+                let label = format!("{topology:?}, quartered 4 x 4 tiles");
+                check_grid_with(&label, &lines, sigma, raglines::DEFAULT_TOLERANCE, (n, n), Kernel::Auto);
+            }
+        }
+    }
+
     fn culling_skips_most_pairs_at_small_sigma_and_finds_lines_far_away() {
         let mut rng = Rng::new(32);
         let lines = random_lines(&mut rng, 400, Topology::Plane, 0.05);
