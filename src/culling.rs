@@ -199,6 +199,217 @@ pub fn cull(
     }
 }
 
+/// [`cull`] on the plane for up to four rectangles at once (`rects[k]` keeps `kept[k]` and
+/// gets result `k`), bit for bit the same as four calls: each line is loaded once for all of
+/// them, and in the simd128 builds two rectangles share each vector operation. `bounds` is
+/// scratch space, reused between calls.
+pub fn cull_plane_many(
+    lines: &[CullLine],
+    candidates: &[u32],
+    rects: &[Rect],
+    slack: f64,
+    bounds: &mut Vec<[f64; 4]>,
+    kept: &mut [Vec<u32>; 4],
+) -> [(f64, u32); 4] {
+    // Missing rectangles repeat the first: the loop is the same for any count.
+    let rect = |k: usize| {
+        rects.get(k).or(rects.first()).copied().unwrap_or(Rect {
+            center: DVec2::ZERO,
+            half: DVec2::ZERO,
+        })
+    };
+    let pair = |k: usize, f: fn(&Rect) -> f64| Pair::new(f(&rect(k)), f(&rect(k + 1)));
+    let frames = [0, 2].map(|k| {
+        [
+            pair(k, |r| r.center.x),
+            pair(k, |r| r.center.y),
+            pair(k, |r| r.half.x),
+            pair(k, |r| r.half.y),
+        ]
+    });
+    let mut best = [(f64::INFINITY, 0); 4];
+    bounds.clear();
+    bounds.extend(candidates.iter().map(|&i| {
+        let line = &lines[i as usize];
+        let [(lower_01, upper_01), (lower_23, upper_23)] =
+            frames.map(|frame| Pair::plane_bounds(frame, line));
+        let ([l0, l1], [l2, l3]) = (lower_01.lanes(), lower_23.lanes());
+        let ([u0, u1], [u2, u3]) = (upper_01.lanes(), upper_23.lanes());
+        for (k, upper) in [u0, u1, u2, u3].into_iter().enumerate() {
+            let (best_upper, best_line) = &mut best[k];
+            *best_line = select(upper < *best_upper, i, *best_line);
+            *best_upper = lesser(*best_upper, upper);
+        }
+        [l0, l1, l2, l3]
+    }));
+    for (k, kept) in kept.iter_mut().enumerate() {
+        let lower = bounds.iter().map(|b| b[k]);
+        keep_within(candidates, lower, best[k].0 + slack, kept);
+    }
+    best
+}
+
+/// Two f64 lanes: a wasm `v128` in the simd128 builds, a pair elsewhere, with the same
+/// rounding lane by lane as the scalar code.
+#[derive(Clone, Copy)]
+struct Pair {
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    v: core::arch::wasm32::v128,
+    #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+    v: [f64; 2],
+}
+
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+impl Pair {
+    #[inline(always)]
+    fn new(a: f64, b: f64) -> Self {
+        Pair {
+            v: core::arch::wasm32::f64x2(a, b),
+        }
+    }
+    #[inline(always)]
+    fn splat(a: f64) -> Self {
+        Pair {
+            v: core::arch::wasm32::f64x2_splat(a),
+        }
+    }
+    #[inline(always)]
+    fn lanes(self) -> [f64; 2] {
+        use core::arch::wasm32::f64x2_extract_lane;
+        [
+            f64x2_extract_lane::<0>(self.v),
+            f64x2_extract_lane::<1>(self.v),
+        ]
+    }
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Pair {
+            v: core::arch::wasm32::f64x2_add(self.v, o.v),
+        }
+    }
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        Pair {
+            v: core::arch::wasm32::f64x2_sub(self.v, o.v),
+        }
+    }
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        Pair {
+            v: core::arch::wasm32::f64x2_mul(self.v, o.v),
+        }
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        Pair {
+            v: core::arch::wasm32::f64x2_abs(self.v),
+        }
+    }
+    /// [`greater`] of each lane and 0.
+    #[inline(always)]
+    fn at_least_zero(self) -> Self {
+        use core::arch::wasm32::{f64x2_pmax, f64x2_splat};
+        Pair {
+            v: f64x2_pmax(self.v, f64x2_splat(0.0)),
+        }
+    }
+}
+
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+impl Pair {
+    #[inline(always)]
+    fn new(a: f64, b: f64) -> Self {
+        Pair { v: [a, b] }
+    }
+    #[inline(always)]
+    fn splat(a: f64) -> Self {
+        Pair { v: [a, a] }
+    }
+    #[inline(always)]
+    fn lanes(self) -> [f64; 2] {
+        self.v
+    }
+    #[inline(always)]
+    fn map2(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+        Pair {
+            v: [f(self.v[0], o.v[0]), f(self.v[1], o.v[1])],
+        }
+    }
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        self.map2(o, |a, b| a + b)
+    }
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        self.map2(o, |a, b| a - b)
+    }
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        self.map2(o, |a, b| a * b)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        Pair {
+            v: self.v.map(f64::abs),
+        }
+    }
+    /// [`greater`] of each lane and 0.
+    #[inline(always)]
+    fn at_least_zero(self) -> Self {
+        Pair {
+            v: self.v.map(|a| greater(a, 0.0)),
+        }
+    }
+}
+
+impl Pair {
+    /// [`Rect::plane_bounds`] for two rectangles, `[center x, center y, half x, half y]`,
+    /// operation for operation.
+    #[inline(always)]
+    fn plane_bounds([cx, cy, hx, hy]: [Pair; 4], line: &CullLine) -> (Pair, Pair) {
+        let s = Pair::splat;
+        let (rx, ry) = (cx.sub(s(line.mid.x)), cy.sub(s(line.mid.y)));
+        let (dx, dy) = (s(line.dir.x), s(line.dir.y));
+        let (du, dv) = (s(line.dir.x.abs()), s(line.dir.y.abs()));
+        let ha = hx.mul(du).add(hy.mul(dv));
+        let hb = hx.mul(dv).add(hy.mul(du));
+        let a0 = rx.mul(dx).add(ry.mul(dy)).abs();
+        let b0 = rx.mul(dy).sub(ry.mul(dx)).abs();
+        let (far_a, far_b) = (a0.add(ha), b0.add(hb));
+        let (near_a, near_b) = (a0.sub(ha).at_least_zero(), b0.sub(hb).at_least_zero());
+        let (along, across) = (s(line.along), s(line.across));
+        let upper = far_a
+            .mul(far_a)
+            .mul(along)
+            .add(far_b.mul(far_b).mul(across));
+        let lower = near_a
+            .mul(near_a)
+            .mul(along)
+            .add(near_b.mul(near_b).mul(across));
+        let ln_weight = s(line.ln_weight);
+        (lower.sub(ln_weight), upper.sub(ln_weight))
+    }
+}
+
+/// Writes to `kept` the `candidates` whose lower bound (`bounds`, in the same order) is at
+/// most `cutoff`, in order, without a branch per line.
+#[inline(always)]
+fn keep_within(
+    candidates: &[u32],
+    bounds: impl Iterator<Item = f64>,
+    cutoff: f64,
+    kept: &mut Vec<u32>,
+) {
+    kept.clear();
+    kept.resize(candidates.len(), 0);
+    let mut write = 0;
+    for (&i, lower) in candidates.iter().zip(bounds) {
+        kept[write] = i;
+        write += usize::from(lower <= cutoff);
+    }
+    kept.truncate(write);
+}
+
 /// [`cull`] with the bounds `bound` (one loop per topology). Every line is written to `kept`
 /// with its lower bound, and filtered once the best upper bound is known, in order; neither
 /// pass branches on a line (about half of a tile's candidates go, in no pattern a predictor
@@ -212,22 +423,14 @@ pub(crate) fn cull_with<L>(
     kept: &mut Vec<u32>,
     bound: impl Fn(&L) -> (f64, f64),
 ) -> (f64, u32) {
-    bounds.clear();
-    kept.clear();
     let (mut best_upper, mut best_line) = (f64::INFINITY, 0);
-    for &i in candidates {
+    bounds.clear();
+    bounds.extend(candidates.iter().map(|&i| {
         let (lower, upper) = bound(&lines[i as usize]);
         best_line = select(upper < best_upper, i, best_line);
         best_upper = lesser(best_upper, upper);
-        bounds.push(lower);
-        kept.push(i);
-    }
-    let cutoff = best_upper + slack;
-    let mut write = 0;
-    for read in 0..kept.len() {
-        kept[write] = kept[read];
-        write += usize::from(bounds[read] <= cutoff);
-    }
-    kept.truncate(write);
+        lower
+    }));
+    keep_within(candidates, bounds.iter().copied(), best_upper + slack, kept);
     (best_upper, best_line)
 }

@@ -7,10 +7,11 @@
 //! a tile keeps the same lines whatever the levels above it). With tolerance 0 every sample
 //! sums every line: the exact global sum.
 
-use crate::culling::{cull, greater, lesser, slack, Rect};
+use crate::culling::{cull, cull_plane_many, greater, lesser, slack, Rect};
 use crate::kernel::Prepared;
 use crate::tile_kernel::TileTerms;
 use crate::visit::GridVisit;
+use crate::Topology;
 use core::mem::take;
 use core::ops::Range;
 use glam::DVec2;
@@ -67,6 +68,8 @@ pub struct Scratch {
     sub_kept: Vec<u32>,
     bounds: Vec<f64>,
     kept: [Vec<u32>; SPLITS + 1],
+    quarter_kept: [[Vec<u32>; 4]; SPLITS],
+    quarter_bounds: Vec<[f64; 4]>,
     terms: TileTerms,
     /// Sample coordinates, for callers that build the grid's axes (filled by them).
     pub(crate) axes: (Vec<f64>, Vec<f64>),
@@ -137,6 +140,8 @@ pub fn for_each_sample_with(
         kernel,
         scratch: take(&mut scratch.bounds),
         kept: take(&mut scratch.kept),
+        quarter_kept: take(&mut scratch.quarter_kept),
+        quarter_bounds: take(&mut scratch.quarter_bounds),
         terms: take(&mut scratch.terms),
         stats: Stats::default(),
     };
@@ -159,6 +164,7 @@ pub fn for_each_sample_with(
     (scratch.all, scratch.block_kept) = (all, block_kept);
     (scratch.half_kept, scratch.sub_kept) = (half_kept, sub_kept);
     (scratch.bounds, scratch.kept, scratch.terms) = (walk.scratch, walk.kept, walk.terms);
+    (scratch.quarter_kept, scratch.quarter_bounds) = (walk.quarter_kept, walk.quarter_bounds);
     stats
 }
 
@@ -187,6 +193,9 @@ struct Walk<'a> {
     scratch: Vec<f64>,
     /// The lines kept at each tile level.
     kept: [Vec<u32>; SPLITS + 1],
+    /// The lines kept by each quarter of a tile split at each level, where they cull at once.
+    quarter_kept: [[Vec<u32>; 4]; SPLITS],
+    quarter_bounds: Vec<[f64; 4]>,
     terms: TileTerms,
     stats: Stats,
 }
@@ -246,7 +255,6 @@ impl Walk<'_> {
         visit: &mut impl GridVisit,
     ) {
         let rect = self.rect(is.start, is.end, js.start, js.end);
-        let samples = is.len() * js.len();
         // The tolerance is shared between the lines a tile drops (at most N, each below
         // `(1 - d) eps / N` of the weight at every sample) and those its quarters drop (at most
         // the M the tile kept, each below `d eps / M`): less than `eps` in all. Where the tile
@@ -284,30 +292,42 @@ impl Walk<'_> {
         let culled = self.kernel == Kernel::Auto
             && level >= CULL_IN_BUILD
             && self.terms.culled(candidates, &mut kept);
-        let (best_upper, best_line) = if culled {
-            (f64::INFINITY, 0)
+        let best = if culled {
+            None
         } else {
-            self.cull(candidates, &rect, slack, &mut kept)
+            Some(self.cull(candidates, &rect, slack, &mut kept))
         };
+        let tile = Culled { is, js, rect, best };
+        self.evaluate_culled(tile, &kept, (slack, inner), level, visit);
+        self.kept[level] = kept;
+    }
+
+    /// Evaluates the tile whose lines that can matter are `kept` (see [`Walk::tile`]), with
+    /// `slack` its cutoff and `inner` its quarters' share of the tolerance.
+    fn evaluate_culled(
+        &mut self,
+        Culled { is, js, rect, best }: Culled,
+        kept: &[u32],
+        (slack, inner): (f64, f64),
+        level: usize,
+        visit: &mut impl GridVisit,
+    ) {
+        let samples = is.len() * js.len();
         // A 4 x 4 tile may sum the lines float32 is too coarse for on it at its quarters.
         let quarters = (is.len() == 4 && js.len() == 4).then(|| {
             let (i, j) = (is.start, js.start);
             [(i, j), (i + 2, j), (i, j + 2), (i + 2, j + 2)]
                 .map(|(i, j)| self.rect(i, i + 2, j, j + 2))
         });
-        if !culled
-            && self.kernel == Kernel::Auto
-            && self.terms.build(
-                self.prepared,
-                &kept,
-                &rect,
-                (best_upper, best_line),
-                slack,
-                quarters.as_ref(),
-            )
-        {
-            self.evaluate_f32(&is, &js, kept.len(), visit);
-        } else if self.kernel == Kernel::Auto && level < SPLITS && samples > 1 {
+        if let Some(best) = best.filter(|_| self.kernel == Kernel::Auto) {
+            let built =
+                (self.terms).build(self.prepared, kept, &rect, best, slack, quarters.as_ref());
+            if built {
+                self.evaluate_f32(&is, &js, kept.len(), visit);
+                return;
+            }
+        }
+        if self.kernel == Kernel::Auto && level < SPLITS && samples > 1 {
             if level == 0 {
                 self.inner_slack = slack_for(self.prepared, kept.len(), inner * self.tolerance);
             }
@@ -315,25 +335,64 @@ impl Walk<'_> {
                 (is.start + is.end).div_ceil(2),
                 (js.start + js.end).div_ceil(2),
             );
-            for sub_j in [js.start..mj, mj..js.end] {
-                for sub_i in [is.start..mi, mi..is.end] {
-                    if !sub_i.is_empty() && !sub_j.is_empty() {
-                        self.tile(sub_i.clone(), sub_j.clone(), &kept, level + 1, visit);
-                    }
+            let mut quarters = [is.start..mi, mi..is.end]
+                .map(|i| [js.start..mj, mj..js.end].map(|j| (i.clone(), j)));
+            let quarters = quarters
+                .iter_mut()
+                .flatten()
+                .filter(|(i, j)| !i.is_empty() && !j.is_empty());
+            if self.prepared.topology() != Topology::Plane || level + 1 >= CULL_IN_BUILD {
+                for (sub_i, sub_j) in quarters {
+                    self.tile(sub_i.clone(), sub_j.clone(), kept, level + 1, visit);
                 }
+                return;
             }
+            // On the plane the quarters cull as `tile` would, all four at once.
+            let mut found: [(Range<usize>, Range<usize>); 4] = Default::default();
+            let mut count = 0;
+            for quarter in quarters {
+                found[count] = quarter.clone();
+                count += 1;
+            }
+            let rects = [0, 1, 2, 3].map(|k| {
+                let (i, j) = &found[k.min(count - 1)];
+                self.rect(i.start, i.end, j.start, j.end)
+            });
+            let mut lists = take(&mut self.quarter_kept[level]);
+            let lines = self.prepared.cull_lines();
+            let slack = self.inner_slack;
+            let scratch = &mut self.quarter_bounds;
+            let bests = cull_plane_many(lines, kept, &rects[..count], slack, scratch, &mut lists);
+            for (k, (is, js)) in found.into_iter().take(count).enumerate() {
+                let tile = Culled {
+                    is,
+                    js,
+                    rect: rects[k],
+                    best: Some(bests[k]),
+                };
+                self.evaluate_culled(tile, &lists[k], (slack, 0.0), level + 1, visit);
+            }
+            self.quarter_kept[level] = lists;
         } else {
             self.stats.tiles_f64 += 1;
             self.stats.pairs += (samples * kept.len()) as u64;
             for j in js.clone() {
                 for i in is.clone() {
                     let q = DVec2::new(self.us[i], self.vs[j]);
-                    visit.sample(i, j, self.prepared.evaluate_subset(q, &kept));
+                    visit.sample(i, j, self.prepared.evaluate_subset(q, kept));
                 }
             }
         }
-        self.kept[level] = kept;
     }
+}
+
+/// A tile and how its lines were culled: its best upper bound and line, `None` where a
+/// tile build culled them (and found float32 too coarse).
+struct Culled {
+    is: Range<usize>,
+    js: Range<usize>,
+    rect: Rect,
+    best: Option<(f64, u32)>,
 }
 
 /// [`slack`] for `lines` lines.
