@@ -371,6 +371,7 @@ impl GridVisit for RowsWriter<'_> {
             .set(j * self.nu + i, sample.position, sample.normal());
     }
 
+    #[inline(always)]
     fn four(&mut self, at: &[(usize, usize)], samples: &FourSamples) {
         for (&(i, j), (position, normal)) in at.iter().zip(samples.positions_normals()) {
             self.out.set_f32(j * self.nu + i, position, normal);

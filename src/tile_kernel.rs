@@ -244,26 +244,30 @@ impl TileTerms {
         steep.clear();
         // Keeps line i's image at offset x if it can matter, apart if float32 is too coarse
         // for it on the whole tile; false then, unless the tile has quarters.
-        let mut keep = |i: u32, x: DVec2| {
-            let line = prepared.line(i as usize);
-            let g = line.form.gradient(x);
-            let e_c = line.form.at(x) - line.ln_weight;
-            if e_c - drop_over(g, rect.half) > cutoff {
-                return true;
-            }
-            if !too_coarse(e_c, g.length() * h + quad, best_upper) {
-                images.push((i, x, g, e_c));
-                return true;
-            }
-            steep.push((i, x));
-            quarters.is_some()
-        };
+        // (A macro rather than a closure: called from two places, a closure is not inlined.)
+        macro_rules! keep {
+            ($i:expr, $x:expr) => {{
+                let (i, x): (u32, DVec2) = ($i, $x);
+                let line = prepared.line(i as usize);
+                let g = line.form.gradient(x);
+                let e_c = line.form.at(x) - line.ln_weight;
+                if e_c - drop_over(g, rect.half) > cutoff {
+                    true
+                } else if !too_coarse(e_c, g.length() * h + quad, best_upper) {
+                    images.push((i, x, g, e_c));
+                    true
+                } else {
+                    steep.push((i, x));
+                    quarters.is_some()
+                }
+            }};
+        }
         let mut ok = true;
         for &i in kept {
             let line = prepared.line(i as usize);
             let r0 = nearest_offset(topology, rect.center, line.mid);
             if topology == Topology::Plane {
-                ok = keep(i, r0);
+                ok = keep!(i, r0);
             } else {
                 // Over the tile an image's exponent drops at most |g| h + lambda h^2 / 2 with
                 // |g| <= sqrt(2 lambda E), that is k sqrt(2 E) + k^2 / 2 for h = k sigma; so
@@ -274,7 +278,7 @@ impl TileTerms {
                 let c = greater(cutoff + line.ln_weight, 0.0);
                 let y = c + k * (2.0 * c).sqrt() + 2.5 * k * k;
                 for_each_image(topology, &form, r0, greater(y - form.at(r0), 0.0), |x| {
-                    ok &= keep(i, x)
+                    ok &= keep!(i, x)
                 });
             }
             if !ok {
@@ -534,6 +538,7 @@ impl TileTerms {
     }
 
     /// The four samples at offsets `(du, dv)` from the centre.
+    #[inline(always)]
     fn sum(&self, du: F32x4, dv: F32x4) -> FourSamples {
         sum_in_chunks(&self.terms, self.reference_value, |chunk| {
             Partial::sum(chunk, du, dv)

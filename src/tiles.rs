@@ -201,6 +201,7 @@ struct Walk<'a> {
 }
 
 impl Walk<'_> {
+    #[inline(always)]
     fn rect(&self, i0: usize, i1: usize, j0: usize, j1: usize) -> Rect {
         let (u_min, u_max) = range(&self.us[i0..i1]);
         let (v_min, v_max) = range(&self.vs[j0..j1]);
@@ -420,6 +421,7 @@ pub(crate) fn squares(
 }
 
 /// Smallest and largest value.
+#[inline(always)]
 fn range(values: &[f64]) -> (f64, f64) {
     values
         .iter()
