@@ -11,8 +11,10 @@ import { serve } from "../www/serve.mjs";
 const RUNS = 10;
 // Untimed runs first, for this long (at least one run): V8 compiles wasm with its baseline
 // tier first and optimizes hot functions in the background, so the first grids of a fresh
-// page measure the compiler, not the code (Table 1 measured 20 ms cold, under 4 warm).
-const WARMUP_MS = 500;
+// page measure the compiler, not the code (Table 1 measured 20 ms cold, under 4 warm). Half
+// a second was not always enough: Table 1, the first scenario of each page, measured 3.1 to
+// 5.5 ms after 0.5 s and 2.3 to 2.6 ms after 2 s (BENCH_WARMUP_MS sets it).
+const WARMUP_MS = Number(process.env.BENCH_WARMUP_MS ?? 2000);
 // Above this many pairs the exact sum is timed on a coarser grid (as natively) and reported
 // per pair.
 const EXACT_PAIRS_LIMIT = 3e8;
@@ -105,4 +107,4 @@ for (const workers of dense ? [1, 2] : []) {
 const version = browser.version();
 await browser.close();
 server.close();
-writeFileSync(join(top, "target", "bench", "browser.json"), JSON.stringify({ browser: version, results }, null, 1));
+writeFileSync(join(top, "target", "bench", "browser.json"), JSON.stringify({ browser: version, warmupMs: WARMUP_MS, results }, null, 1));

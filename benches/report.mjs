@@ -41,7 +41,7 @@ rows.sort((a, b) => key(a).localeCompare(key(b)) || order.indexOf(a.build) - ord
 const fmt = (x, digits = 1) => (x >= 100 ? x.toFixed(0) : x.toFixed(digits));
 const lines = [
   `Machine: ${cpus()[0]?.model ?? "unknown"}, ${cpus().length} cores; ${browser.browser ?? "Chromium"} headless; ${new Date().toISOString().slice(0, 10)}.`,
-  "Median of 10 runs per row after 0.5 s of untimed runs (in the browser), 256 x 256 grids with analytic normals; one thread unless the build says workers.",
+  `Median of 10 runs per row after ${(browser.warmupMs ?? 500) / 1000} s of untimed runs (in the browser), 256 x 256 grids with analytic normals; one thread unless the build says workers.`,
   "`*`: the exact sum of this case was timed on a coarser grid and scaled to 256 x 256 by the sample count.",
   "",
   "| scenario | N | sigma | build | median ms | pairs | ns/pair | x baseline | x exact |",
