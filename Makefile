@@ -86,11 +86,12 @@ pkg: tools
 js-test: pkg js-deps browser
 	node --test tests/js/
 
-# Benchmarks, measured and never asserted: native criterion benches, then the same scenarios in
-# headless Chromium; prints one table (also in target/bench/table.md, for BENCHMARKS.md).
+# Benchmarks, measured and never asserted: the scenarios in headless Chromium, then the same
+# natively with criterion; prints one table (also in target/bench/table.md, for BENCHMARKS.md).
 bench: pkg js-deps browser
-	cargo bench --bench evaluate
+	cargo bench --bench profile -- json
 	node benches/browser.mjs
+	cargo bench --bench evaluate
 	node benches/report.mjs
 
 clean:
