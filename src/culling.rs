@@ -110,18 +110,8 @@ impl Rect {
     /// [`Rect::bounds`] on the plane, where there are no images.
     #[inline(always)]
     pub fn plane_bounds(&self, line: &CullLine) -> (f64, f64) {
-        let r = self.center - line.mid;
-        let d = line.dir;
-        let (du, dv) = (d.x.abs(), d.y.abs());
-        let ha = self.half.x * du + self.half.y * dv;
-        let hb = self.half.x * dv + self.half.y * du;
-        let a0 = (r.x * d.x + r.y * d.y).abs();
-        let b0 = (r.x * d.y - r.y * d.x).abs();
-        let (far_a, far_b) = (a0 + ha, b0 + hb);
-        let (near_a, near_b) = (greater(a0 - ha, 0.0), greater(b0 - hb, 0.0));
-        let upper = far_a * far_a * line.along + far_b * far_b * line.across;
-        let lower = near_a * near_a * line.along + near_b * near_b * line.across;
-        (lower - line.ln_weight, upper - line.ln_weight)
+        let (c, h) = (self.center, self.half);
+        frame_bounds([c.x, c.y, h.x, h.y], line)
     }
 
     /// `(lower, upper)` bounds of a line's shifted exponent `E - ln W` over the rectangle.
@@ -232,7 +222,7 @@ pub fn cull_plane_many(
     bounds.extend(candidates.iter().map(|&i| {
         let line = &lines[i as usize];
         let [(lower_01, upper_01), (lower_23, upper_23)] =
-            frames.map(|frame| Pair::plane_bounds(frame, line));
+            frames.map(|frame| frame_bounds(frame, line));
         let ([l0, l1], [l2, l3]) = (lower_01.lanes(), lower_23.lanes());
         let ([u0, u1], [u2, u3]) = (upper_01.lanes(), upper_23.lanes());
         for (k, upper) in [u0, u1, u2, u3].into_iter().enumerate() {
@@ -268,18 +258,22 @@ impl Pair {
         }
     }
     #[inline(always)]
-    fn splat(a: f64) -> Self {
-        Pair {
-            v: core::arch::wasm32::f64x2_splat(a),
-        }
-    }
-    #[inline(always)]
     fn lanes(self) -> [f64; 2] {
         use core::arch::wasm32::f64x2_extract_lane;
         [
             f64x2_extract_lane::<0>(self.v),
             f64x2_extract_lane::<1>(self.v),
         ]
+    }
+}
+
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+impl Lanes for Pair {
+    #[inline(always)]
+    fn splat(a: f64) -> Self {
+        Pair {
+            v: core::arch::wasm32::f64x2_splat(a),
+        }
     }
     #[inline(always)]
     fn add(self, o: Self) -> Self {
@@ -322,10 +316,6 @@ impl Pair {
         Pair { v: [a, b] }
     }
     #[inline(always)]
-    fn splat(a: f64) -> Self {
-        Pair { v: [a, a] }
-    }
-    #[inline(always)]
     fn lanes(self) -> [f64; 2] {
         self.v
     }
@@ -334,6 +324,14 @@ impl Pair {
         Pair {
             v: [f(self.v[0], o.v[0]), f(self.v[1], o.v[1])],
         }
+    }
+}
+
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+impl Lanes for Pair {
+    #[inline(always)]
+    fn splat(a: f64) -> Self {
+        Pair { v: [a, a] }
     }
     #[inline(always)]
     fn add(self, o: Self) -> Self {
@@ -362,33 +360,70 @@ impl Pair {
     }
 }
 
-impl Pair {
-    /// [`Rect::plane_bounds`] for two rectangles, `[center x, center y, half x, half y]`,
-    /// operation for operation.
+/// The arithmetic [`frame_bounds`] needs, on one rectangle (`f64`) or two ([`Pair`]).
+trait Lanes: Copy {
+    fn splat(a: f64) -> Self;
+    fn add(self, o: Self) -> Self;
+    fn sub(self, o: Self) -> Self;
+    fn mul(self, o: Self) -> Self;
+    fn abs(self) -> Self;
+    /// [`greater`] of each lane and 0.
+    fn at_least_zero(self) -> Self;
+}
+
+impl Lanes for f64 {
     #[inline(always)]
-    fn plane_bounds([cx, cy, hx, hy]: [Pair; 4], line: &CullLine) -> (Pair, Pair) {
-        let s = Pair::splat;
-        let (rx, ry) = (cx.sub(s(line.mid.x)), cy.sub(s(line.mid.y)));
-        let (dx, dy) = (s(line.dir.x), s(line.dir.y));
-        let (du, dv) = (s(line.dir.x.abs()), s(line.dir.y.abs()));
-        let ha = hx.mul(du).add(hy.mul(dv));
-        let hb = hx.mul(dv).add(hy.mul(du));
-        let a0 = rx.mul(dx).add(ry.mul(dy)).abs();
-        let b0 = rx.mul(dy).sub(ry.mul(dx)).abs();
-        let (far_a, far_b) = (a0.add(ha), b0.add(hb));
-        let (near_a, near_b) = (a0.sub(ha).at_least_zero(), b0.sub(hb).at_least_zero());
-        let (along, across) = (s(line.along), s(line.across));
-        let upper = far_a
-            .mul(far_a)
-            .mul(along)
-            .add(far_b.mul(far_b).mul(across));
-        let lower = near_a
-            .mul(near_a)
-            .mul(along)
-            .add(near_b.mul(near_b).mul(across));
-        let ln_weight = s(line.ln_weight);
-        (lower.sub(ln_weight), upper.sub(ln_weight))
+    fn splat(a: f64) -> Self {
+        a
     }
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        self + o
+    }
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        self - o
+    }
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        self * o
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        f64::abs(self)
+    }
+    #[inline(always)]
+    fn at_least_zero(self) -> Self {
+        greater(self, 0.0)
+    }
+}
+
+/// [`Rect::plane_bounds`] of the rectangle(s) `[center x, center y, half x, half y]`: the
+/// rectangle seen in the line's frame, its nearest and farthest points along and across the
+/// line.
+#[inline(always)]
+fn frame_bounds<T: Lanes>([cx, cy, hx, hy]: [T; 4], line: &CullLine) -> (T, T) {
+    let s = T::splat;
+    let (rx, ry) = (cx.sub(s(line.mid.x)), cy.sub(s(line.mid.y)));
+    let (dx, dy) = (s(line.dir.x), s(line.dir.y));
+    let (du, dv) = (s(line.dir.x.abs()), s(line.dir.y.abs()));
+    let ha = hx.mul(du).add(hy.mul(dv));
+    let hb = hx.mul(dv).add(hy.mul(du));
+    let a0 = rx.mul(dx).add(ry.mul(dy)).abs();
+    let b0 = rx.mul(dy).sub(ry.mul(dx)).abs();
+    let (far_a, far_b) = (a0.add(ha), b0.add(hb));
+    let (near_a, near_b) = (a0.sub(ha).at_least_zero(), b0.sub(hb).at_least_zero());
+    let (along, across) = (s(line.along), s(line.across));
+    let upper = far_a
+        .mul(far_a)
+        .mul(along)
+        .add(far_b.mul(far_b).mul(across));
+    let lower = near_a
+        .mul(near_a)
+        .mul(along)
+        .add(near_b.mul(near_b).mul(across));
+    let ln_weight = s(line.ln_weight);
+    (lower.sub(ln_weight), upper.sub(ln_weight))
 }
 
 /// Writes to `kept` the `candidates` whose lower bound (`bounds`, in the same order) is at

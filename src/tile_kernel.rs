@@ -69,6 +69,25 @@ fn drop_over(g: DVec2, half: DVec2) -> f64 {
     g.x.abs() * half.x + g.y.abs() * half.y
 }
 
+/// Line `line`'s image at offset `x` from the centre of a rectangle of half-size `half`
+/// (half-diagonal `h`, `quad` the most the quadratic part rises over it): its exponent's
+/// gradient and value at the centre, and whether float32 is too coarse for it there
+/// ([`too_coarse`] against `best_upper`); `None` if it stays above `cutoff` on the rectangle.
+#[inline(always)]
+fn bound_image(
+    line: &PreparedLine,
+    x: DVec2,
+    (half, h, quad): (DVec2, f64, f64),
+    (cutoff, best_upper): (f64, f64),
+) -> Option<(DVec2, f64, bool)> {
+    let g = line.form.gradient(x);
+    let e_c = line.form.at(x) - line.ln_weight;
+    if e_c - drop_over(g, half) > cutoff {
+        return None;
+    }
+    Some((g, e_c, too_coarse(e_c, g.length() * h + quad, best_upper)))
+}
+
 /// The float32 coefficients of a line that do not depend on the tile, in units of ln 2 where
 /// they multiply the exponent (see [`Term`]): prepared once per sigma.
 #[derive(Clone, Copy, Debug, Default)]
@@ -154,7 +173,7 @@ pub struct TileTerms {
     images: Vec<(u32, DVec2, DVec2, f64)>,
     /// The terms of the images float32 is too coarse for on the whole tile, built again at
     /// the centre of each quarter of a 4 x 4 tile (see [`TileTerms::build`]), quarter after
-    /// quarter; `quarter_ends[q]` is where quarter `q`'s end.
+    /// quarter; `quarter_ends[q]` is where quarter `q`'s terms end.
     quarter_terms: Vec<Term>,
     quarter_ends: [usize; 4],
     quarter_centers: [DVec2; 4],
@@ -249,16 +268,16 @@ impl TileTerms {
             ($i:expr, $x:expr) => {{
                 let (i, x): (u32, DVec2) = ($i, $x);
                 let line = prepared.line(i as usize);
-                let g = line.form.gradient(x);
-                let e_c = line.form.at(x) - line.ln_weight;
-                if e_c - drop_over(g, rect.half) > cutoff {
-                    true
-                } else if !too_coarse(e_c, g.length() * h + quad, best_upper) {
-                    images.push((i, x, g, e_c));
-                    true
-                } else {
-                    steep.push((i, x));
-                    quarters.is_some()
+                match bound_image(line, x, (rect.half, h, quad), (cutoff, best_upper)) {
+                    None => true,
+                    Some((g, e_c, false)) => {
+                        images.push((i, x, g, e_c));
+                        true
+                    }
+                    Some((_, _, true)) => {
+                        steep.push((i, x));
+                        quarters.is_some()
+                    }
                 }
             }};
         }
@@ -311,23 +330,20 @@ impl TileTerms {
         quarters: &[Rect; 4],
         (best_upper, cutoff): (f64, f64),
     ) -> bool {
-        self.quarter_terms.clear();
+        let limits = (cutoff, best_upper);
         let lambda = prepared.lambda();
         for (q, quarter) in quarters.iter().enumerate() {
             let h = quarter.half.length();
             let quad = 0.5 * lambda * h * h;
             let shift = quarter.center - self.center;
             for &(i, x) in steep {
-                let line = prepared.line(i as usize);
                 let x = x + shift;
-                let g = line.form.gradient(x);
-                let e_c = line.form.at(x) - line.ln_weight;
-                if e_c - drop_over(g, quarter.half) > cutoff {
-                    continue;
-                }
-                if too_coarse(e_c, g.length() * h + quad, best_upper) {
-                    return false;
-                }
+                let bounds = (quarter.half, h, quad);
+                let (g, e_c) = match bound_image(prepared.line(i as usize), x, bounds, limits) {
+                    None => continue,
+                    Some((_, _, true)) => return false,
+                    Some((g, e_c, false)) => (g, e_c),
+                };
                 let term = Term::new(
                     prepared,
                     i as usize,

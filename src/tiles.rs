@@ -314,13 +314,13 @@ impl Walk<'_> {
         visit: &mut impl GridVisit,
     ) {
         let samples = is.len() * js.len();
-        // A 4 x 4 tile may sum the lines float32 is too coarse for on it at its quarters.
-        let quarters = (is.len() == 4 && js.len() == 4).then(|| {
-            let (i, j) = (is.start, js.start);
-            [(i, j), (i + 2, j), (i, j + 2), (i + 2, j + 2)]
-                .map(|(i, j)| self.rect(i, i + 2, j, j + 2))
-        });
         if let Some(best) = best.filter(|_| self.kernel == Kernel::Auto) {
+            // A 4 x 4 tile may sum the lines float32 is too coarse for on it at its quarters.
+            let quarters = (is.len() == 4 && js.len() == 4).then(|| {
+                let (i, j) = (is.start, js.start);
+                [(i, j), (i + 2, j), (i, j + 2), (i + 2, j + 2)]
+                    .map(|(i, j)| self.rect(i, i + 2, j, j + 2))
+            });
             let built =
                 (self.terms).build(self.prepared, kept, &rect, best, slack, quarters.as_ref());
             if built {
@@ -336,25 +336,24 @@ impl Walk<'_> {
                 (is.start + is.end).div_ceil(2),
                 (js.start + js.end).div_ceil(2),
             );
-            let mut quarters = [is.start..mi, mi..is.end]
-                .map(|i| [js.start..mj, mj..js.end].map(|j| (i.clone(), j)));
-            let quarters = quarters
-                .iter_mut()
-                .flatten()
-                .filter(|(i, j)| !i.is_empty() && !j.is_empty());
+            // The quarters, rows outer; fewer at the grid's far edges.
+            let mut found: [(Range<usize>, Range<usize>); 4] = Default::default();
+            let mut count = 0;
+            for sub_j in [js.start..mj, mj..js.end] {
+                for sub_i in [is.start..mi, mi..is.end] {
+                    if !sub_i.is_empty() && !sub_j.is_empty() {
+                        found[count] = (sub_i, sub_j.clone());
+                        count += 1;
+                    }
+                }
+            }
             if self.prepared.topology() != Topology::Plane || level + 1 >= CULL_IN_BUILD {
-                for (sub_i, sub_j) in quarters {
-                    self.tile(sub_i.clone(), sub_j.clone(), kept, level + 1, visit);
+                for (sub_i, sub_j) in found.into_iter().take(count) {
+                    self.tile(sub_i, sub_j, kept, level + 1, visit);
                 }
                 return;
             }
             // On the plane the quarters cull as `tile` would, all four at once.
-            let mut found: [(Range<usize>, Range<usize>); 4] = Default::default();
-            let mut count = 0;
-            for quarter in quarters {
-                found[count] = quarter.clone();
-                count += 1;
-            }
             let rects = [0, 1, 2, 3].map(|k| {
                 let (i, j) = &found[k.min(count - 1)];
                 self.rect(i.start, i.end, j.start, j.end)
