@@ -42,38 +42,56 @@ async function page(wasm) {
 // page is not cross-origin isolated), which is 3% of Table 1.
 const BATCH_MS = 20;
 
-// One scenario on one build: median of RUNS runs (each the mean of its batch).
-async function time(p, s, tolerance) {
+// One scenario on one build: median of RUNS runs (each the mean of its batch). Each grid is
+// evaluated into the last one's arrays, as a page following a slider does, unless `fresh`:
+// then into new arrays every time.
+async function time(p, s, tolerance, fresh = false) {
   let [nu, nv] = s.grid;
   if (tolerance === 0) while (nu * nv * s.n > EXACT_PAIRS_LIMIT) [nu, nv] = [nu / 2, nv / 2];
-  return p.evaluate(async ({ s, nu, nv, tolerance, runs, warmup, batchMs }) => {
+  return p.evaluate(async ({ s, nu, nv, tolerance, fresh, runs, warmup, batchMs }) => {
     const { Surface } = window.raglines;
     const surface = new Surface({ p0: s.p0, p1: s.p1, uv0: s.uv0, uv1: s.uv1 }, { topology: s.topology, sigma: s.sigma, tolerance });
     const first = surface.evaluateGrid(nu, nv);
+    let mesh = first;
+    const grid = () => (mesh = surface.evaluateGrid(nu, nv, fresh ? undefined : mesh));
     const warm = performance.now();
     let warmRuns = 0;
-    for (; performance.now() - warm < warmup; warmRuns++) surface.evaluateGrid(nu, nv);
+    for (; performance.now() - warm < warmup; warmRuns++) grid();
     const batch = Math.max(1, Math.ceil((batchMs * warmRuns) / (performance.now() - warm)));
     const times = [];
     for (let k = 0; k < runs; k++) {
       const t0 = performance.now();
-      for (let b = 0; b < batch; b++) surface.evaluateGrid(nu, nv);
+      for (let b = 0; b < batch; b++) grid();
       times.push((performance.now() - t0) / batch);
     }
     surface.free();
     times.sort((a, b) => a - b);
     return { ms: times[Math.floor(runs / 2)], batch, pairs: first.pairs, grid: [nu, nv], simd: window.raglines.simd, relaxed: window.raglines.relaxedSimd };
-  }, { s, nu, nv, tolerance, runs: RUNS, warmup: WARMUP_MS, batchMs: BATCH_MS });
+  }, { s, nu, nv, tolerance, fresh, runs: RUNS, warmup: WARMUP_MS, batchMs: BATCH_MS });
 }
 
 const RELAXED = "raglines_relaxed_bg.wasm";
 const builds = [["relaxed", RELAXED, 1e-9], ["simd", "raglines_simd_bg.wasm", 1e-9], ["baseline", "raglines_bg.wasm", 1e-9], ["exact", RELAXED, 0]];
-for (const [build, wasm, tolerance] of builds.filter(([b]) => (process.env.BENCH_BUILDS ?? "relaxed,simd,baseline,exact").split(",").includes(b))) {
+// BENCH_BUILDS=relaxed,exact runs only those builds.
+const wanted = (process.env.BENCH_BUILDS ?? "relaxed,simd,baseline,exact").split(",");
+for (const [build, wasm, tolerance] of builds.filter(([b]) => wanted.includes(b))) {
   const p = await page(wasm);
   for (const s of scenarios) {
     const r = await time(p, s, tolerance);
     results.push({ scenario: s.name, n: s.n, sigma: s.sigma, build, threads: 1, ...r });
     console.error(`${build} ${s.name} sigma=${s.sigma.toPrecision(3)}: ${r.ms.toFixed(2)} ms (${r.grid.join("x")}, batches of ${r.batch}, simd=${r.simd}, relaxed=${r.relaxed})`);
+  }
+  await p.close();
+}
+
+// What new output arrays cost, where it shows: the fastest grids, on the relaxed build.
+const small = scenarios.filter((s) => s.name === "table1" || (s.name === "random-1000" && s.sigma === 0.005));
+if (small.length > 0 && wanted.includes("relaxed")) {
+  const p = await page(RELAXED);
+  for (const s of small) {
+    const r = await time(p, s, 1e-9, true);
+    results.push({ scenario: s.name, n: s.n, sigma: s.sigma, build: "relaxed, new arrays", threads: 1, ...r });
+    console.error(`relaxed, new arrays ${s.name} sigma=${s.sigma.toPrecision(3)}: ${r.ms.toFixed(2)} ms`);
   }
   await p.close();
 }

@@ -15,12 +15,13 @@ const scenarios = JSON.parse(readFileSync(join(top, "target", "bench", "scenario
 for (const s of scenarios.filter((s) => `${s.name}/${s.sigma}`.includes(only))) {
   const surface = new Surface({ p0: s.p0, p1: s.p1, uv0: s.uv0, uv1: s.uv1 }, { topology: s.topology, sigma: s.sigma });
   const first = surface.evaluateGrid(...s.grid);
+  let mesh = first; // each grid into the last one's arrays, as in the browser bench
   // Untimed runs first, as in the browser bench: V8 tiers wasm up to optimized code meanwhile.
-  for (const start = performance.now(); performance.now() - start < 500; ) surface.evaluateGrid(...s.grid);
+  for (const start = performance.now(); performance.now() - start < 500; ) mesh = surface.evaluateGrid(...s.grid, mesh);
   const times = [];
   for (let k = 0; k < Number(runs); k++) {
     const t0 = performance.now();
-    surface.evaluateGrid(...s.grid);
+    mesh = surface.evaluateGrid(...s.grid, mesh);
     times.push(performance.now() - t0);
   }
   surface.free();

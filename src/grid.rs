@@ -45,11 +45,17 @@ pub struct GridRows {
 
 impl GridRows {
     pub(crate) fn zeroed(vertices: usize) -> Self {
-        GridRows {
-            positions: vec![0.0; 3 * vertices],
-            normals: vec![0.0; 3 * vertices],
-            pairs: 0,
-        }
+        let mut rows = GridRows::default();
+        rows.resize(vertices);
+        rows
+    }
+
+    /// Room for `vertices` vertices. What the buffers held stays (an evaluation writes every
+    /// vertex), so a reused buffer of the same size is neither allocated nor cleared again.
+    pub(crate) fn resize(&mut self, vertices: usize) {
+        self.positions.resize(3 * vertices, 0.0);
+        self.normals.resize(3 * vertices, 0.0);
+        self.pairs = 0;
     }
 
     pub(crate) fn set(&mut self, vertex: usize, position: DVec3, normal: DVec3) {

@@ -298,16 +298,31 @@ impl Surface {
         nv: usize,
         rows: Range<usize>,
     ) -> Result<GridRows, Error> {
+        let mut out = GridRows::default();
+        self.evaluate_rows_into(nu, nv, rows, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`Surface::evaluate_rows`] into `out`, reusing its buffers: no allocation once they
+    /// have held as many rows (what a slider dragged over one grid wants). On error `out` is
+    /// left as it was.
+    pub fn evaluate_rows_into(
+        &self,
+        nu: usize,
+        nv: usize,
+        rows: Range<usize>,
+        out: &mut GridRows,
+    ) -> Result<(), Error> {
         let topology = self.lines.topology();
         let nu = grid::resolution("nu", nu as f64, topology.periodic_u())?;
         let nv = grid::resolution("nv", nv as f64, topology.periodic_v())?;
         grid::check_rows(&rows, nv)?;
-        let mut out = GridRows::zeroed(nu * rows.len());
+        out.resize(nu * rows.len());
         let us = grid::axis(nu, topology.periodic_u());
         let vs = grid::axis(nv, topology.periodic_v());
-        let stats = self.for_each_grid_sample(us, vs, rows, RowsWriter { out: &mut out, nu });
+        let stats = self.for_each_grid_sample(us, vs, rows, RowsWriter { out, nu });
         out.pairs = stats.pairs;
-        Ok(out)
+        Ok(())
     }
 
     /// Evaluates the grid `us x vs[rows]` tile by tile, with this surface's tolerance and

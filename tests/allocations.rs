@@ -1,4 +1,5 @@
-//! Evaluating a grid again allocates nothing but its output (native only: the count comes
+//! Evaluating a grid again allocates nothing but its output, and nothing at all into reused
+//! buffers (native only: the count comes
 //! from a global allocator wrapper).
 //!
 //! Only this thread's allocations count: the test harness's main thread allocates while the
@@ -63,6 +64,21 @@ fn evaluating_a_grid_again_allocates_only_its_output() {
             "{name} sigma={sigma}: {count} allocations for one grid"
         );
         assert_eq!(mesh.positions.len(), 3 * 96 * 80);
+        // Into buffers that held a grid of this size already: nothing at all, and the values
+        // of a fresh evaluation.
+        let mut rows = raglines::GridRows::default();
+        surface
+            .evaluate_rows_into(96, 80, 0..80, &mut rows)
+            .unwrap();
+        let before = allocations();
+        surface
+            .evaluate_rows_into(96, 80, 0..80, &mut rows)
+            .unwrap();
+        assert_eq!(allocations() - before, 0, "{name}: into reused buffers");
+        assert_eq!(
+            (&rows.positions, &rows.normals),
+            (&mesh.positions, &mesh.normals)
+        );
         // The same after a change of sigma, which re-prepares the lines (that allocates).
         surface
             .set_smoothness(Smoothness::new(sigma * 2.0).unwrap())

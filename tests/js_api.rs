@@ -75,7 +75,7 @@ fn typed_and_plain_arrays_give_the_native_results() {
         );
     }
     // The grid object: typed arrays of the documented sizes, equal to the native mesh.
-    let mesh = typed.evaluate_grid(12.0, 8.0).unwrap();
+    let mesh = typed.evaluate_grid(12.0, 8.0, None).unwrap();
     let native_mesh = native.evaluate_grid(12, 8).unwrap();
     assert_eq!(
         get(&mesh, "positions")
@@ -236,12 +236,15 @@ fn every_bad_input_throws_an_error_naming_the_argument_and_the_instance_keeps_wo
     );
     // Resolutions and sample arrays.
     assert_error(
-        s.evaluate_grid(1.0, 10.0),
+        s.evaluate_grid(1.0, 10.0, None),
         &["nu", "from 3 to 4096", "got 1"],
     );
-    assert_error(s.evaluate_grid(10.0, 4097.0), &["nv", "got 4097"]);
-    assert_error(s.evaluate_grid(10.5, 10.0), &["nu", "integer", "10.5"]);
-    assert_error(s.evaluate_grid(f64::NAN, 10.0), &["nu", "NaN"]);
+    assert_error(s.evaluate_grid(10.0, 4097.0, None), &["nv", "got 4097"]);
+    assert_error(
+        s.evaluate_grid(10.5, 10.0, None),
+        &["nu", "integer", "10.5"],
+    );
+    assert_error(s.evaluate_grid(f64::NAN, 10.0, None), &["nu", "NaN"]);
     assert_error(
         s.evaluate_at(f32s(&[0.1, 0.2]), f32s(&[0.3])),
         &["different lengths"],
@@ -332,7 +335,7 @@ fn tolerance_zero_is_the_exact_global_sum() {
         (0.0, raglines::DEFAULT_TOLERANCE)
     );
     let pairs = |s: &JsSurface| {
-        get(&s.evaluate_grid(32.0, 32.0).unwrap(), "pairs")
+        get(&s.evaluate_grid(32.0, 32.0, None).unwrap(), "pairs")
             .as_f64()
             .unwrap()
     };
@@ -350,7 +353,7 @@ fn tolerance_zero_is_the_exact_global_sum() {
 fn grid_indices_are_built_once_per_size_and_shared() {
     let a = table4();
     let surface = JsSurface::new(lines_js(&a, plain), torus_options(0.1)).unwrap();
-    let indices = |nu: f64, nv: f64| get(&surface.evaluate_grid(nu, nv).unwrap(), "indices");
+    let indices = |nu: f64, nv: f64| get(&surface.evaluate_grid(nu, nv, None).unwrap(), "indices");
     let (first, again, other) = (indices(12.0, 9.0), indices(12.0, 9.0), indices(10.0, 9.0));
     assert!(
         js_sys::Object::is(&first, &again),
@@ -360,4 +363,89 @@ fn grid_indices_are_built_once_per_size_and_shared() {
     let expected = raglines::grid::triangles(12, 9, Topology::Torus);
     assert_eq!(Uint32Array::new(&indices(12.0, 9.0)).to_vec(), expected);
     assert_eq!(Uint32Array::new(&other).length() as usize, 10 * 9 * 6);
+}
+
+#[wasm_bindgen_test::wasm_bindgen_test]
+fn evaluations_refill_the_arrays_they_are_given_back() {
+    use raglines::bindings::{ReusedMesh, ReusedRows};
+    let a = table4();
+    let mut s = JsSurface::new(lines_js(&a, plain), torus_options(0.1)).unwrap();
+    let arrays = |mesh: &JsValue| {
+        ["positions", "normals"].map(|key| get(mesh, key).unchecked_into::<Float32Array>())
+    };
+    let first = s.evaluate_grid(12.0, 8.0, None).unwrap();
+    let [positions, normals] = arrays(&first);
+    let before = positions.to_vec();
+    // A new sigma, into the first grid's arrays: the same arrays, now holding the new values.
+    s.set_sigma(0.05).unwrap();
+    let fresh = arrays(&s.evaluate_grid(12.0, 8.0, None).unwrap()).map(|a| a.to_vec());
+    let again = s
+        .evaluate_grid(12.0, 8.0, Some(first.unchecked_into::<ReusedMesh>()))
+        .unwrap();
+    let [p, n] = arrays(&again);
+    assert!(js_sys::Object::is(&p, &positions) && js_sys::Object::is(&n, &normals));
+    assert_ne!(before, fresh[0], "sigma 0.05 moves the surface");
+    assert_eq!([p.to_vec(), n.to_vec()], fresh);
+    // Another size: new arrays of that size, with that grid's values.
+    let other = s
+        .evaluate_grid(
+            10.0,
+            8.0,
+            Some(again.clone().unchecked_into::<ReusedMesh>()),
+        )
+        .unwrap();
+    let [p10, _] = arrays(&other);
+    assert!(!js_sys::Object::is(&p10, &positions));
+    assert_eq!(
+        p10.to_vec(),
+        arrays(&s.evaluate_grid(10.0, 8.0, None).unwrap())[0].to_vec()
+    );
+    // Not a mesh: an error naming the array, and the arrays handed back untouched.
+    s.set_sigma(0.2).unwrap();
+    let wrong = object(&[
+        ("positions", Float64Array::new_with_length(288).into()),
+        ("normals", n.clone().into()),
+    ]);
+    assert_error(
+        s.evaluate_grid(12.0, 8.0, Some(wrong.unchecked_into::<ReusedMesh>())),
+        &["reuse.positions", "Float32Array"],
+    );
+    assert_eq!(n.to_vec(), fresh[1]);
+    // Rows into earlier rows, and a height field's mesh into an earlier one: the values of
+    // fresh ones.
+    let rows = s.evaluate_grid_rows(12.0, 8.0, 0.0, 4.0, None).unwrap();
+    let [rows_positions, _] = arrays(&rows);
+    let before_rows = rows_positions.to_vec();
+    s.set_sigma(0.05).unwrap();
+    let refilled = s
+        .evaluate_grid_rows(
+            12.0,
+            8.0,
+            0.0,
+            4.0,
+            Some(rows.unchecked_into::<ReusedRows>()),
+        )
+        .unwrap();
+    assert!(js_sys::Object::is(&arrays(&refilled)[0], &rows_positions));
+    let fresh_rows = s.evaluate_grid_rows(12.0, 8.0, 0.0, 4.0, None).unwrap();
+    let fresh_rows = arrays(&fresh_rows)[0].to_vec();
+    assert_ne!(before_rows, fresh_rows, "sigma 0.05 moves the rows");
+    assert_eq!(rows_positions.to_vec(), fresh_rows);
+    let FlatLines { p0, p1, .. } = fixture_arrays(&fixture("table1").json);
+    let lines = object(&[("p0", plain(&p0)), ("p1", plain(&p1))]);
+    let mut h = JsHeightField::new(lines, object(&[("sigma", 5.0.into())])).unwrap();
+    let mesh = |h: &JsHeightField, reuse: Option<JsValue>| {
+        let reuse = reuse.map(JsCast::unchecked_into::<ReusedMesh>);
+        h.evaluate_mesh(-50.0, 50.0, -50.0, 50.0, 9.0, 5.0, reuse)
+            .unwrap()
+    };
+    let old = mesh(&h, None);
+    let [old_positions, _] = arrays(&old);
+    let old_values = old_positions.to_vec();
+    h.set_sigma(20.0).unwrap();
+    let fresh = arrays(&mesh(&h, None))[0].to_vec();
+    assert_ne!(old_values, fresh, "sigma 20 moves the field");
+    let refilled = arrays(&mesh(&h, Some(old)))[0].clone();
+    assert!(js_sys::Object::is(&refilled, &old_positions));
+    assert_eq!(refilled.to_vec(), fresh);
 }

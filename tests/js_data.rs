@@ -76,7 +76,7 @@ tests! {
         let (native_mesh, _) = read_mesh(CUBE_OBJ, None).unwrap();
         let native_lines = MeshLines::new(&native_mesh, EdgeSelection::All, None).unwrap();
         let native = Surface::new(native_lines.lines.clone(), Smoothness::new(0.05).unwrap()).unwrap();
-        let grid = surface.evaluate_grid(16.0, 9.0).unwrap();
+        let grid = surface.evaluate_grid(16.0, 9.0, None).unwrap();
         let expected = native.evaluate_grid(16, 9).unwrap();
         assert_eq!(js_sys::Float32Array::new(&get(&grid, "positions")).to_vec(), expected.positions);
         let report = surface.distance_to_points(get(&lines, "vertexPositions"), get(&lines, "vertexUv")).unwrap();

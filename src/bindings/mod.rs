@@ -7,7 +7,8 @@ pub use data::{depth_lines, read_depth_image, JsInputMesh};
 
 use crate::lines::{points2, points3};
 use crate::{
-    grid, Error, HeightField, LineArrays, LineSet, PlanarDomain, Smoothness, Surface, Topology,
+    grid, Error, GridRows, HeightField, LineArrays, LineSet, PlanarDomain, Smoothness, Surface,
+    Topology,
 };
 use core::cell::RefCell;
 use core::ops::Range;
@@ -60,9 +61,10 @@ export interface HeightFieldOptions {
 /** A triangulated grid. Vertex (i, j) is at index j * nu + i (v outer). positions and normals
  * hold x, y, z per vertex; indices three vertices per triangle, counter-clockwise seen from the
  * side the normal points to. Periodic axes wrap with no duplicated seam vertices. A normal is
- * (0, 0, 0) where the surface has none. positions and normals are new arrays on every call;
- * indices depend only on the grid, so one object returns the same Uint32Array again for the
- * same resolutions: treat it as read-only (transferring it is fine: the next call makes a new
+ * (0, 0, 0) where the surface has none. positions and normals are new arrays on every call,
+ * unless the call is given an earlier result to reuse (see Surface.evaluateGrid); indices
+ * depend only on the grid, so one object returns the same Uint32Array again for the same
+ * resolutions: treat it as read-only (transferring it is fine: the next call makes a new
  * one). */
 export interface Mesh {
   positions: Float32Array;
@@ -243,11 +245,14 @@ pub(crate) fn f32_array(values: &[f32]) -> Float32Array {
     Float32Array::from(values)
 }
 
-/// A parametric surface F(u, v) fitted to 3-D lines. Free it with `.free()` when done.
+/// A parametric surface F(u, v) fitted to 3-D lines. Free it with `.free()` when done (that
+/// also frees the buffer in wasm memory its grids are evaluated into).
 #[wasm_bindgen(js_name = Surface)]
 pub struct JsSurface {
     inner: Surface,
     indices: SharedIndices,
+    /// Where grids are evaluated before they are copied out, kept for the next grid.
+    output: RefCell<GridRows>,
 }
 
 #[wasm_bindgen(js_class = Surface)]
@@ -290,6 +295,7 @@ impl JsSurface {
         Ok(JsSurface {
             inner,
             indices: SharedIndices::default(),
+            output: RefCell::default(),
         })
     }
 
@@ -314,18 +320,21 @@ impl JsSurface {
 
     /// The surface on an nu x nv grid over the unit square, with analytic normals and
     /// triangles. Each resolution is an integer from 2 (3 on a periodic axis) to 4096.
+    /// `reuse`, an earlier Mesh: its positions and normals are filled again and returned
+    /// instead of new arrays, where their lengths fit (new ones where not, or once
+    /// transferred). For a slider dragged over one grid: `mesh = s.evaluateGrid(nu, nv, mesh)`
+    /// allocates nothing (new arrays of 256 x 256 cost Chromium about 1 ms).
     #[wasm_bindgen(js_name = evaluateGrid, unchecked_return_type = "Mesh")]
-    pub fn evaluate_grid(&self, nu: f64, nv: f64) -> Result<JsValue, JsError> {
+    pub fn evaluate_grid(
+        &self,
+        nu: f64,
+        nv: f64,
+        reuse: Option<ReusedMesh>,
+    ) -> Result<JsValue, JsError> {
         let (nu, nv) = self.resolutions(nu, nv)?;
-        let rows = self.inner.evaluate_rows(nu, nv, 0..nv).map_err(js_error)?;
         let topology = self.inner.lines().topology();
         let indices = self.indices.get(nu, nv, topology);
-        mesh_object(
-            &rows.positions,
-            &rows.normals,
-            Some(&indices),
-            (nu, nv, rows.pairs),
-        )
+        self.rows_object(nu, nv, 0..nv, reuse, Some(&indices))
     }
 
     /// How far the surface is from data points: RMS and largest |F(uv_k) - P_k| over the
@@ -356,6 +365,7 @@ impl JsSurface {
 
     /// Rows rowStart..rowEnd (v indices) of evaluateGrid(nu, nv), without indices: the piece
     /// one worker computes. Row j starts at vertex (j - rowStart) * nu of the result.
+    /// `reuse`, earlier GridRows, as in evaluateGrid.
     #[wasm_bindgen(js_name = evaluateGridRows, unchecked_return_type = "GridRows")]
     pub fn evaluate_grid_rows(
         &self,
@@ -363,15 +373,37 @@ impl JsSurface {
         nv: f64,
         row_start: f64,
         row_end: f64,
+        reuse: Option<ReusedRows>,
     ) -> Result<JsValue, JsError> {
         let (nu, nv) = self.resolutions(nu, nv)?;
         let rows = row_range(row_start, row_end)?;
-        let part = self.inner.evaluate_rows(nu, nv, rows).map_err(js_error)?;
-        mesh_object(&part.positions, &part.normals, None, (nu, nv, part.pairs))
+        self.rows_object(nu, nv, rows, reuse, None)
     }
 }
 
 impl JsSurface {
+    /// Evaluates rows of a grid into the kept buffer and copies them out (into `reuse`'s
+    /// arrays where they fit).
+    fn rows_object(
+        &self,
+        nu: usize,
+        nv: usize,
+        rows: Range<usize>,
+        reuse: Option<impl AsRef<JsValue>>,
+        indices: Option<&Uint32Array>,
+    ) -> Result<JsValue, JsError> {
+        // Checked before evaluating: a bad `reuse` costs nothing.
+        let reuse = reused_arrays(reuse)?;
+        // Taken rather than borrowed, so that no borrow can fail.
+        let mut out = self.output.take();
+        let evaluated = self.inner.evaluate_rows_into(nu, nv, rows, &mut out);
+        let mesh = evaluated
+            .map_err(js_error)
+            .and_then(|()| mesh_object(&out, reuse, indices, (nu, nv)));
+        self.output.replace(out);
+        mesh
+    }
+
     fn resolutions(&self, nu: f64, nv: f64) -> Result<(usize, usize), JsError> {
         let topology = self.inner.lines().topology();
         Ok((
@@ -414,22 +446,62 @@ impl SharedIndices {
     }
 }
 
-/// A `Mesh` (or, without indices, `GridRows`) object of typed arrays.
+#[wasm_bindgen]
+extern "C" {
+    /// An earlier `Mesh` handed back to be filled again (optional in TypeScript, as an
+    /// `Option` of this type is).
+    #[wasm_bindgen(typescript_type = "Mesh")]
+    pub type ReusedMesh;
+    /// Earlier `GridRows` handed back to be filled again.
+    #[wasm_bindgen(typescript_type = "GridRows")]
+    pub type ReusedRows;
+}
+
+/// The positions and normals arrays of `reuse`, an earlier `Mesh` or `GridRows` handed back to
+/// be filled again; none without it.
+fn reused_arrays(reuse: Option<impl AsRef<JsValue>>) -> Result<[Option<Float32Array>; 2], JsError> {
+    let Some(reuse) = reuse else {
+        return Ok([None, None]);
+    };
+    let array = |key: &str| {
+        Reflect::get(reuse.as_ref(), &JsValue::from_str(key))
+            .ok()
+            .and_then(|value| value.dyn_into::<Float32Array>().ok())
+            .map(Some)
+            .ok_or_else(|| {
+                JsError::new(&format!(
+                    "reuse.{key}: not a Float32Array; expected a mesh an evaluation returned"
+                ))
+            })
+    };
+    Ok([array("positions")?, array("normals")?])
+}
+
+/// A `Mesh` (or, without indices, `GridRows`) object of typed arrays: `rows` copied into the
+/// `reused` arrays whose length fits, else into new ones.
 fn mesh_object(
-    positions: &[f32],
-    normals: &[f32],
+    rows: &GridRows,
+    reused: [Option<Float32Array>; 2],
     indices: Option<&Uint32Array>,
-    (nu, nv, pairs): (usize, usize, u64),
+    (nu, nv): (usize, usize),
 ) -> Result<JsValue, JsError> {
+    let [positions, normals] = reused;
+    let fill = |values: &[f32], reused: Option<Float32Array>| match reused {
+        Some(array) if array.length() as usize == values.len() => {
+            array.copy_from(values);
+            array
+        }
+        _ => f32_array(values),
+    };
     let object = Object::new();
     let set = |key: &str, value: JsValue| Reflect::set(&object, &JsValue::from_str(key), &value);
-    set("positions", f32_array(positions).into())
-        .and(set("normals", f32_array(normals).into()))
+    set("positions", fill(&rows.positions, positions).into())
+        .and(set("normals", fill(&rows.normals, normals).into()))
         .and(match indices {
             Some(indices) => set("indices", indices.into()),
             None => Ok(true),
         })
-        .and(set("pairs", JsValue::from(pairs as f64)))
+        .and(set("pairs", JsValue::from(rows.pairs as f64)))
         .and(set("nu", JsValue::from(nu as u32)))
         .and(set("nv", JsValue::from(nv as u32)))
         .map_err(|_| JsError::new("could not build the mesh object"))?;
@@ -530,7 +602,7 @@ impl JsHeightField {
     }
 
     /// The same grid as a Mesh for drawing: positions (x, y, f(x, y)), analytic normals
-    /// (pointing up) and triangles.
+    /// (pointing up) and triangles. `reuse`, an earlier Mesh, as in Surface.evaluateGrid.
     #[wasm_bindgen(js_name = evaluateMesh, unchecked_return_type = "Mesh")]
     #[allow(clippy::too_many_arguments)]
     pub fn evaluate_mesh(
@@ -541,22 +613,20 @@ impl JsHeightField {
         ymax: f64,
         nx: f64,
         ny: f64,
+        reuse: Option<ReusedMesh>,
     ) -> Result<JsValue, JsError> {
         let (domain, nx, ny) = height_grid(xmin, xmax, ymin, ymax, nx, ny)?;
+        let reuse = reused_arrays(reuse)?;
         let rows = self
             .inner
             .evaluate_mesh_rows(domain, nx, ny, 0..ny)
             .map_err(js_error)?;
         let indices = self.indices.get(nx, ny, Topology::Plane);
-        mesh_object(
-            &rows.positions,
-            &rows.normals,
-            Some(&indices),
-            (nx, ny, rows.pairs),
-        )
+        mesh_object(&rows, reuse, Some(&indices), (nx, ny))
     }
 
-    /// Rows rowStart..rowEnd (y indices) of evaluateMesh, without indices.
+    /// Rows rowStart..rowEnd (y indices) of evaluateMesh, without indices; `reuse`, earlier
+    /// GridRows, as in Surface.evaluateGrid.
     #[wasm_bindgen(js_name = evaluateMeshRows, unchecked_return_type = "GridRows")]
     #[allow(clippy::too_many_arguments)]
     pub fn evaluate_mesh_rows(
@@ -569,14 +639,16 @@ impl JsHeightField {
         ny: f64,
         row_start: f64,
         row_end: f64,
+        reuse: Option<ReusedRows>,
     ) -> Result<JsValue, JsError> {
         let (domain, nx, ny) = height_grid(xmin, xmax, ymin, ymax, nx, ny)?;
         let rows = row_range(row_start, row_end)?;
+        let reuse = reused_arrays(reuse)?;
         let part = self
             .inner
             .evaluate_mesh_rows(domain, nx, ny, rows)
             .map_err(js_error)?;
-        mesh_object(&part.positions, &part.normals, None, (nx, ny, part.pairs))
+        mesh_object(&part, reuse, None, (nx, ny))
     }
 }
 

@@ -30,10 +30,11 @@ const handlers = {
     }
     return {};
   },
-  rows({ grid, start, end }) {
+  rows({ grid, start, end, reuse }) {
+    // `reuse`: this worker's last rows, sent back to be filled again where they fit.
     const part = grid.bounds
-      ? model.evaluateMeshRows(...grid.bounds, grid.nu, grid.nv, start, end)
-      : model.evaluateGridRows(grid.nu, grid.nv, start, end);
+      ? model.evaluateMeshRows(...grid.bounds, grid.nu, grid.nv, start, end, reuse)
+      : model.evaluateGridRows(grid.nu, grid.nv, start, end, reuse);
     return { positions: part.positions, normals: part.normals, pairs: part.pairs };
   },
   distance({ positions, uv }) {

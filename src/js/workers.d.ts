@@ -17,10 +17,13 @@ export class SurfaceWorkers {
   setHeightField(lines: { p0: LineArrays["p0"]; p1: LineArrays["p1"] }, options: HeightFieldOptions): Promise<number>;
   /** Changes sigma and/or stretch everywhere; the lines are not sent again. */
   setSmoothness(smoothness: { sigma?: number; stretch?: number }): Promise<void>;
-  /** The surface's grid, equal to Surface.evaluateGrid(nu, nv). */
-  evaluateGrid(nu: number, nv: number): Promise<Mesh>;
-  /** The height field's mesh, equal to HeightField.evaluateMesh(...). */
-  evaluateMesh(xmin: number, xmax: number, ymin: number, ymax: number, nx: number, ny: number): Promise<Mesh>;
+  /**
+   * The surface's grid, equal to Surface.evaluateGrid(nu, nv); into `reuse`'s arrays (an
+   * earlier mesh) where their lengths fit, once every worker's rows are in.
+   */
+  evaluateGrid(nu: number, nv: number, reuse?: Mesh | null): Promise<Mesh>;
+  /** The height field's mesh, equal to HeightField.evaluateMesh(...); `reuse` as above. */
+  evaluateMesh(xmin: number, xmax: number, ymin: number, ymax: number, nx: number, ny: number, reuse?: Mesh | null): Promise<Mesh>;
   /** Surface.distanceToPoints(positions, uv) on the workers' surface (one worker computes it). */
   distanceToPoints(positions: Coordinates, uv: Coordinates): Promise<DistanceReport>;
   /** Stops the workers; pending promises reject. */

@@ -3,12 +3,14 @@
 //   import init, { SurfaceWorkers } from "raglines/workers.js";
 //   const pool = await SurfaceWorkers.create({ workers: 2 });
 //   await pool.setSurface({ p0, p1, uv0, uv1 }, { topology: "torus", sigma: 0.05 });
-//   const mesh = await pool.evaluateGrid(256, 256);   // same Mesh as Surface.evaluateGrid
+//   let mesh = await pool.evaluateGrid(256, 256);     // same Mesh as Surface.evaluateGrid
 //   await pool.setSmoothness({ sigma: 0.02 });          // the lines are not sent again
+//   mesh = await pool.evaluateGrid(256, 256, mesh);     // refills mesh's arrays
 //   pool.terminate();
 //
 // The wasm module is compiled once and shared; each worker gets the lines once per set call;
 // each worker's rows come back as transferred buffers (not copied) and are laid into one mesh.
+// The buffers go back to their worker with its next rows request, to be filled again.
 // Every method returns a promise; one that fails rejects with an Error naming the problem and
 // leaves the pool working, with the last good state.
 import { Requests } from "./messages.js";
@@ -25,6 +27,8 @@ export class SurfaceWorkers {
   #requests = new Requests();
   #topology = "plane";
   #indices = new Map();
+  /** Per worker, the buffers of its last rows, to send back with its next request. */
+  #bandBuffers = [];
   #tileRows = 8;
   #simd = false;
   #relaxedSimd = false;
@@ -90,14 +94,18 @@ export class SurfaceWorkers {
     await this.#all(() => ({ type: "smoothness", sigma, stretch }));
   }
 
-  /** The Surface's grid, as `Surface.evaluateGrid(nu, nv)` returns it. */
-  evaluateGrid(nu, nv) {
-    return this.#grid({ nu, nv });
+  /**
+   * The Surface's grid, as `Surface.evaluateGrid(nu, nv, reuse)` returns it: into `reuse`'s
+   * arrays (an earlier mesh) where their lengths fit, once every worker's rows are in (so a
+   * failed call leaves them as they were).
+   */
+  evaluateGrid(nu, nv, reuse) {
+    return this.#grid({ nu, nv }, reuse);
   }
 
-  /** The HeightField's mesh, as `HeightField.evaluateMesh(...)` returns it. */
-  evaluateMesh(xmin, xmax, ymin, ymax, nx, ny) {
-    return this.#grid({ nu: nx, nv: ny, bounds: [xmin, xmax, ymin, ymax] });
+  /** The HeightField's mesh, as `HeightField.evaluateMesh(...)` returns it; `reuse` as above. */
+  evaluateMesh(xmin, xmax, ymin, ymax, nx, ny, reuse) {
+    return this.#grid({ nu: nx, nv: ny, bounds: [xmin, xmax, ymin, ymax] }, reuse);
   }
 
   /**
@@ -115,8 +123,13 @@ export class SurfaceWorkers {
     this.#requests.fail(new Error("SurfaceWorkers: terminated"));
   }
 
-  async #grid(grid) {
+  async #grid(grid, reuse) {
     const { nu, nv } = grid;
+    for (const key of reuse == null ? [] : ["positions", "normals"]) {
+      if (!(reuse[key] instanceof Float32Array)) {
+        throw new Error(`reuse.${key}: not a Float32Array; expected a mesh an evaluation returned`);
+      }
+    }
     const n = this.#workers.length;
     // Contiguous bands of rows, one per worker, cut at whole culling tiles so the result is
     // exactly that of one Surface. Every worker validates the grid, so a bad resolution
@@ -130,19 +143,28 @@ export class SurfaceWorkers {
       .then((r) => r.indices);
     this.#indices.set(key, indices);
     indices.catch(() => this.#indices.delete(key));
-    const parts = await Promise.all(bands.map(([k, start, end]) => this.#call(k, { type: "rows", grid, start, end })));
-    const positions = new Float32Array(3 * nu * nv), normals = new Float32Array(3 * nu * nv);
+    const parts = await Promise.all(bands.map(([k, start, end]) => {
+      // Taken: a call made meanwhile sends none, and its worker allocates.
+      const buffers = this.#bandBuffers[k];
+      this.#bandBuffers[k] = undefined;
+      const transfer = buffers ? [buffers.positions.buffer, buffers.normals.buffer] : [];
+      return this.#call(k, { type: "rows", grid, start, end, reuse: buffers }, transfer);
+    }));
+    const length = 3 * nu * nv;
+    const output = (array) => (array?.length === length ? array : new Float32Array(length));
+    const positions = output(reuse?.positions), normals = output(reuse?.normals);
     parts.forEach((part, b) => {
       positions.set(part.positions, 3 * nu * bands[b][1]);
       normals.set(part.normals, 3 * nu * bands[b][1]);
+      this.#bandBuffers[bands[b][0]] = { positions: part.positions, normals: part.normals };
     });
     const pairs = parts.reduce((sum, part) => sum + part.pairs, 0);
     return { positions, normals, indices: await indices, nu, nv, pairs };
   }
 
-  #call(k, message) {
+  #call(k, message, transfer = []) {
     if (!this.#workers[k]) return Promise.reject(new Error("SurfaceWorkers: terminated"));
-    return this.#requests.send(this.#workers[k], message);
+    return this.#requests.send(this.#workers[k], message, transfer);
   }
 
   #all(message) {

@@ -100,8 +100,22 @@ test("SurfaceWorkers split a grid across workers and give the single-threaded me
     await pool.setSmoothness({ sigma: 0.04, stretch: 1 });
     local.sigma = 0.04; local.stretch = 1;
     const second = sameMesh(await pool.evaluateGrid(17, 9), local.evaluateGrid(17, 9));
+    // Into an earlier mesh, twice (the second time the workers refill their own last rows):
+    // the same arrays back, holding the new surface.
+    let kept = await pool.evaluateGrid(17, 9);
+    const arrays = [kept.positions, kept.normals], before = [...kept.positions];
+    const refills = [];
+    let moved = false;
+    for (const sigma of [0.06, 0.04]) {
+      await pool.setSmoothness({ sigma });
+      local.sigma = sigma;
+      kept = await pool.evaluateGrid(17, 9, kept);
+      refills.push(kept.positions === arrays[0] && kept.normals === arrays[1] && sameMesh(kept, local.evaluateGrid(17, 9)));
+      moved ||= !same(before, kept.positions);
+    }
     const failures = [];
-    for (const attempt of [() => pool.setSmoothness({ sigma: -1 }), () => pool.evaluateGrid(2, 9), () => pool.setSurface({ p0: [1], p1: [] }, { sigma: 1 })]) {
+    const notMesh = { positions: [0, 0, 0], normals: new Float32Array(3) };
+    for (const attempt of [() => pool.setSmoothness({ sigma: -1 }), () => pool.evaluateGrid(2, 9), () => pool.setSurface({ p0: [1], p1: [] }, { sigma: 1 }), () => pool.evaluateGrid(17, 9, notMesh)]) {
       try { await attempt(); failures.push(null); } catch (e) { failures.push([e instanceof Error, e.message]); }
     }
     // After the errors the pool still holds the last good surface and smoothness.
@@ -111,15 +125,17 @@ test("SurfaceWorkers split a grid across workers and give the single-threaded me
     const field = new HeightField({ p0, p1 }, { sigma: 5 });
     const height = sameMesh(await pool.evaluateMesh(-50, 50, -50, 50, 21, 13), field.evaluateMesh(-50, 50, -50, 50, 21, 13));
     pool.terminate();
-    return { count, first, second, failures, after, height, size: pool.size, builds: [pool.simd, pool.relaxedSimd] };
+    return { count, first, second, refills, moved, failures, after, height, size: pool.size, builds: [pool.simd, pool.relaxedSimd] };
   }, lines);
   assert.deepEqual(errors, []);
   assert.equal(r.count, 16);
   assert.deepEqual(r.builds, [true, true], "the workers run the relaxed-SIMD build init() picks");
   assert.ok(r.first && r.second, "pooled grids equal the single-threaded ones");
   assert.ok(r.after, "the pool keeps its last good state after errors");
+  assert.deepEqual(r.refills, [true, true], "grids into an earlier mesh refill its arrays with the new surface");
+  assert.ok(r.moved, "sigma 0.06 moved the surface");
   assert.ok(r.height, "pooled height-field mesh equals the single-threaded one");
-  const words = [["sigma", "-1"], ["nu", "from 3"], ["p0", "multiple of 3"]];
+  const words = [["sigma", "-1"], ["nu", "from 3"], ["p0", "multiple of 3"], ["reuse.positions", "Float32Array"]];
   r.failures.forEach((f, k) => {
     assert.ok(f && f[0], `failure ${k} rejects with an Error`);
     for (const w of words[k]) assert.ok(f[1].includes(w), `${f[1]} lacks ${w}`);
