@@ -254,8 +254,9 @@ impl TileTerms {
         self.reference_value = reference;
         // Two passes: every image that can matter through the guard, then the terms. Most
         // tiles refused at small sigma fail the guard for some line other than the best
-        // (three in four of the 4 x 4 tiles at sigma 0.005, after six terms on average), and
-        // so build nothing before they are refused.
+        // (three in four of the 4 x 4 tiles at sigma 0.005 without quarters, after six terms
+        // on average), and so build nothing before they are refused. A tile with quarters
+        // is refused only in its quarters, after this: it builds its terms in one pass.
         let quad = 0.5 * lambda * h * h;
         let mut images = take(&mut self.images);
         let mut steep = take(&mut self.steep);
@@ -270,6 +271,13 @@ impl TileTerms {
                 let line = prepared.line(i as usize);
                 match bound_image(line, x, (rect.half, h, quad), (cutoff, best_upper)) {
                     None => true,
+                    // With quarters nothing refuses the tile here: its term, at once.
+                    Some((g, e_c, false)) if quarters.is_some() => {
+                        let shifted = e_c - best_upper;
+                        let term = Term::new(prepared, i as usize, (x, g), shifted, reference);
+                        self.terms.push(term);
+                        true
+                    }
                     Some((g, e_c, false)) => {
                         images.push((i, x, g, e_c));
                         true

@@ -54,7 +54,8 @@ impl FourSamples {
         }
     }
 
-    /// The positions and unit normals of the four samples, in float32, `(0, 0, 0)` where
+    /// The positions and unit normals of the four samples, in float32 (positions within an
+    /// ulp of the float64 sum of reference and lane), normals `(0, 0, 0)` where
     /// the cross product vanishes or is not finite. [`FourSamples::Samples`] follow
     /// [`Sample::normal`]. The lanes' normals are formed in float32 vectors, from derivatives
     /// the float32 sums already rounded: each derivative is first scaled to a largest
@@ -93,16 +94,17 @@ impl FourSamples {
                 let threshold = scale * F32x4::splat(LANE_DEGENERATE);
                 let inverse = F32x4::splat(1.0) / length;
                 let normal = n.map(|c| (c * inverse).keep_where_lt(threshold, length).to_array());
-                let relative = position.map(F32x4::to_array);
+                // The reference in two float32 parts, the small one added first: the sum
+                // rounds twice (within an ulp of float32) where float64 would round once.
+                let high = reference.as_vec3();
+                let low = (*reference - high.as_dvec3()).as_vec3();
+                let p = [0, 1, 2].map(|c| {
+                    let (high, low) = (F32x4::splat(high[c]), F32x4::splat(low[c]));
+                    ((position[c] + low) + high).to_array()
+                });
                 core::array::from_fn(|k| {
-                    let p = *reference
-                        + DVec3::new(
-                            relative[0][k].into(),
-                            relative[1][k].into(),
-                            relative[2][k].into(),
-                        );
                     (
-                        p.as_vec3().to_array(),
+                        [p[0][k], p[1][k], p[2][k]],
                         [normal[0][k], normal[1][k], normal[2][k]],
                     )
                 })
