@@ -24,9 +24,10 @@ for (let round = 0; round < Number(rounds); round++) {
   builds.forEach((glue, b) => {
     scenarios.forEach((s, k) => {
       const surface = new glue.Surface({ p0: s.p0, p1: s.p1, uv0: s.uv0, uv1: s.uv1 }, { topology: s.topology, sigma: s.sigma });
+      let mesh; // each grid into the last one's arrays, as in the browser bench
       for (let run = 0; run < 8; run++) {
         const t0 = performance.now();
-        surface.evaluateGrid(...s.grid);
+        mesh = surface.evaluateGrid(...s.grid, mesh);
         // The first runs of a round are untimed: V8 tiers hot functions up meanwhile.
         if (run >= 3) times[b][k].push(performance.now() - t0);
       }
