@@ -110,8 +110,14 @@ impl Rect {
     /// [`Rect::bounds`] on the plane, where there are no images.
     #[inline(always)]
     pub fn plane_bounds(&self, line: &CullLine) -> (f64, f64) {
+        frame_bounds(self.frame(), &LineLanes::splat(line))
+    }
+
+    /// `[center x, center y, half x, half y]` in lanes, for [`frame_bounds`].
+    #[inline(always)]
+    fn frame<T: Lanes>(&self) -> [T; 4] {
         let (c, h) = (self.center, self.half);
-        frame_bounds([c.x, c.y, h.x, h.y], line)
+        [c.x, c.y, h.x, h.y].map(T::splat)
     }
 
     /// `(lower, upper)` bounds of a line's shifted exponent `E - ln W` over the rectangle.
@@ -179,14 +185,49 @@ pub fn cull(
     kept: &mut Vec<u32>,
 ) -> (f64, u32) {
     if topology == Topology::Plane {
-        cull_with(lines, candidates, slack, bounds, kept, |line| {
-            rect.plane_bounds(line)
-        })
+        cull_plane(lines, candidates, rect, slack, bounds, kept)
     } else {
         cull_with(lines, candidates, slack, bounds, kept, |line| {
             rect.bounds(topology, line)
         })
     }
+}
+
+/// [`cull`] on the plane: two lines to a [`Pair`] of lanes (each lane rounds as the scalar
+/// [`Rect::plane_bounds`] does, so the result is bit for bit the same).
+fn cull_plane(
+    lines: &[CullLine],
+    candidates: &[u32],
+    rect: &Rect,
+    slack: f64,
+    bounds: &mut Vec<f64>,
+    kept: &mut Vec<u32>,
+) -> (f64, u32) {
+    let frame = rect.frame::<Pair>();
+    let (mut best_upper, mut best_line) = (f64::INFINITY, 0);
+    let mut best = |upper: f64, i: u32| {
+        best_line = select(upper < best_upper, i, best_line);
+        best_upper = lesser(best_upper, upper);
+    };
+    bounds.clear();
+    bounds.resize(candidates.len(), 0.0);
+    let mut pairs = candidates.chunks_exact(2);
+    for (pair, lower) in pairs.by_ref().zip(bounds.chunks_exact_mut(2)) {
+        let (i, j) = (pair[0], pair[1]);
+        let two = LineLanes::two(&lines[i as usize], &lines[j as usize]);
+        let (low, high) = frame_bounds(frame, &two);
+        let [u0, u1] = high.lanes();
+        best(u0, i);
+        best(u1, j);
+        lower.copy_from_slice(&low.lanes());
+    }
+    if let (&[i], Some(last)) = (pairs.remainder(), bounds.last_mut()) {
+        let (low, high) = rect.plane_bounds(&lines[i as usize]);
+        best(high, i);
+        *last = low;
+    }
+    keep_within(candidates, bounds.iter().copied(), best_upper + slack, kept);
+    (best_upper, best_line)
 }
 
 /// [`cull`] on the plane for up to four rectangles at once (`rects[k]` keeps `kept[k]` and
@@ -221,8 +262,9 @@ pub fn cull_plane_many(
     bounds.clear();
     bounds.extend(candidates.iter().map(|&i| {
         let line = &lines[i as usize];
+        let line = LineLanes::splat(line);
         let [(lower_01, upper_01), (lower_23, upper_23)] =
-            frames.map(|frame| frame_bounds(frame, line));
+            frames.map(|frame| frame_bounds(frame, &line));
         let ([l0, l1], [l2, l3]) = (lower_01.lanes(), lower_23.lanes());
         let ([u0, u1], [u2, u3]) = (upper_01.lanes(), upper_23.lanes());
         for (k, upper) in [u0, u1, u2, u3].into_iter().enumerate() {
@@ -360,7 +402,7 @@ impl Lanes for Pair {
     }
 }
 
-/// The arithmetic [`frame_bounds`] needs, on one rectangle (`f64`) or two ([`Pair`]).
+/// The arithmetic [`frame_bounds`] needs, on one rectangle and line (`f64`) or two ([`Pair`]).
 trait Lanes: Copy {
     fn splat(a: f64) -> Self;
     fn add(self, o: Self) -> Self;
@@ -398,22 +440,58 @@ impl Lanes for f64 {
     }
 }
 
-/// [`Rect::plane_bounds`] of the rectangle(s) `[center x, center y, half x, half y]`: the
-/// rectangle seen in the line's frame, its nearest and farthest points along and across the
-/// line.
+/// A [`CullLine`] in lanes: the same line in every lane, or two lines in a [`Pair`].
+struct LineLanes<T> {
+    mid: [T; 2],
+    dir: [T; 2],
+    along: T,
+    across: T,
+    ln_weight: T,
+}
+
+impl<T: Lanes> LineLanes<T> {
+    #[inline(always)]
+    fn splat(line: &CullLine) -> Self {
+        let s = T::splat;
+        LineLanes {
+            mid: [s(line.mid.x), s(line.mid.y)],
+            dir: [s(line.dir.x), s(line.dir.y)],
+            along: s(line.along),
+            across: s(line.across),
+            ln_weight: s(line.ln_weight),
+        }
+    }
+}
+
+impl LineLanes<Pair> {
+    #[inline(always)]
+    fn two(a: &CullLine, b: &CullLine) -> Self {
+        let p = |f: fn(&CullLine) -> f64| Pair::new(f(a), f(b));
+        LineLanes {
+            mid: [p(|l| l.mid.x), p(|l| l.mid.y)],
+            dir: [p(|l| l.dir.x), p(|l| l.dir.y)],
+            along: p(|l| l.along),
+            across: p(|l| l.across),
+            ln_weight: p(|l| l.ln_weight),
+        }
+    }
+}
+
+/// [`Rect::plane_bounds`] of the rectangle(s) `[center x, center y, half x, half y]` for the
+/// line(s) `line`: the rectangle seen in the line's frame, its nearest and farthest points
+/// along and across the line.
 #[inline(always)]
-fn frame_bounds<T: Lanes>([cx, cy, hx, hy]: [T; 4], line: &CullLine) -> (T, T) {
-    let s = T::splat;
-    let (rx, ry) = (cx.sub(s(line.mid.x)), cy.sub(s(line.mid.y)));
-    let (dx, dy) = (s(line.dir.x), s(line.dir.y));
-    let (du, dv) = (s(line.dir.x.abs()), s(line.dir.y.abs()));
+fn frame_bounds<T: Lanes>([cx, cy, hx, hy]: [T; 4], line: &LineLanes<T>) -> (T, T) {
+    let [rx, ry] = [cx.sub(line.mid[0]), cy.sub(line.mid[1])];
+    let [dx, dy] = line.dir;
+    let (du, dv) = (dx.abs(), dy.abs());
     let ha = hx.mul(du).add(hy.mul(dv));
     let hb = hx.mul(dv).add(hy.mul(du));
     let a0 = rx.mul(dx).add(ry.mul(dy)).abs();
     let b0 = rx.mul(dy).sub(ry.mul(dx)).abs();
     let (far_a, far_b) = (a0.add(ha), b0.add(hb));
     let (near_a, near_b) = (a0.sub(ha).at_least_zero(), b0.sub(hb).at_least_zero());
-    let (along, across) = (s(line.along), s(line.across));
+    let (along, across) = (line.along, line.across);
     let upper = far_a
         .mul(far_a)
         .mul(along)
@@ -422,8 +500,7 @@ fn frame_bounds<T: Lanes>([cx, cy, hx, hy]: [T; 4], line: &CullLine) -> (T, T) {
         .mul(near_a)
         .mul(along)
         .add(near_b.mul(near_b).mul(across));
-    let ln_weight = s(line.ln_weight);
-    (lower.sub(ln_weight), upper.sub(ln_weight))
+    (lower.sub(line.ln_weight), upper.sub(line.ln_weight))
 }
 
 /// Writes to `kept` the `candidates` whose lower bound (`bounds`, in the same order) is at
