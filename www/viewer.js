@@ -73,6 +73,7 @@ let renderer = null;
 let pool = null;
 let meshes = null; // the MeshInput worker
 let mesh = null; // the mesh on screen, with { topology, sigma, stretch, key }
+let spare = null; // the mesh shown before it (no longer drawn): the next grid refills its arrays
 let lastGood = null; // what the pool holds: { key, data, preset, mode, topology, sigma, stretch }
 let poolSmoothness = null;
 let datasetCounter = 0;
@@ -161,13 +162,16 @@ async function pump() {
       // 3. the grid
       const [n, nv] = gridSize(job);
       const t0 = performance.now();
+      const reuse = spare;
+      spare = null;
       const result = job.mode === "height"
-        ? await pool.evaluateMesh(...job.data.bounds, n, nv)
-        : await pool.evaluateGrid(n, nv);
+        ? await pool.evaluateMesh(...job.data.bounds, n, nv, reuse)
+        : await pool.evaluateGrid(n, nv, reuse);
       const ms = performance.now() - t0;
       costPerVertex = costPerVertex === null ? ms / (n * nv) : 0.5 * costPerVertex + 0.5 * (ms / (n * nv));
       if (surfaceKey() !== job.key) {
         hook.dropped++; // a newer request changed the surface itself: this result is stale
+        spare = result;
         continue;
       }
       show(result, job, ms, job.coarse);
@@ -198,6 +202,7 @@ function show(result, job, ms, coarse) {
     renderer.setLines(d.p0, d.p1, z0, z1);
     renderer.linesData = d;
   }
+  spare = mesh;
   mesh = Object.assign(result, { key: job.key, sigma: job.sigma, stretch: job.stretch, topology: job.mode === "height" ? "plane" : job.topology, data: job.data, coarse, distance: null });
   const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
   for (let k = 0; k < mesh.positions.length; k++) {
