@@ -84,14 +84,18 @@ for (const [build, wasm, tolerance] of builds.filter(([b]) => wanted.includes(b)
   await p.close();
 }
 
-// What new output arrays cost, where it shows: the fastest grids, on the relaxed build.
+// The fastest grids on the relaxed build once more, in a page of their own: again (how much
+// one page differs from another: V8 optimizes each page's code anew, and these machines are
+// shared), and into new output arrays every time (what they cost, where it shows).
 const small = scenarios.filter((s) => s.name === "table1" || (s.name === "random-1000" && s.sigma === 0.005));
 if (small.length > 0 && wanted.includes("relaxed")) {
   const p = await page(RELAXED);
   for (const s of small) {
-    const r = await time(p, s, 1e-9, true);
-    results.push({ scenario: s.name, n: s.n, sigma: s.sigma, build: "relaxed, new arrays", threads: 1, ...r });
-    console.error(`relaxed, new arrays ${s.name} sigma=${s.sigma.toPrecision(3)}: ${r.ms.toFixed(2)} ms`);
+    for (const [build, fresh] of [["relaxed, page 2", false], ["relaxed, new arrays", true]]) {
+      const r = await time(p, s, 1e-9, fresh);
+      results.push({ scenario: s.name, n: s.n, sigma: s.sigma, build, threads: 1, ...r });
+      console.error(`${build} ${s.name} sigma=${s.sigma.toPrecision(3)}: ${r.ms.toFixed(2)} ms`);
+    }
   }
   await p.close();
 }

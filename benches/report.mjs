@@ -35,7 +35,7 @@ for (const r of browser.results) rows.push({ ...r, build: r.workers ? `${r.build
 const full = (r) => (r.ms * (256 * 256)) / (r.grid[0] * r.grid[1]);
 const key = (r) => `${r.scenario}/${r.sigma}`;
 const find = (r, build) => rows.find((o) => key(o) === key(r) && o.build === build);
-const order = ["relaxed", "relaxed, new arrays", "simd", "baseline", "exact", "native culled", "native exact"];
+const order = ["relaxed", "relaxed, page 2", "relaxed, new arrays", "simd", "baseline", "exact", "native culled", "native exact"];
 rows.sort((a, b) => key(a).localeCompare(key(b)) || order.indexOf(a.build) - order.indexOf(b.build));
 
 const fmt = (x, digits = 1) => (x >= 100 ? x.toFixed(0) : x.toFixed(digits));
