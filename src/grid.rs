@@ -44,12 +44,6 @@ pub struct GridRows {
 }
 
 impl GridRows {
-    pub(crate) fn zeroed(vertices: usize) -> Self {
-        let mut rows = GridRows::default();
-        rows.resize(vertices);
-        rows
-    }
-
     /// Room for `vertices` vertices. What the buffers held stays (an evaluation writes every
     /// vertex), so a reused buffer of the same size is neither allocated nor cleared again.
     pub(crate) fn resize(&mut self, vertices: usize) {

@@ -102,12 +102,28 @@ impl HeightField {
         ny: usize,
         rows: Range<usize>,
     ) -> Result<GridRows, Error> {
-        let mut out = GridRows::zeroed(nx * rows.len());
+        let mut out = GridRows::default();
+        self.evaluate_mesh_rows_into(domain, nx, ny, rows, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`HeightField::evaluate_mesh_rows`] into `out`, reusing its buffers (no allocation once
+    /// they have held as many rows); on error `out` is left as it was.
+    pub fn evaluate_mesh_rows_into(
+        &self,
+        domain: PlanarDomain,
+        nx: usize,
+        ny: usize,
+        rows: Range<usize>,
+        out: &mut GridRows,
+    ) -> Result<(), Error> {
+        let (domain, nx, ny) = validated(domain, nx, ny, &rows)?;
+        out.resize(nx * rows.len());
         out.pairs = self.for_each_sample(domain, nx, ny, rows, |k, x, y, s| {
             let normal = DVec3::new(-s.du.z, -s.dv.z, 1.0).normalize();
             out.set(k, DVec3::new(x, y, s.position.z), normal);
         })?;
-        Ok(out)
+        Ok(())
     }
 
     /// Validates a grid and visits the samples of some of its rows: `visit(k, x, y, sample)`
@@ -121,10 +137,7 @@ impl HeightField {
         rows: Range<usize>,
         mut visit: impl FnMut(usize, f64, f64, Sample),
     ) -> Result<u64, Error> {
-        let domain = PlanarDomain::new(domain.x_min, domain.x_max, domain.y_min, domain.y_max)?;
-        let nx = grid::resolution("nx", nx as f64, false)?;
-        let ny = grid::resolution("ny", ny as f64, false)?;
-        grid::check_rows(&rows, ny)?;
+        let (domain, nx, ny) = validated(domain, nx, ny, &rows)?;
         let x_at =
             |i| domain.x_min + grid::axis_value(i, nx, false) * (domain.x_max - domain.x_min);
         let y_at =
@@ -138,4 +151,18 @@ impl HeightField {
         );
         Ok(stats.pairs)
     }
+}
+
+/// The grid `nx x ny` over `domain` and its rows `rows`, checked.
+fn validated(
+    domain: PlanarDomain,
+    nx: usize,
+    ny: usize,
+    rows: &Range<usize>,
+) -> Result<(PlanarDomain, usize, usize), Error> {
+    let domain = PlanarDomain::new(domain.x_min, domain.x_max, domain.y_min, domain.y_max)?;
+    let nx = grid::resolution("nx", nx as f64, false)?;
+    let ny = grid::resolution("ny", ny as f64, false)?;
+    grid::check_rows(rows, ny)?;
+    Ok((domain, nx, ny))
 }

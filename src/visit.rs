@@ -54,8 +54,8 @@ impl FourSamples {
         }
     }
 
-    /// The positions and unit normals of the four samples, in float32 (positions within an
-    /// ulp of the float64 sum of reference and lane), normals `(0, 0, 0)` where
+    /// The positions and unit normals of the four samples, in float32 (positions within about
+    /// an ulp of float32 of the larger of the lane and the reference), normals `(0, 0, 0)` where
     /// the cross product vanishes or is not finite. [`FourSamples::Samples`] follow
     /// [`Sample::normal`]. The lanes' normals are formed in float32 vectors, from derivatives
     /// the float32 sums already rounded: each derivative is first scaled to a largest
@@ -95,7 +95,9 @@ impl FourSamples {
                 let inverse = F32x4::splat(1.0) / length;
                 let normal = n.map(|c| (c * inverse).keep_where_lt(threshold, length).to_array());
                 // The reference in two float32 parts, the small one added first: the sum
-                // rounds twice (within an ulp of float32) where float64 would round once.
+                // rounds twice, within about an ulp of float32 of the larger of the lane and
+                // the reference (what the float32 lane itself holds), where float64 rounded
+                // once.
                 let high = reference.as_vec3();
                 let low = (*reference - high.as_dvec3()).as_vec3();
                 let p = [0, 1, 2].map(|c| {

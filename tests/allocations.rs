@@ -65,11 +65,13 @@ fn evaluating_a_grid_again_allocates_only_its_output() {
         );
         assert_eq!(mesh.positions.len(), 3 * 96 * 80);
         // Into buffers that held a grid of this size already: nothing at all, and the values
-        // of a fresh evaluation.
+        // of a fresh evaluation in every vertex (NaN is what was there before).
         let mut rows = raglines::GridRows::default();
         surface
             .evaluate_rows_into(96, 80, 0..80, &mut rows)
             .unwrap();
+        rows.positions.fill(f32::NAN);
+        rows.normals.fill(f32::NAN);
         let before = allocations();
         surface
             .evaluate_rows_into(96, 80, 0..80, &mut rows)
@@ -88,4 +90,34 @@ fn evaluating_a_grid_again_allocates_only_its_output() {
         let _ = surface.evaluate_grid(96, 80).unwrap();
         assert_eq!(allocations() - before, 3, "{name} after a new sigma");
     }
+}
+
+#[test]
+fn a_height_field_into_reused_buffers_allocates_nothing_and_writes_every_vertex() {
+    let FlatLines { p0, p1, .. } = fixture_arrays(&fixture("table1").json);
+    let field =
+        raglines::HeightField::from_arrays(&p0, &p1, Smoothness::new(5.0).unwrap()).unwrap();
+    let domain = raglines::PlanarDomain::new(-50.0, 50.0, -50.0, 50.0).unwrap();
+    let mesh = field.evaluate_mesh(domain, 40, 33).unwrap();
+    let mut rows = raglines::GridRows::default();
+    field
+        .evaluate_mesh_rows_into(domain, 40, 33, 0..33, &mut rows)
+        .unwrap();
+    rows.positions.fill(f32::NAN);
+    rows.normals.fill(f32::NAN);
+    let before = allocations();
+    field
+        .evaluate_mesh_rows_into(domain, 40, 33, 0..33, &mut rows)
+        .unwrap();
+    assert_eq!(allocations() - before, 0);
+    assert_eq!(
+        (&rows.positions, &rows.normals),
+        (&mesh.positions, &mesh.normals)
+    );
+    // A bad grid leaves the buffers as they were.
+    let kept = rows.clone();
+    assert!(field
+        .evaluate_mesh_rows_into(domain, 1, 33, 0..33, &mut rows)
+        .is_err());
+    assert_eq!(rows, kept);
 }

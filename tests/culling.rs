@@ -61,6 +61,56 @@ fn check_grid_with(
 }
 
 tests! {
+    fn plane_culling_two_lines_at_a_time_and_four_rectangles_at_once_keep_what_one_at_a_time_does() {
+        let mut rng = Rng::new(31);
+        for count in [0, 1, 2, 7, 40, 41] {
+            let lines: Vec<CullLine> = (0..count)
+                .map(|_| {
+                    let dir = DVec2::from_angle(rng.range(0.0, 6.3));
+                    let sigma = rng.range(0.005, 0.05);
+                    CullLine::new(rng.vec2(0.0, 1.0), dir, sigma * rng.range(1.0, 8.0), sigma, rng.range(-1.0, 1.0))
+                })
+                .collect();
+            // Every other line, as a tile's candidates are a subset in order.
+            let candidates: Vec<u32> = (0..count as u32).filter(|i| i % 3 != 1).collect();
+            let rects: Vec<Rect> = (0..4)
+                .map(|_| {
+                    let lo = rng.vec2(0.0, 0.9);
+                    Rect::spanning(lo, lo + rng.vec2(0.0, 0.05))
+                })
+                .collect();
+            let slack = rng.range(5.0, 30.0);
+            // One line at a time, with the scalar bounds.
+            let expected = |rect: &Rect| {
+                let (mut best, mut best_line) = (f64::INFINITY, 0);
+                for &i in &candidates {
+                    let upper = rect.plane_bounds(&lines[i as usize]).1;
+                    if upper < best {
+                        (best, best_line) = (upper, i);
+                    }
+                }
+                let kept: Vec<u32> = candidates
+                    .iter()
+                    .copied()
+                    .filter(|&i| rect.plane_bounds(&lines[i as usize]).0 <= best + slack)
+                    .collect();
+                ((best, best_line), kept)
+            };
+            let (mut bounds, mut kept) = (Vec::new(), Vec::new());
+            for rect in &rects {
+                let best = raglines::culling::cull(Topology::Plane, &lines, &candidates, rect, slack, &mut bounds, &mut kept);
+                assert_eq!((best, kept.clone()), expected(rect), "{count} lines");
+            }
+            for n in 1..=4 {
+                let (mut scratch, mut lists) = (Vec::new(), Default::default());
+                let bests = raglines::culling::cull_plane_many(&lines, &candidates, &rects[..n], slack, &mut scratch, &mut lists);
+                for k in 0..n {
+                    assert_eq!((bests[k], lists[k].clone()), expected(&rects[k]), "{count} lines, {n} rectangles, #{k}");
+                }
+            }
+        }
+    }
+
     fn the_bounds_hold_at_every_point_of_the_rectangle_and_every_image() {
         let mut rng = Rng::new(30);
         for topology in [Topology::Plane, Topology::Cylinder, Topology::Torus] {

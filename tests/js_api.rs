@@ -367,7 +367,7 @@ fn grid_indices_are_built_once_per_size_and_shared() {
 
 #[wasm_bindgen_test::wasm_bindgen_test]
 fn evaluations_refill_the_arrays_they_are_given_back() {
-    use raglines::bindings::{ReusedMesh, ReusedRows};
+    use raglines::bindings::Reused;
     let a = table4();
     let mut s = JsSurface::new(lines_js(&a, plain), torus_options(0.1)).unwrap();
     let arrays = |mesh: &JsValue| {
@@ -380,7 +380,7 @@ fn evaluations_refill_the_arrays_they_are_given_back() {
     s.set_sigma(0.05).unwrap();
     let fresh = arrays(&s.evaluate_grid(12.0, 8.0, None).unwrap()).map(|a| a.to_vec());
     let again = s
-        .evaluate_grid(12.0, 8.0, Some(first.unchecked_into::<ReusedMesh>()))
+        .evaluate_grid(12.0, 8.0, Some(first.unchecked_into::<Reused>()))
         .unwrap();
     let [p, n] = arrays(&again);
     assert!(js_sys::Object::is(&p, &positions) && js_sys::Object::is(&n, &normals));
@@ -388,11 +388,7 @@ fn evaluations_refill_the_arrays_they_are_given_back() {
     assert_eq!([p.to_vec(), n.to_vec()], fresh);
     // Another size: new arrays of that size, with that grid's values.
     let other = s
-        .evaluate_grid(
-            10.0,
-            8.0,
-            Some(again.clone().unchecked_into::<ReusedMesh>()),
-        )
+        .evaluate_grid(10.0, 8.0, Some(again.clone().unchecked_into::<Reused>()))
         .unwrap();
     let [p10, _] = arrays(&other);
     assert!(!js_sys::Object::is(&p10, &positions));
@@ -407,7 +403,7 @@ fn evaluations_refill_the_arrays_they_are_given_back() {
         ("normals", n.clone().into()),
     ]);
     assert_error(
-        s.evaluate_grid(12.0, 8.0, Some(wrong.unchecked_into::<ReusedMesh>())),
+        s.evaluate_grid(12.0, 8.0, Some(wrong.unchecked_into::<Reused>())),
         &["reuse.positions", "Float32Array"],
     );
     assert_eq!(n.to_vec(), fresh[1]);
@@ -418,13 +414,7 @@ fn evaluations_refill_the_arrays_they_are_given_back() {
     let before_rows = rows_positions.to_vec();
     s.set_sigma(0.05).unwrap();
     let refilled = s
-        .evaluate_grid_rows(
-            12.0,
-            8.0,
-            0.0,
-            4.0,
-            Some(rows.unchecked_into::<ReusedRows>()),
-        )
+        .evaluate_grid_rows(12.0, 8.0, 0.0, 4.0, Some(rows.unchecked_into::<Reused>()))
         .unwrap();
     assert!(js_sys::Object::is(&arrays(&refilled)[0], &rows_positions));
     let fresh_rows = s.evaluate_grid_rows(12.0, 8.0, 0.0, 4.0, None).unwrap();
@@ -435,7 +425,7 @@ fn evaluations_refill_the_arrays_they_are_given_back() {
     let lines = object(&[("p0", plain(&p0)), ("p1", plain(&p1))]);
     let mut h = JsHeightField::new(lines, object(&[("sigma", 5.0.into())])).unwrap();
     let mesh = |h: &JsHeightField, reuse: Option<JsValue>| {
-        let reuse = reuse.map(JsCast::unchecked_into::<ReusedMesh>);
+        let reuse = reuse.map(JsCast::unchecked_into::<Reused>);
         h.evaluate_mesh(-50.0, 50.0, -50.0, 50.0, 9.0, 5.0, reuse)
             .unwrap()
     };

@@ -153,6 +153,7 @@ async function pump() {
         continue;
       }
     }
+    let reuse = null;
     try {
       // 2. the smoothness, if it changed
       if (poolSmoothness.sigma !== job.sigma || poolSmoothness.stretch !== job.stretch) {
@@ -162,7 +163,7 @@ async function pump() {
       // 3. the grid
       const [n, nv] = gridSize(job);
       const t0 = performance.now();
-      const reuse = spare;
+      reuse = spare;
       spare = null;
       const result = job.mode === "height"
         ? await pool.evaluateMesh(...job.data.bounds, n, nv, reuse)
@@ -177,6 +178,7 @@ async function pump() {
       show(result, job, ms, job.coarse);
       clearMessage("surface");
     } catch (error) {
+      spare ??= reuse; // a failed grid leaves the arrays it was given as they were
       showMessage(`Evaluation failed: ${error.message}`, "surface");
       continue;
     }

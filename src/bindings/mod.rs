@@ -245,8 +245,9 @@ pub(crate) fn f32_array(values: &[f32]) -> Float32Array {
     Float32Array::from(values)
 }
 
-/// A parametric surface F(u, v) fitted to 3-D lines. Free it with `.free()` when done (that
-/// also frees the buffer in wasm memory its grids are evaluated into).
+/// A parametric surface F(u, v) fitted to 3-D lines. Free it with `.free()` when done: that
+/// also frees the buffer in wasm memory its grids are evaluated into, which keeps the size of
+/// the largest grid it evaluated (24 bytes a vertex).
 #[wasm_bindgen(js_name = Surface)]
 pub struct JsSurface {
     inner: Surface,
@@ -329,12 +330,15 @@ impl JsSurface {
         &self,
         nu: f64,
         nv: f64,
-        reuse: Option<ReusedMesh>,
+        reuse: Option<Reused>,
     ) -> Result<JsValue, JsError> {
+        let reuse = reused_arrays(reuse)?;
         let (nu, nv) = self.resolutions(nu, nv)?;
         let topology = self.inner.lines().topology();
         let indices = self.indices.get(nu, nv, topology);
-        self.rows_object(nu, nv, 0..nv, reuse, Some(&indices))
+        rows_object(&self.output, reuse, Some(&indices), (nu, nv), |out| {
+            self.inner.evaluate_rows_into(nu, nv, 0..nv, out)
+        })
     }
 
     /// How far the surface is from data points: RMS and largest |F(uv_k) - P_k| over the
@@ -373,37 +377,18 @@ impl JsSurface {
         nv: f64,
         row_start: f64,
         row_end: f64,
-        reuse: Option<ReusedRows>,
+        reuse: Option<Reused>,
     ) -> Result<JsValue, JsError> {
+        let reuse = reused_arrays(reuse)?;
         let (nu, nv) = self.resolutions(nu, nv)?;
         let rows = row_range(row_start, row_end)?;
-        self.rows_object(nu, nv, rows, reuse, None)
+        rows_object(&self.output, reuse, None, (nu, nv), |out| {
+            self.inner.evaluate_rows_into(nu, nv, rows, out)
+        })
     }
 }
 
 impl JsSurface {
-    /// Evaluates rows of a grid into the kept buffer and copies them out (into `reuse`'s
-    /// arrays where they fit).
-    fn rows_object(
-        &self,
-        nu: usize,
-        nv: usize,
-        rows: Range<usize>,
-        reuse: Option<impl AsRef<JsValue>>,
-        indices: Option<&Uint32Array>,
-    ) -> Result<JsValue, JsError> {
-        // Checked before evaluating: a bad `reuse` costs nothing.
-        let reuse = reused_arrays(reuse)?;
-        // Taken rather than borrowed, so that no borrow can fail.
-        let mut out = self.output.take();
-        let evaluated = self.inner.evaluate_rows_into(nu, nv, rows, &mut out);
-        let mesh = evaluated
-            .map_err(js_error)
-            .and_then(|()| mesh_object(&out, reuse, indices, (nu, nv)));
-        self.output.replace(out);
-        mesh
-    }
-
     fn resolutions(&self, nu: f64, nv: f64) -> Result<(usize, usize), JsError> {
         let topology = self.inner.lines().topology();
         Ok((
@@ -448,23 +433,20 @@ impl SharedIndices {
 
 #[wasm_bindgen]
 extern "C" {
-    /// An earlier `Mesh` handed back to be filled again (optional in TypeScript, as an
-    /// `Option` of this type is).
-    #[wasm_bindgen(typescript_type = "Mesh")]
-    pub type ReusedMesh;
-    /// Earlier `GridRows` handed back to be filled again.
-    #[wasm_bindgen(typescript_type = "GridRows")]
-    pub type ReusedRows;
+    /// An earlier `Mesh` or `GridRows` handed back to be filled again (optional in
+    /// TypeScript, as an `Option` of this type is).
+    #[wasm_bindgen(typescript_type = "Pick<Mesh, \"positions\" | \"normals\">")]
+    pub type Reused;
 }
 
 /// The positions and normals arrays of `reuse`, an earlier `Mesh` or `GridRows` handed back to
 /// be filled again; none without it.
-fn reused_arrays(reuse: Option<impl AsRef<JsValue>>) -> Result<[Option<Float32Array>; 2], JsError> {
+fn reused_arrays(reuse: Option<Reused>) -> Result<[Option<Float32Array>; 2], JsError> {
     let Some(reuse) = reuse else {
         return Ok([None, None]);
     };
     let array = |key: &str| {
-        Reflect::get(reuse.as_ref(), &JsValue::from_str(key))
+        Reflect::get(&reuse, &JsValue::from_str(key))
             .ok()
             .and_then(|value| value.dyn_into::<Float32Array>().ok())
             .map(Some)
@@ -477,6 +459,24 @@ fn reused_arrays(reuse: Option<impl AsRef<JsValue>>) -> Result<[Option<Float32Ar
     Ok([array("positions")?, array("normals")?])
 }
 
+/// Evaluates rows of a grid with `evaluate` into `output`, the buffer an object keeps for its
+/// grids, and copies them out into the `reused` arrays where they fit (see [`mesh_object`]).
+fn rows_object(
+    output: &RefCell<GridRows>,
+    reused: [Option<Float32Array>; 2],
+    indices: Option<&Uint32Array>,
+    grid: (usize, usize),
+    evaluate: impl FnOnce(&mut GridRows) -> Result<(), Error>,
+) -> Result<JsValue, JsError> {
+    // Taken rather than borrowed, so that no borrow can fail.
+    let mut out = output.take();
+    let mesh = evaluate(&mut out)
+        .map_err(js_error)
+        .and_then(|()| mesh_object(&out, reused, indices, grid));
+    output.replace(out);
+    mesh
+}
+
 /// A `Mesh` (or, without indices, `GridRows`) object of typed arrays: `rows` copied into the
 /// `reused` arrays whose length fits, else into new ones.
 fn mesh_object(
@@ -486,8 +486,9 @@ fn mesh_object(
     (nu, nv): (usize, usize),
 ) -> Result<JsValue, JsError> {
     let [positions, normals] = reused;
+    // Not into an empty array: a transferred one is empty, and copying into it would throw.
     let fill = |values: &[f32], reused: Option<Float32Array>| match reused {
-        Some(array) if array.length() as usize == values.len() => {
+        Some(array) if !values.is_empty() && array.length() as usize == values.len() => {
             array.copy_from(values);
             array
         }
@@ -537,11 +538,14 @@ pub fn grid_indices(nu: f64, nv: f64, topology: &str) -> Result<Uint32Array, JsE
     Ok(Uint32Array::from(&grid::triangles(nu, nv, topology)[..]))
 }
 
-/// A single-valued height field z = f(x, y) over 3-D lines. Free it with `.free()` when done.
+/// A single-valued height field z = f(x, y) over 3-D lines. Free it with `.free()` when done
+/// (that also frees its meshes' buffer, as on Surface).
 #[wasm_bindgen(js_name = HeightField)]
 pub struct JsHeightField {
     inner: HeightField,
     indices: SharedIndices,
+    /// Where meshes are evaluated before they are copied out, kept for the next one.
+    output: RefCell<GridRows>,
 }
 
 #[wasm_bindgen(js_class = HeightField)]
@@ -567,6 +571,7 @@ impl JsHeightField {
         Ok(JsHeightField {
             inner,
             indices: SharedIndices::default(),
+            output: RefCell::default(),
         })
     }
 
@@ -613,16 +618,15 @@ impl JsHeightField {
         ymax: f64,
         nx: f64,
         ny: f64,
-        reuse: Option<ReusedMesh>,
+        reuse: Option<Reused>,
     ) -> Result<JsValue, JsError> {
-        let (domain, nx, ny) = height_grid(xmin, xmax, ymin, ymax, nx, ny)?;
         let reuse = reused_arrays(reuse)?;
-        let rows = self
-            .inner
-            .evaluate_mesh_rows(domain, nx, ny, 0..ny)
-            .map_err(js_error)?;
+        let (domain, nx, ny) = height_grid(xmin, xmax, ymin, ymax, nx, ny)?;
         let indices = self.indices.get(nx, ny, Topology::Plane);
-        mesh_object(&rows, reuse, Some(&indices), (nx, ny))
+        rows_object(&self.output, reuse, Some(&indices), (nx, ny), |out| {
+            self.inner
+                .evaluate_mesh_rows_into(domain, nx, ny, 0..ny, out)
+        })
     }
 
     /// Rows rowStart..rowEnd (y indices) of evaluateMesh, without indices; `reuse`, earlier
@@ -639,16 +643,15 @@ impl JsHeightField {
         ny: f64,
         row_start: f64,
         row_end: f64,
-        reuse: Option<ReusedRows>,
+        reuse: Option<Reused>,
     ) -> Result<JsValue, JsError> {
+        let reuse = reused_arrays(reuse)?;
         let (domain, nx, ny) = height_grid(xmin, xmax, ymin, ymax, nx, ny)?;
         let rows = row_range(row_start, row_end)?;
-        let reuse = reused_arrays(reuse)?;
-        let part = self
-            .inner
-            .evaluate_mesh_rows(domain, nx, ny, rows)
-            .map_err(js_error)?;
-        mesh_object(&part, reuse, None, (nx, ny))
+        rows_object(&self.output, reuse, None, (nx, ny), |out| {
+            self.inner
+                .evaluate_mesh_rows_into(domain, nx, ny, rows, out)
+        })
     }
 }
 

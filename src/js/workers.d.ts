@@ -21,9 +21,9 @@ export class SurfaceWorkers {
    * The surface's grid, equal to Surface.evaluateGrid(nu, nv); into `reuse`'s arrays (an
    * earlier mesh) where their lengths fit, once every worker's rows are in.
    */
-  evaluateGrid(nu: number, nv: number, reuse?: Mesh | null): Promise<Mesh>;
+  evaluateGrid(nu: number, nv: number, reuse?: Pick<Mesh, "positions" | "normals"> | null): Promise<Mesh>;
   /** The height field's mesh, equal to HeightField.evaluateMesh(...); `reuse` as above. */
-  evaluateMesh(xmin: number, xmax: number, ymin: number, ymax: number, nx: number, ny: number, reuse?: Mesh | null): Promise<Mesh>;
+  evaluateMesh(xmin: number, xmax: number, ymin: number, ymax: number, nx: number, ny: number, reuse?: Pick<Mesh, "positions" | "normals"> | null): Promise<Mesh>;
   /** Surface.distanceToPoints(positions, uv) on the workers' surface (one worker computes it). */
   distanceToPoints(positions: Coordinates, uv: Coordinates): Promise<DistanceReport>;
   /** Stops the workers; pending promises reject. */

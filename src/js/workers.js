@@ -143,13 +143,15 @@ export class SurfaceWorkers {
       .then((r) => r.indices);
     this.#indices.set(key, indices);
     indices.catch(() => this.#indices.delete(key));
-    const parts = await Promise.all(bands.map(([k, start, end]) => {
+    const replies = Promise.all(bands.map(([k, start, end]) => {
       // Taken: a call made meanwhile sends none, and its worker allocates.
       const buffers = this.#bandBuffers[k];
       this.#bandBuffers[k] = undefined;
       const transfer = buffers ? [buffers.positions.buffer, buffers.normals.buffer] : [];
       return this.#call(k, { type: "rows", grid, start, end, reuse: buffers }, transfer);
     }));
+    // Everything in before `reuse` is written: a failed call leaves it as it was.
+    const [parts, triangles] = await Promise.all([replies, indices]);
     const length = 3 * nu * nv;
     const output = (array) => (array?.length === length ? array : new Float32Array(length));
     const positions = output(reuse?.positions), normals = output(reuse?.normals);
@@ -159,7 +161,7 @@ export class SurfaceWorkers {
       this.#bandBuffers[bands[b][0]] = { positions: part.positions, normals: part.normals };
     });
     const pairs = parts.reduce((sum, part) => sum + part.pairs, 0);
-    return { positions, normals, indices: await indices, nu, nv, pairs };
+    return { positions, normals, indices: triangles, nu, nv, pairs };
   }
 
   #call(k, message, transfer = []) {

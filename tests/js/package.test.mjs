@@ -57,7 +57,7 @@ test("the package manifest is complete and matches Cargo.toml", () => {
     assert.ok(entry.includes(piece), `raglines.d.ts lacks ${piece}`);
   }
   const types = readFileSync(join(app, "node_modules", "raglines", "raglines_glue.d.ts"), "utf8");
-  for (const piece of ["export class Surface", "export class HeightField", "evaluateGrid(nu: number, nv: number, reuse?: Mesh | null): Mesh", "export interface SurfaceOptions", "lineCount", "free(): void"]) {
+  for (const piece of ["export class Surface", "export class HeightField", 'evaluateGrid(nu: number, nv: number, reuse?: Pick<Mesh, "positions" | "normals"> | null): Mesh', "export interface SurfaceOptions", "lineCount", "free(): void"]) {
     assert.ok(types.includes(piece), `raglines.d.ts lacks ${piece}`);
   }
 });
