@@ -70,6 +70,12 @@ async function time(p, s, tolerance, fresh = false) {
   }, { s, nu, nv, tolerance, fresh, runs: RUNS, warmup: WARMUP_MS, batchMs: BATCH_MS });
 }
 
+// One row of the table, and a line of progress.
+function record(s, build, r) {
+  results.push({ scenario: s.name, n: s.n, sigma: s.sigma, build, threads: 1, ...r });
+  console.error(`${build} ${s.name} sigma=${s.sigma.toPrecision(3)}: ${r.ms.toFixed(2)} ms (${r.grid.join("x")}, batches of ${r.batch}, simd=${r.simd}, relaxed=${r.relaxed})`);
+}
+
 const RELAXED = "raglines_relaxed_bg.wasm";
 const builds = [["relaxed", RELAXED, 1e-9], ["simd", "raglines_simd_bg.wasm", 1e-9], ["baseline", "raglines_bg.wasm", 1e-9], ["exact", RELAXED, 0]];
 // BENCH_BUILDS=relaxed,exact runs only those builds.
@@ -77,9 +83,7 @@ const wanted = (process.env.BENCH_BUILDS ?? "relaxed,simd,baseline,exact").split
 for (const [build, wasm, tolerance] of builds.filter(([b]) => wanted.includes(b))) {
   const p = await page(wasm);
   for (const s of scenarios) {
-    const r = await time(p, s, tolerance);
-    results.push({ scenario: s.name, n: s.n, sigma: s.sigma, build, threads: 1, ...r });
-    console.error(`${build} ${s.name} sigma=${s.sigma.toPrecision(3)}: ${r.ms.toFixed(2)} ms (${r.grid.join("x")}, batches of ${r.batch}, simd=${r.simd}, relaxed=${r.relaxed})`);
+    record(s, build, await time(p, s, tolerance));
   }
   await p.close();
 }
@@ -92,9 +96,7 @@ if (small.length > 0 && wanted.includes("relaxed")) {
   const p = await page(RELAXED);
   for (const s of small) {
     for (const [build, fresh] of [["relaxed, page 2", false], ["relaxed, new arrays", true]]) {
-      const r = await time(p, s, 1e-9, fresh);
-      results.push({ scenario: s.name, n: s.n, sigma: s.sigma, build, threads: 1, ...r });
-      console.error(`${build} ${s.name} sigma=${s.sigma.toPrecision(3)}: ${r.ms.toFixed(2)} ms`);
+      record(s, build, await time(p, s, 1e-9, fresh));
     }
   }
   await p.close();

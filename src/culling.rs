@@ -204,11 +204,7 @@ fn cull_plane(
     kept: &mut Vec<u32>,
 ) -> (f64, u32) {
     let frame = rect.frame::<Pair>();
-    let (mut best_upper, mut best_line) = (f64::INFINITY, 0);
-    let mut best = |upper: f64, i: u32| {
-        best_line = select(upper < best_upper, i, best_line);
-        best_upper = lesser(best_upper, upper);
-    };
+    let mut best = Best::NONE;
     bounds.clear();
     bounds.resize(candidates.len(), 0.0);
     let mut pairs = candidates.chunks_exact(2);
@@ -217,17 +213,44 @@ fn cull_plane(
         let two = LineLanes::two(&lines[i as usize], &lines[j as usize]);
         let (low, high) = frame_bounds(frame, &two);
         let [u0, u1] = high.lanes();
-        best(u0, i);
-        best(u1, j);
+        best.offer(u0, i);
+        best.offer(u1, j);
         lower.copy_from_slice(&low.lanes());
     }
     if let (&[i], Some(last)) = (pairs.remainder(), bounds.last_mut()) {
         let (low, high) = rect.plane_bounds(&lines[i as usize]);
-        best(high, i);
+        best.offer(high, i);
         *last = low;
     }
-    keep_within(candidates, bounds.iter().copied(), best_upper + slack, kept);
-    (best_upper, best_line)
+    keep_within(candidates, bounds.iter().copied(), best.upper + slack, kept);
+    best.into()
+}
+
+/// The smallest upper bound offered so far and its line: the first of equal ones, without a
+/// branch.
+#[derive(Clone, Copy)]
+struct Best {
+    upper: f64,
+    line: u32,
+}
+
+impl Best {
+    const NONE: Best = Best {
+        upper: f64::INFINITY,
+        line: 0,
+    };
+
+    #[inline(always)]
+    fn offer(&mut self, upper: f64, line: u32) {
+        self.line = select(upper < self.upper, line, self.line);
+        self.upper = lesser(self.upper, upper);
+    }
+}
+
+impl From<Best> for (f64, u32) {
+    fn from(best: Best) -> Self {
+        (best.upper, best.line)
+    }
 }
 
 /// [`cull`] on the plane for up to four rectangles at once (`rects[k]` keeps `kept[k]` and
@@ -258,7 +281,7 @@ pub fn cull_plane_many(
             pair(k, |r| r.half.y),
         ]
     });
-    let mut best = [(f64::INFINITY, 0); 4];
+    let mut best = [Best::NONE; 4];
     bounds.clear();
     bounds.extend(candidates.iter().map(|&i| {
         let line = &lines[i as usize];
@@ -267,18 +290,16 @@ pub fn cull_plane_many(
             frames.map(|frame| frame_bounds(frame, &line));
         let ([l0, l1], [l2, l3]) = (lower_01.lanes(), lower_23.lanes());
         let ([u0, u1], [u2, u3]) = (upper_01.lanes(), upper_23.lanes());
-        for (k, upper) in [u0, u1, u2, u3].into_iter().enumerate() {
-            let (best_upper, best_line) = &mut best[k];
-            *best_line = select(upper < *best_upper, i, *best_line);
-            *best_upper = lesser(*best_upper, upper);
+        for (best, upper) in best.iter_mut().zip([u0, u1, u2, u3]) {
+            best.offer(upper, i);
         }
         [l0, l1, l2, l3]
     }));
     for (k, kept) in kept.iter_mut().enumerate() {
         let lower = bounds.iter().map(|b| b[k]);
-        keep_within(candidates, lower, best[k].0 + slack, kept);
+        keep_within(candidates, lower, best[k].upper + slack, kept);
     }
-    best
+    best.map(Into::into)
 }
 
 /// Two f64 lanes: a wasm `v128` in the simd128 builds, a pair elsewhere, with the same
@@ -535,14 +556,13 @@ pub(crate) fn cull_with<L>(
     kept: &mut Vec<u32>,
     bound: impl Fn(&L) -> (f64, f64),
 ) -> (f64, u32) {
-    let (mut best_upper, mut best_line) = (f64::INFINITY, 0);
+    let mut best = Best::NONE;
     bounds.clear();
     bounds.extend(candidates.iter().map(|&i| {
         let (lower, upper) = bound(&lines[i as usize]);
-        best_line = select(upper < best_upper, i, best_line);
-        best_upper = lesser(best_upper, upper);
+        best.offer(upper, i);
         lower
     }));
-    keep_within(candidates, bounds.iter().copied(), best_upper + slack, kept);
-    (best_upper, best_line)
+    keep_within(candidates, bounds.iter().copied(), best.upper + slack, kept);
+    best.into()
 }
