@@ -1,13 +1,11 @@
 //! One scenario, a fixed number of times, for instruction counts under callgrind:
 //! `cargo bench --bench profile --no-run`, then
 //! `valgrind --tool=callgrind target/release/deps/profile-* <name> <sigma index> <runs>`.
-//! Prints the tile statistics of one evaluation.
+//! Prints the (sample, line) pairs one evaluation sums and the time per grid.
 
 mod scenarios;
 
-use raglines::sphere::{SphereKernel, SphereScratch};
-use raglines::tiles::{for_each_sample, Kernel};
-use raglines::{grid, kernel::Prepared, Smoothness, Surface, Topology, DEFAULT_TOLERANCE};
+use raglines::{Smoothness, Surface};
 use std::hint::black_box;
 
 fn main() {
@@ -24,6 +22,24 @@ fn main() {
         std::fs::write("target/bench/scenarios.json", text).unwrap();
         return;
     }
+    if name == "hash" {
+        // A fingerprint of every scenario's grid (positions and normals, bit for bit), to show
+        // that a change leaves the outputs as they were.
+        for s in scenarios::all() {
+            let surface = Surface::new(s.lines, Smoothness::new(s.sigma).unwrap()).unwrap();
+            let mesh = surface.evaluate_grid(s.grid.0, s.grid.1).unwrap();
+            let bits = mesh
+                .positions
+                .iter()
+                .chain(&mesh.normals)
+                .map(|x| x.to_bits());
+            let hash = bits.fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
+                (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+            });
+            println!("{} sigma={} {hash:016x}", s.name, s.sigma);
+        }
+        return;
+    }
     let index: usize = args.get(1).map_or(0, |a| a.parse().unwrap());
     let runs: usize = args.get(2).map_or(1, |a| a.parse().unwrap());
     let scenario = scenarios::all()
@@ -33,35 +49,16 @@ fn main() {
         .expect("no such scenario");
     let smoothness = Smoothness::new(scenario.sigma).unwrap();
     let (nu, nv) = scenario.grid;
-    let topology = scenario.lines.topology();
-    let us: Vec<f64> = grid::axis(nu, topology.periodic_u()).collect();
-    let vs: Vec<f64> = grid::axis(nv, topology.periodic_v()).collect();
-    let visit = |_: usize, _: usize, s: raglines::Sample| {
-        black_box(s);
-    };
-    let stats = if topology == Topology::Sphere {
-        let sphere = SphereKernel::new(&scenario.lines, smoothness);
-        let mut scratch = SphereScratch::default();
-        sphere.for_each_sample(
-            &mut scratch,
-            &us,
-            &vs,
-            DEFAULT_TOLERANCE,
-            Kernel::Auto,
-            visit,
-        )
-    } else {
-        let prepared = Prepared::new(&scenario.lines, smoothness);
-        for_each_sample(&prepared, &us, &vs, DEFAULT_TOLERANCE, Kernel::Auto, visit)
-    };
-    eprintln!("{} sigma {}: {stats:?}", scenario.name, scenario.sigma);
     let surface = Surface::new(scenario.lines, smoothness).unwrap();
     let start = std::time::Instant::now();
     for _ in 0..runs {
         black_box(evaluate(&surface, nu, nv));
     }
+    let pairs = surface.evaluate_grid(nu, nv).unwrap().pairs;
     eprintln!(
-        "{:.2} ms per grid",
+        "{} sigma {}: {pairs} pairs, {:.2} ms per grid",
+        scenario.name,
+        scenario.sigma,
         start.elapsed().as_secs_f64() * 1e3 / runs as f64
     );
 }

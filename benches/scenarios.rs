@@ -5,7 +5,7 @@
 mod common;
 
 use glam::{DVec2, DVec3};
-use raglines::sphere::sphere_point;
+use raglines::sphere_point;
 use raglines::{Line, LineSet, Parametrization, Topology};
 use serde::Serialize;
 

@@ -8,7 +8,7 @@
 //! runs. Real data comes in through [`read_mesh`] (OBJ, PLY, OFF, STL), [`HeightGrid`] (terrain,
 //! also from 16-bit PNG) and [`detect_depth_lines`] (depth maps); [`MeshLines`] turns a mesh's
 //! edges into lines with every vertex parametrized ([`Parametrization`]: plane, best-fit plane,
-//! cylinder, sphere ([`mod@sphere`]), torus, texture coordinates).
+//! cylinder, sphere ([`sphere_point`]), torus, texture coordinates).
 //!
 //! ```
 //! use raglines::{LineArrays, LineSet, Smoothness, Surface, Topology};
@@ -21,58 +21,55 @@
 //! let mesh = surface.evaluate_grid(32, 32).unwrap();
 //! assert_eq!(mesh.indices.len(), 31 * 31 * 6);
 //! ```
+//!
+//! The crate's layers, each a folder with dependencies pointing one way, are described in
+//! `ARCHITECTURE.md`: `model` (what a surface is made of), `eval` (how it is evaluated),
+//! `api` (what users call), `input` (real data into lines) and, in the wasm build, `bindings`.
 #![warn(missing_docs)]
 
-mod bounds;
-pub mod culling;
-mod depth;
-mod distance;
-mod edges;
-mod error;
-mod gray_image;
-pub mod grid;
-mod height_field;
-pub mod images;
-pub mod kernel;
-mod lines;
-mod mesh;
-mod mesh_io;
-mod mesh_lines;
-mod parametrization;
-mod parametrize;
-mod points;
-pub mod reference;
-mod sample;
-pub mod simd;
-mod smoothness;
-pub mod sphere;
-mod sphere_tile;
-mod sums;
-mod surface;
-mod terrain;
-pub mod tile_kernel;
-pub mod tiles;
-mod topology;
-pub mod visit;
+// The tests of internals sit beside the code and share the helpers of the tests under
+// `tests/`, which name the crate `raglines`.
+#[cfg(test)]
+extern crate self as raglines;
+#[cfg(test)]
+#[macro_use]
+#[path = "../tests/common/mod.rs"]
+mod test_support;
+#[cfg(all(test, target_arch = "wasm32"))]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+
+mod api;
+mod eval;
+mod input;
+mod model;
 
 #[cfg(target_arch = "wasm32")]
-pub mod bindings;
+mod bindings;
 
-pub use depth::{detect_depth_lines, DepthLineOptions, DepthMap};
-pub use distance::DistanceReport;
-pub use edges::{mesh_edges, EdgeSelection};
-pub use error::Error;
-pub use gray_image::{GrayImage, MAX_PIXELS};
-pub use grid::{GridRows, Mesh};
-pub use height_field::HeightField;
-pub use lines::{Line, LineArrays, LineGeometry, LineSet};
-pub use mesh::PolygonMesh;
-pub use mesh_io::{read_mesh, read_obj, read_off, read_ply, read_stl, MeshFormat};
-pub use mesh_lines::MeshLines;
-pub use parametrization::{cylinder_axis, Axis, Parametrization, VertexParameters};
-pub use parametrize::PlanarDomain;
-pub use sample::Sample;
-pub use smoothness::{Smoothness, DEFAULT_STRETCH};
-pub use surface::{Surface, DEFAULT_TOLERANCE};
-pub use terrain::{HeightGrid, MAX_GRID_VERTICES};
-pub use topology::Topology;
+pub use api::distance::DistanceReport;
+pub use api::grid_mesh::{GridRows, Mesh};
+pub use api::height_field::HeightField;
+pub use api::surface::{Surface, DEFAULT_TOLERANCE};
+pub use eval::reference;
+pub use input::depth_lines::{detect_depth_lines, DepthLineOptions, DepthMap};
+pub use input::edges::{mesh_edges, EdgeSelection};
+pub use input::gray_image::{GrayImage, MAX_PIXELS};
+pub use input::height_grid::{HeightGrid, MAX_GRID_VERTICES};
+pub use input::mesh_lines::MeshLines;
+pub use input::parametrization::{cylinder_axis, Axis, Parametrization, VertexParameters};
+pub use input::polygon_mesh::PolygonMesh;
+pub use input::readers::{read_mesh, read_obj, read_off, read_ply, read_stl, MeshFormat};
+pub use model::{
+    sphere_point, sphere_tangents, sphere_uv, Error, Line, LineArrays, LineGeometry, LineSet,
+    PlanarDomain, Sample, Smoothness, Topology, DEFAULT_STRETCH, SPHERE_RADIUS,
+};
+
+/// Where the samples of a grid sit and how they are joined: the layout every grid of
+/// [`Surface::evaluate_grid`] and [`HeightField::evaluate_mesh`] follows.
+pub mod grid {
+    pub use crate::model::grid_layout::{axis, axis_value, triangles, MAX_RESOLUTION};
+
+    /// Grids evaluated in bands of rows cut at multiples of this many rows give exactly the
+    /// values of the whole grid: every tile keeps the same lines whatever else is evaluated.
+    pub const BAND_ROWS: usize = crate::eval::tiling::TILE;
+}

@@ -68,8 +68,6 @@ tests! {
         assert_message(s.evaluate_grid(10, 5000), &["nv", "got 5000"]);
         assert_message(s.evaluate_at(&[0.5, 0.5], &[0.5]), &["different lengths", "2 and 1"]);
         assert_message(s.evaluate_at(&[0.5], &[f64::NAN]), &["v[0]", "NaN"]);
-        assert_message(raglines::grid::resolution("nu", 2.5, false), &["nu", "integer", "2.5"]);
-        assert_message(raglines::grid::resolution("nu", 2.0, true), &["from 3"]);
     }
 
     fn degenerate_domains_are_refused() {

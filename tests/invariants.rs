@@ -4,7 +4,6 @@ mod common;
 
 use common::*;
 use glam::{DMat3, DVec2, DVec3};
-use raglines::images::{for_each_image, nearest_offset, Exponent};
 use raglines::reference::{self, Images};
 use raglines::{grid, HeightField, Line, LineSet, Smoothness, Surface, Topology};
 
@@ -251,45 +250,6 @@ tests! {
         }
     }
 
-    fn image_enumeration_keeps_every_image_that_matters() {
-        // Against brute force over a wide window of shifts: every image within the slack of
-        // the nearest one is visited, and none is visited twice.
-        let mut rng = Rng::new(16);
-        for topology in [Topology::Cylinder, Topology::Torus] {
-            for _ in 0..200 {
-                let lines = random_lines(&mut rng, 1, topology, 0.7);
-                let g = lines.geometry()[0];
-                let sigma = [1e-3, 0.05, 0.3, 1.0][rng.next_u64() as usize % 4];
-                let stretch = rng.range(0.0, 3.0);
-                let smoothness = Smoothness::new(sigma).unwrap().with_stretch(stretch).unwrap();
-                let form = Exponent::new(&g, smoothness);
-                let q = rng.vec2(-2.0, 3.0);
-                let r0 = nearest_offset(topology, q, g.mid);
-                let slack = 40.0;
-                let mut visited = Vec::new();
-                for_each_image(topology, &form, r0, slack, |r| {
-                    let k = (r - r0).round();
-                    assert!((r - r0 - k).length() < 1e-9, "shift {} is not whole", r - r0);
-                    visited.push((k.x as i64, k.y as i64));
-                });
-                visited.sort();
-                let budget = form.at(r0) + slack;
-                let kv_range = if topology.periodic_v() { -60..=60 } else { 0..=0 };
-                for ku in -60..=60 {
-                    for kv in kv_range.clone() {
-                        let k = DVec2::new(ku as f64, kv as f64);
-                        let count = visited.iter().filter(|s| **s == (ku, kv)).count();
-                        if form.at(r0 + k) <= budget {
-                            assert_eq!(count, 1, "{topology:?} sigma={sigma} image {k} (E={} <= {budget}) visited {count} times", form.at(r0 + k));
-                        } else {
-                            assert!(count <= 1, "image {k} visited {count} times");
-                        }
-                    }
-                }
-            }
-        }
-    }
-
     fn grids_follow_the_documented_layout_and_winding() {
         for name in FIXTURES {
             let f = fixture(name);
@@ -365,7 +325,7 @@ tests! {
             (positions, normals)
         };
         // Bands cut at whole tiles: exactly the whole grid.
-        let tile = raglines::tiles::TILE;
+        let tile = raglines::grid::BAND_ROWS;
         assert_eq!(join(&[0..tile, tile..tile, tile..nv]), (whole.positions.clone(), whole.normals.clone()));
         // Anywhere else: the same surface within SPEC.md's tolerance (the tiles differ).
         let (positions, normals) = join(&[0..3, 3..3, 3..7, 7..nv]);
@@ -382,7 +342,7 @@ tests! {
         let s = surface(&lines, 0.008);
         let (nu, nv) = (64, 64);
         let whole = s.evaluate_grid(nu, nv).unwrap();
-        let tile = raglines::tiles::TILE;
+        let tile = raglines::grid::BAND_ROWS;
         let (mut positions, mut normals, mut pairs) = (Vec::new(), Vec::new(), 0);
         for rows in [0..tile, tile..3 * tile, 3 * tile..nv] {
             let part = s.evaluate_rows(nu, nv, rows).unwrap();

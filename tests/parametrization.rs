@@ -5,7 +5,7 @@ mod common;
 use common::*;
 use core::f64::consts::TAU;
 use glam::{DMat3, DVec2, DVec3};
-use raglines::sphere::sphere_point;
+use raglines::sphere_point;
 use raglines::{cylinder_axis, Axis, Error, Parametrization, PolygonMesh, Topology};
 
 #[cfg(target_arch = "wasm32")]

@@ -5,28 +5,11 @@ mod common;
 
 use common::*;
 use glam::{DMat3, DVec2, DVec3};
-use raglines::sphere::{sphere_point, sphere_uv, SphereKernel, SphereScratch};
-use raglines::tiles::Kernel;
-use raglines::{
-    grid, reference, LineSet, Parametrization, PolygonMesh, Smoothness, Surface, Topology,
-};
+use raglines::{grid, reference, LineSet, Parametrization, Smoothness, Surface, Topology};
+use raglines::{sphere_point, sphere_uv};
 
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
-
-/// A bumpy closed object: an icosphere whose vertices move radially by a seeded amount,
-/// parametrized on the sphere; its edges as lines.
-fn bumpy_sphere(subdivisions: u32, bump: f64, seed: u64) -> (PolygonMesh, LineSet) {
-    let mut mesh = icosphere(subdivisions);
-    let mut rng = Rng::new(seed);
-    for p in &mut mesh.positions {
-        *p *= 1.0 + rng.range(-bump, bump);
-    }
-    let uv = Parametrization::Spherical(None).apply(&mesh).unwrap();
-    assert_eq!(uv.topology, Topology::Sphere);
-    let lines = edge_lines(&mesh, &face_edges(&mesh), &uv.uv, Topology::Sphere);
-    (mesh, lines)
-}
 
 fn at(a: &[f32], vertex: usize) -> DVec3 {
     DVec3::new(
@@ -70,50 +53,6 @@ tests! {
             if sigma >= 0.01 {
                 assert!(compared > nu * nv / 2, "sigma={sigma}: only {compared} normals compared");
             }
-        }
-    }
-
-    fn the_float32_sphere_kernel_matches_the_reference_where_it_runs() {
-        let (_, lines) = bumpy_sphere(2, 0.1, 11);
-        let diag = lines.diagonal();
-        // At sigma 0.005 tiles of 4 x 4 samples are too wide for float32 and their 2 x 2
-        // quads take it; from sigma 0.01 the tiles take it whole.
-        let (nu, nv) = (160, 81);
-        let us: Vec<f64> = grid::axis(nu, true).collect();
-        let vs: Vec<f64> = grid::axis(nv, false).collect();
-        for sigma in [0.005, 0.01, 0.03, 0.1] {
-            let smoothness = Smoothness::new(sigma).unwrap();
-            let sphere = SphereKernel::new(&lines, smoothness);
-            let grid = |kernel| {
-                let mut samples = vec![None; nu * nv];
-                let stats = sphere.for_each_sample(&mut SphereScratch::default(), &us, &vs, raglines::DEFAULT_TOLERANCE, kernel, |i, j, s| samples[j * nu + i] = Some(s));
-                (samples.into_iter().map(Option::unwrap).collect::<Vec<_>>(), stats)
-            };
-            let ((fast, stats), (slow, _)) = (grid(Kernel::Auto), grid(Kernel::Float64));
-            let tiles = stats.tiles_f32 + stats.tiles_f64;
-            assert!(stats.tiles_f32 * 10 >= tiles * 9, "sigma={sigma}: only {} of {tiles} tiles in float32", stats.tiles_f32);
-            let mut worst = (0.0f64, 0.0f64);
-            for (k, (f, s)) in fast.iter().zip(&slow).enumerate() {
-                let label = format!("sigma={sigma} sample {k}");
-                // Every sample against the float64 kernel (culled alike, but quads cull with
-                // the bounds of the float32 build), every 13th also against the exact global
-                // sum; positions as the package stores them.
-                let p = f.position.as_vec3().as_dvec3();
-                let mut exact = vec![*s];
-                if k % 13 == 0 {
-                    exact.push(reference::evaluate(&lines, smoothness, DVec2::new(us[k % nu], vs[k / nu])));
-                }
-                for e in exact {
-                    assert_close3(&label, p, e.position, 1e-5 * diag);
-                    worst.0 = worst.0.max((p - e.position).length() / diag);
-                    if normal_is_defined(&e, diag) {
-                        let angle = angle_degrees(f.normal(), e.normal());
-                        assert!(angle < 0.1, "{label}: normal off by {angle} degrees");
-                        worst.1 = worst.1.max(angle);
-                    }
-                }
-            }
-            assert!(worst.0 > 0.0, "sigma={sigma}: float32 gave exactly the float64 results");
         }
     }
 
@@ -219,35 +158,6 @@ tests! {
         for k in 0..64 * 33 {
             let radius = at(&grid.positions, k).length();
             assert!((radius - 1.0).abs() < 0.01, "vertex {k} at radius {radius}");
-        }
-    }
-}
-
-tests! {
-    fn sphere_bands_cut_at_tile_rows_give_the_whole_grid() {
-        let (_, lines) = bumpy_sphere(3, 0.05, 21);
-        let (nu, nv) = (70, 37);
-        // Quads in float32 and float64 at sigma 0.01, whole tiles in float32 at 0.03.
-        for (sigma, whole_tiles) in [(0.01, false), (0.03, true)] {
-            let smoothness = Smoothness::new(sigma).unwrap();
-            let surface = Surface::new(lines.clone(), smoothness).unwrap();
-            let whole = surface.evaluate_grid(nu, nv).unwrap();
-            let us: Vec<f64> = grid::axis(nu, true).collect();
-            let vs: Vec<f64> = grid::axis(nv, false).collect();
-            let stats = SphereKernel::new(&lines, smoothness).for_each_sample(&mut SphereScratch::default(), &us, &vs, raglines::DEFAULT_TOLERANCE, Kernel::Auto, |_, _, _| {});
-            let tiles = (nu.div_ceil(4) * nv.div_ceil(4)) as u64;
-            assert_eq!(stats.tiles_f32 == tiles, whole_tiles, "sigma={sigma}: {stats:?} of {tiles} tiles");
-            assert!(stats.tiles_f32 > 0, "sigma={sigma}: {stats:?}");
-            let tile = raglines::sphere::SPHERE_TILE;
-            let mut pairs = 0;
-            for band in [0..tile, tile..4 * tile, 4 * tile..nv] {
-                let part = surface.evaluate_rows(nu, nv, band.clone()).unwrap();
-                let range = 3 * nu * band.start..3 * nu * band.end;
-                assert_eq!(part.positions, whole.positions[range.clone()], "sigma={sigma} band {band:?}");
-                assert_eq!(part.normals, whole.normals[range], "sigma={sigma} band {band:?}");
-                pairs += part.pairs;
-            }
-            assert_eq!(pairs, whole.pairs);
         }
     }
 }

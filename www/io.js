@@ -16,16 +16,7 @@ export class LineData {
   constructor({ p0, p1, uv0 = null, uv1 = null, topology = "plane", sigmas = {}, stretch = null, name = "lines", description = "" }) {
     Object.assign(this, { p0, p1, uv0, uv1, topology, sigmas, stretch, name, description });
     this.count = p0.length / 3;
-    const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
-    for (const p of [p0, p1]) {
-      for (let k = 0; k < p.length; k++) {
-        const c = k % 3;
-        if (p[k] < lo[c]) lo[c] = p[k];
-        if (p[k] > hi[c]) hi[c] = p[k];
-      }
-    }
-    this.min = lo;
-    this.max = hi;
+    [this.min, this.max] = boundingBox(p0, p1);
   }
 
   get hasUV() {
@@ -50,6 +41,19 @@ export class LineData {
   get diagonal() {
     return Math.hypot(...this.max.map((h, c) => h - this.min[c])) || 1;
   }
+}
+
+/** The [min, max] corners of the bounding box of the x, y, z triples in `arrays`. */
+export function boundingBox(...arrays) {
+  const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+  for (const p of arrays) {
+    for (let k = 0; k < p.length; k++) {
+      const c = k % 3;
+      if (p[k] < lo[c]) lo[c] = p[k];
+      if (p[k] > hi[c]) hi[c] = p[k];
+    }
+  }
+  return [lo, hi];
 }
 
 function fail(message) {

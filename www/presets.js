@@ -69,3 +69,5 @@ export const PRESETS = [
 ];
 
 export const DEFAULT_PRESET = "table1";
+
+export const presetOf = (id) => PRESETS.find((p) => p.id === id);

@@ -18,16 +18,8 @@ const handlers = {
     return { lineCount: model.lineCount };
   },
   smoothness({ sigma, stretch }) {
-    // Validate both before changing either, so an error leaves the model as it was.
-    const old = { sigma: model.sigma, stretch: model.stretch };
-    try {
-      if (sigma !== undefined) model.sigma = sigma;
-      if (stretch !== undefined) model.stretch = stretch;
-    } catch (error) {
-      model.sigma = old.sigma;
-      model.stretch = old.stretch;
-      throw error;
-    }
+    // One rebuild, and a refused pair leaves the model as it was.
+    model.setSmoothness({ sigma, stretch });
     return {};
   },
   rows({ grid, start, end, reuse }) {

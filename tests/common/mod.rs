@@ -446,3 +446,19 @@ pub fn grid_mesh(
     }
     raglines::PolygonMesh::new(positions, offsets, vertices, None).unwrap()
 }
+
+/// A bumpy closed object: an icosphere whose vertices move radially by a seeded amount,
+/// parametrized on the sphere; its edges as lines.
+pub fn bumpy_sphere(subdivisions: u32, bump: f64, seed: u64) -> (raglines::PolygonMesh, LineSet) {
+    let mut mesh = icosphere(subdivisions);
+    let mut rng = Rng::new(seed);
+    for p in &mut mesh.positions {
+        *p *= 1.0 + rng.range(-bump, bump);
+    }
+    let uv = raglines::Parametrization::Spherical(None)
+        .apply(&mesh)
+        .unwrap();
+    assert_eq!(uv.topology, Topology::Sphere);
+    let lines = edge_lines(&mesh, &face_edges(&mesh), &uv.uv, Topology::Sphere);
+    (mesh, lines)
+}

@@ -1,0 +1,137 @@
+//! Polygon meshes read from files or built from grids: vertices, faces and their edges.
+
+use crate::input::edges::EdgeUse;
+use crate::model::bounding_box::bounds3;
+use crate::model::lines::check_finite_at;
+use crate::model::Error;
+use glam::{DVec2, DVec3};
+
+/// A polygon mesh: vertex positions, faces as vertex loops, and optional per-vertex texture
+/// coordinates.
+///
+/// Faces are stored flat (compressed rows): face `f` is
+/// `face_vertices[face_offsets[f]..face_offsets[f + 1]]`, its vertices in order around it. Faces
+/// keep the polygons of the file (a quad stays a quad), so taking edges adds no diagonals.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PolygonMesh {
+    /// Vertex positions.
+    pub positions: Vec<DVec3>,
+    /// Start of each face in `face_vertices`, plus one final entry: `faces + 1` values,
+    /// starting at 0 and non-decreasing.
+    pub face_offsets: Vec<u32>,
+    /// Vertex indices of all faces, face after face.
+    pub face_vertices: Vec<u32>,
+    /// Texture coordinates `(s, t)` per vertex, when the file has them.
+    pub texcoords: Option<Vec<DVec2>>,
+}
+
+impl PolygonMesh {
+    /// A validated mesh: finite positions and texture coordinates (one per vertex), offsets that
+    /// start at 0, never decrease and end at `face_vertices.len()`, faces of at least 3 vertices,
+    /// and indices within the vertices.
+    pub fn new(
+        positions: Vec<DVec3>,
+        face_offsets: Vec<u32>,
+        face_vertices: Vec<u32>,
+        texcoords: Option<Vec<DVec2>>,
+    ) -> Result<Self, Error> {
+        let mesh = PolygonMesh {
+            positions,
+            face_offsets,
+            face_vertices,
+            texcoords,
+        };
+        mesh.validate()?;
+        Ok(mesh)
+    }
+
+    /// Checks what [`PolygonMesh::new`] checks, for a mesh whose public fields were set
+    /// directly: `Err(Error::InvalidMesh)` (or `Error::NotFinite` for a coordinate) naming the
+    /// first problem.
+    pub fn validate(&self) -> Result<(), Error> {
+        let invalid = |message: String| Error::InvalidMesh(message);
+        let (positions, face_offsets, face_vertices) =
+            (&self.positions, &self.face_offsets, &self.face_vertices);
+        for (i, p) in positions.iter().enumerate() {
+            check_finite_at("positions", &p.to_array(), 3 * i)?;
+        }
+        if let Some(t) = &self.texcoords {
+            if t.len() != positions.len() {
+                return Err(invalid(format!(
+                    "{} texture coordinates for {} vertices",
+                    t.len(),
+                    positions.len()
+                )));
+            }
+            for (i, q) in t.iter().enumerate() {
+                check_finite_at("texcoords", &q.to_array(), 2 * i)?;
+            }
+        }
+        if face_offsets.first() != Some(&0)
+            || face_offsets.last().map(|&e| e as usize) != Some(face_vertices.len())
+        {
+            return Err(invalid(
+                "face offsets must start at 0 and end at the number of face vertices".into(),
+            ));
+        }
+        for (f, w) in face_offsets.windows(2).enumerate() {
+            if w[1] < w[0].saturating_add(3) {
+                return Err(invalid(format!(
+                    "face {f} has {} vertices; a face needs at least 3",
+                    w[1].saturating_sub(w[0])
+                )));
+            }
+        }
+        if let Some(&bad) = face_vertices
+            .iter()
+            .find(|&&v| v as usize >= positions.len())
+        {
+            return Err(invalid(format!(
+                "vertex index {bad} is out of range ({} vertices)",
+                positions.len()
+            )));
+        }
+        Ok(())
+    }
+
+    /// The number of boundary edges: undirected edges that exactly one face uses (once).
+    /// Edges are those of [`crate::input::edges::mesh_edges`]; 0 for a mesh without faces.
+    pub fn boundary_edge_count(&self) -> usize {
+        let uses = EdgeUse::collect(self);
+        uses.chunk_by(|a, b| a.edge == b.edge)
+            .filter(|g| g.len() == 1)
+            .count()
+    }
+
+    /// Whether the mesh is closed: it has faces and every edge is used by exactly two faces
+    /// (a watertight, manifold surface such as a cube; split OBJ uv seams open it). `false`
+    /// for a mesh without faces.
+    pub fn is_closed(&self) -> bool {
+        let uses = EdgeUse::collect(self);
+        !uses.is_empty() && uses.chunk_by(|a, b| a.edge == b.edge).all(|g| g.len() == 2)
+    }
+
+    /// The number of faces.
+    pub fn face_count(&self) -> usize {
+        self.face_offsets.len().saturating_sub(1)
+    }
+
+    /// The vertex indices of face `f`, in order around it.
+    pub fn face(&self, f: usize) -> &[u32] {
+        let (start, end) = (
+            self.face_offsets[f] as usize,
+            self.face_offsets[f + 1] as usize,
+        );
+        &self.face_vertices[start..end]
+    }
+
+    /// Iterates over the faces.
+    pub fn faces(&self) -> impl Iterator<Item = &[u32]> + '_ {
+        (0..self.face_count()).map(move |f| self.face(f))
+    }
+
+    /// Corners of the axis-aligned bounding box of the vertices.
+    pub fn bounding_box(&self) -> (DVec3, DVec3) {
+        bounds3(self.positions.iter().copied())
+    }
+}

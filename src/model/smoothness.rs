@@ -1,0 +1,60 @@
+//! The two parameters of the surface: sigma (smoothness) and stretch (Gaussian elongation).
+
+use crate::model::error::{check_non_negative, check_positive, Error};
+
+/// The stretch used when none is given: `sigma_along = sigma + 0.5 * L`.
+pub const DEFAULT_STRETCH: f64 = 0.5;
+
+/// How smooth the surface is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Smoothness {
+    /// Standard deviation of every Gaussian across its line, in parameter units (data units for
+    /// a height field). Small follows the lines and keeps sharp edges; large gives a smooth
+    /// global shape. No default: it depends on the data. Must be finite and > 0.
+    pub sigma: f64,
+    /// How much each Gaussian is stretched along its line: `sigma_along = sigma + stretch * L`,
+    /// with `L` the line's parameter length. Default [`DEFAULT_STRETCH`] (0.5). Must be finite
+    /// and >= 0; 0 gives round Gaussians at the line midpoints.
+    pub stretch: f64,
+}
+
+impl Smoothness {
+    /// A validated smoothness with the default stretch.
+    pub fn new(sigma: f64) -> Result<Self, Error> {
+        Smoothness {
+            sigma,
+            stretch: DEFAULT_STRETCH,
+        }
+        .validated()
+    }
+
+    /// The same sigma with another stretch, validated.
+    pub fn with_stretch(self, stretch: f64) -> Result<Self, Error> {
+        Smoothness { stretch, ..self }.validated()
+    }
+
+    /// The standard deviation of a line's Gaussian along the line, `sigma + stretch * length`,
+    /// for a line of parameter length `length`.
+    pub(crate) fn sigma_along(self, length: f64) -> f64 {
+        self.sigma + self.stretch * length
+    }
+
+    /// Returns `self` if sigma > 0 and stretch >= 0 (both finite), else the error naming which.
+    pub fn validated(self) -> Result<Self, Error> {
+        check_positive("sigma", self.sigma)?;
+        check_non_negative("stretch", self.stretch)?;
+        Ok(self)
+    }
+}
+
+/// `1 / s^2` for a standard deviation `s`: the exponent `x^2 / s^2` of a Gaussian in units of
+/// its curvature (the quadratic forms of the flat domains).
+pub(crate) fn inverse_square(s: f64) -> f64 {
+    1.0 / (s * s)
+}
+
+/// `1 / (2 s^2)`: the coefficient of `x^2` in the exponent `x^2 / (2 s^2)` of a Gaussian of
+/// standard deviation `s` (culling bounds and the sphere's chords).
+pub(crate) fn half_inverse_square(s: f64) -> f64 {
+    0.5 / (s * s)
+}
