@@ -53,6 +53,7 @@ pub use api::surface::{Surface, DEFAULT_TOLERANCE};
 pub use eval::reference;
 pub use input::depth_lines::{detect_depth_lines, DepthLineOptions, DepthMap};
 pub use input::edges::{mesh_edges, EdgeSelection};
+pub use input::embedding::{Component, MapQuality, MeshTopology};
 pub use input::gray_image::{GrayImage, MAX_PIXELS};
 pub use input::height_grid::{HeightGrid, MAX_GRID_VERTICES};
 pub use input::mesh_lines::MeshLines;

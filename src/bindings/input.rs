@@ -4,14 +4,17 @@ use super::convert::{check_keys, f32_array, js_error, named_option, numbers};
 use crate::api::distance::DistanceReport;
 use crate::input::depth_lines::{detect_depth_lines, DepthLineOptions, DepthMap};
 use crate::input::edges::{mesh_edges, EdgeSelection};
+use crate::input::embedding::mesh_coverage;
 use crate::input::gray_image::GrayImage;
 use crate::input::height_grid::HeightGrid;
 use crate::input::mesh_lines::MeshLines;
 use crate::input::parametrization::{Axis, Parametrization};
 use crate::input::polygon_mesh::PolygonMesh;
 use crate::input::readers::read_mesh;
+use crate::model::grid_layout::resolution;
+use crate::model::Topology;
 use crate::model::{Error, Line};
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 use js_sys::{Float64Array, Object, Reflect};
 use serde::Deserialize;
 use wasm_bindgen::prelude::*;
@@ -200,12 +203,79 @@ impl JsInputMesh {
         f64_array(&self.mesh.positions, |p| p.to_array())
     }
 
-    /// What "auto" picks for this mesh: "texcoords" if the file has them; for a closed mesh
-    /// "toroidal" if it is a ring, else "spherical"; "planar" for a height field over xy,
-    /// "best-fit" for one over a tilted plane, else "cylindrical".
+    /// What "auto" picks for this mesh, and so what `lines()` does: "texcoords" if the file
+    /// has them; for one closed part of genus 0 "spherical" if it is star-shaped about its
+    /// centroid, else "sphere-map"; "toroidal" for a ring; "planar" for a height field over
+    /// xy, "best-fit" for one over a tilted plane, "disk" for another mesh with one boundary
+    /// loop, else "cylindrical".
     #[wasm_bindgen(getter, js_name = autoParametrization)]
     pub fn auto_parametrization(&self) -> String {
         Parametrization::auto(&self.mesh).name().to_string()
+    }
+
+    /// Which samples of an nu x nv grid lie on the mesh, for `lines` made from it (its
+    /// vertexUv and topology): 1 where a sample is in the parameter image of a face (or within
+    /// a grid step of one), 0 where the grid extrapolates. `coveredTriangles` keeps a grid's
+    /// triangles on the data.
+    pub fn coverage(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "MeshLines")] lines: JsValue,
+        nu: f64,
+        nv: f64,
+    ) -> Result<js_sys::Uint8Array, JsError> {
+        let uv = numbers(
+            "lines.vertexUv",
+            &Reflect::get(&lines, &JsValue::from_str("vertexUv")).unwrap_or(JsValue::UNDEFINED),
+        )?;
+        let topology: Topology = Reflect::get(&lines, &JsValue::from_str("topology"))
+            .ok()
+            .and_then(|t| t.as_string())
+            .unwrap_or_default()
+            .parse()
+            .map_err(js_error)?;
+        let nu = resolution("nu", nu, topology.periodic_u()).map_err(js_error)?;
+        let nv = resolution("nv", nv, topology.periodic_v()).map_err(js_error)?;
+        if uv.len() != 2 * self.mesh.positions.len() {
+            return Err(JsError::new(&format!(
+                "lines.vertexUv: {} numbers for {} vertices; pass the lines of this mesh (of the whole mesh, not of one component)",
+                uv.len(),
+                self.mesh.positions.len()
+            )));
+        }
+        let uv: Vec<DVec2> = uv.chunks_exact(2).map(|p| DVec2::new(p[0], p[1])).collect();
+        let covered = mesh_coverage(&self.mesh, &uv, topology, (nu, nv));
+        let bytes: Vec<u8> = covered.into_iter().map(u8::from).collect();
+        Ok(js_sys::Uint8Array::from(&bytes[..]))
+    }
+
+    /// The mesh's parts, boundary loops, Euler characteristics and genera.
+    #[wasm_bindgen(getter, unchecked_return_type = "MeshTopologyReport")]
+    pub fn topology(&self) -> JsValue {
+        let found = self.mesh.topology();
+        let components = js_sys::Array::new();
+        for c in &found.components {
+            let genus = c.genus().map_or(JsValue::NULL, JsValue::from);
+            components.push(&object(&[
+                ("faces", JsValue::from(c.faces.len() as u32)),
+                ("vertices", JsValue::from(c.vertices as u32)),
+                ("edges", JsValue::from(c.edges as u32)),
+                ("boundaries", JsValue::from(c.boundaries as u32)),
+                ("euler", JsValue::from(c.euler as f64)),
+                ("genus", genus),
+            ]));
+        }
+        object(&[
+            ("components", components.into()),
+            (
+                "nonManifoldEdges",
+                JsValue::from(found.non_manifold_edges as u32),
+            ),
+            (
+                "misorientedEdges",
+                JsValue::from(found.misoriented_edges as u32),
+            ),
+            ("description", JsValue::from(found.describe())),
+        ])
     }
 
     /// Lines along the mesh's edges, each undirected edge once, with parameters for every
@@ -215,12 +285,30 @@ impl JsInputMesh {
         &self,
         #[wasm_bindgen(unchecked_param_type = "MeshLineOptions")] options: Option<JsValue>,
     ) -> Result<JsValue, JsError> {
-        let (selection, parametrization) = line_options(&options.unwrap_or_default())?;
+        let options = line_options(&options.unwrap_or_default())?;
+        let part;
+        let mesh = match options.component {
+            Some(k) => {
+                part = self.mesh.component(k).map_err(js_error)?;
+                &part
+            }
+            None => &self.mesh,
+        };
+        // "auto" with an axis or a centre: the hint goes to the projection auto picks.
+        let (axis, center) = options.hints;
+        let parametrization = match options.parametrization {
+            Some(p) => p,
+            None => match Parametrization::auto(mesh) {
+                Parametrization::Cylindrical(None) => Parametrization::Cylindrical(axis),
+                Parametrization::Spherical(None) => Parametrization::Spherical(center),
+                other => other,
+            },
+        };
         let names = [
             ("degrees", "options.edges.minDihedral"),
             ("fraction", "options.edges.fraction"),
         ];
-        let result = MeshLines::new(&self.mesh, selection, parametrization)
+        let result = MeshLines::new(mesh, options.selection, Some(parametrization))
             .map_err(|e| js_error_named(e, &names))?;
         Ok(line_arrays(
             result.lines.lines(),
@@ -229,11 +317,29 @@ impl JsInputMesh {
                 ("parametrization", result.parametrization.name().into()),
                 (
                     "vertexPositions",
-                    f64_array(&self.mesh.positions, |p| p.to_array()).into(),
+                    f64_array(&mesh.positions, |p| p.to_array()).into(),
                 ),
                 (
                     "vertexUv",
                     f64_array(&result.vertex_uv, |q| q.to_array()).into(),
+                ),
+                (
+                    "quality",
+                    object(&[
+                        (
+                            "foldedFaces",
+                            JsValue::from(result.quality.folded_faces as u32),
+                        ),
+                        ("faces", JsValue::from(result.quality.faces as u32)),
+                        (
+                            "areaRatio",
+                            js_sys::Array::of2(
+                                &result.quality.area_ratio[0].into(),
+                                &result.quality.area_ratio[1].into(),
+                            )
+                            .into(),
+                        ),
+                    ]),
                 ),
             ],
         ))
@@ -247,16 +353,33 @@ struct AxisOption {
     direction: [f64; 3],
 }
 
-/// Reads MeshLineOptions.
-fn line_options(options: &JsValue) -> Result<(EdgeSelection, Option<Parametrization>), JsError> {
+/// What MeshLineOptions ask for.
+struct LineOptions {
+    selection: EdgeSelection,
+    /// `None` for "auto".
+    parametrization: Option<Parametrization>,
+    /// For "auto": the axis and centre to pass on to the projection it picks.
+    hints: (Option<Axis>, Option<DVec3>),
+    /// The part of the mesh to take, 0 the largest; `None` for the whole mesh.
+    component: Option<usize>,
+}
+
+/// Reads MeshLineOptions: the edges, the parametrization (`None` for "auto"), and the axis and
+/// centre for "auto" to pass on.
+fn line_options(options: &JsValue) -> Result<LineOptions, JsError> {
     if options.is_undefined() || options.is_null() {
-        return Ok((EdgeSelection::All, None));
+        return Ok(LineOptions {
+            selection: EdgeSelection::All,
+            parametrization: None,
+            hints: (None, None),
+            component: None,
+        });
     }
     let example = "{ edges: \"all\", parametrization: \"auto\" }";
     check_keys(
         options,
         "options",
-        &["edges", "parametrization", "axis", "center"],
+        &["edges", "parametrization", "axis", "center", "component"],
         example,
     )?;
     let edges = Reflect::get(options, &JsValue::from_str("edges")).unwrap_or(JsValue::UNDEFINED);
@@ -292,24 +415,45 @@ fn line_options(options: &JsValue) -> Result<(EdgeSelection, Option<Parametrizat
     let name: Option<String> = named_option(options, "options", "parametrization")?;
     let axis: Option<AxisOption> = named_option(options, "options", "axis")?;
     let center: Option<[f64; 3]> = named_option(options, "options", "center")?;
+    let axis = axis.map(|a| Axis {
+        origin: DVec3::from_array(a.origin),
+        direction: DVec3::from_array(a.direction),
+    });
+    let center = center.map(DVec3::from_array);
     let parametrization = match name.as_deref().unwrap_or("auto") {
         "auto" => None,
         "planar" => Some(Parametrization::Planar(None)),
         "best-fit" => Some(Parametrization::BestFitPlane),
-        "cylindrical" => Some(Parametrization::Cylindrical(axis.map(|a| Axis {
-            origin: DVec3::from_array(a.origin),
-            direction: DVec3::from_array(a.direction),
-        }))),
-        "spherical" => Some(Parametrization::Spherical(center.map(DVec3::from_array))),
+        "cylindrical" => Some(Parametrization::Cylindrical(axis)),
+        "spherical" => Some(Parametrization::Spherical(center)),
         "toroidal" => Some(Parametrization::Toroidal),
         "texcoords" => Some(Parametrization::TexCoords),
+        "disk" => Some(Parametrization::Disk),
+        "sphere-map" => Some(Parametrization::SphereMap),
         other => {
             return Err(JsError::new(&format!(
-                "options.parametrization: unknown parametrization {other:?}; expected \"auto\", \"planar\", \"best-fit\", \"cylindrical\", \"spherical\", \"toroidal\" or \"texcoords\""
+                "options.parametrization: unknown parametrization {other:?}; expected \"auto\", \"planar\", \"best-fit\", \"cylindrical\", \"spherical\", \"toroidal\", \"texcoords\", \"disk\" or \"sphere-map\""
             )))
         }
     };
-    Ok((selection, parametrization))
+    let component =
+        Reflect::get(options, &JsValue::from_str("component")).unwrap_or(JsValue::UNDEFINED);
+    let component = match (component.as_string().as_deref(), component.as_f64()) {
+        _ if component.is_undefined() => None,
+        (Some("largest"), _) => Some(0),
+        (_, Some(k)) if k >= 0.0 && k.fract() == 0.0 && k <= u32::MAX as f64 => Some(k as usize),
+        _ => {
+            return Err(JsError::new(
+                "options.component: expected \"largest\" or a part's index (0 is the largest)",
+            ))
+        }
+    };
+    Ok(LineOptions {
+        selection,
+        parametrization,
+        hints: (axis, center),
+        component,
+    })
 }
 
 /// Reads a count (grid size) from a JS number: a whole number from 0 up.

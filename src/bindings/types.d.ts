@@ -71,11 +71,14 @@ export interface MeshLineOptions {
    * far from flat, plus boundary edges; { fraction, seed? }: a seeded random part of the edges. */
   edges?: "all" | { minDihedral: number } | { fraction: number; seed?: number };
   /** Default "auto": see InputMesh.autoParametrization. */
-  parametrization?: "auto" | "planar" | "best-fit" | "cylindrical" | "spherical" | "toroidal" | "texcoords";
-  /** cylindrical only: the axis (default: found from the face normals). */
+  parametrization?: "auto" | "planar" | "best-fit" | "cylindrical" | "spherical" | "toroidal" | "texcoords" | "disk" | "sphere-map";
+  /** cylindrical (also when "auto" picks it): the axis (default: found from the face normals). */
   axis?: { origin: [number, number, number]; direction: [number, number, number] };
-  /** spherical only: the centre (default: the vertices' centroid). */
+  /** spherical (also when "auto" picks it): the centre (default: the vertices' centroid). */
   center?: [number, number, number];
+  /** One part of a mesh of several: "largest" or an index into InputMesh.topology.components
+   * (0 is the largest); vertexPositions and vertexUv are then that part's. */
+  component?: "largest" | number;
 }
 
 /** A mesh's edges as lines: pass { p0, p1, uv0, uv1 } and { topology } to new Surface. */
@@ -92,6 +95,22 @@ export interface MeshLines {
   vertexPositions: Float64Array;
   /** u, v per mesh vertex: with vertexPositions, what Surface.distanceToPoints takes. */
   vertexUv: Float64Array;
+  /** How good the parametrization is: triangles folded (the surface is torn there), and the
+   * 5th and 95th percentiles of each triangle's share of the domain over its share of the
+   * mesh's area (1 and 1 keep areas; far apart, one sigma cannot fit every part). */
+  quality: { foldedFaces: number; faces: number; areaRatio: [number, number] };
+}
+
+/** A mesh's topology: what decides how it can be parametrized. */
+export interface MeshTopologyReport {
+  /** Connected parts, largest first. genus is null where the counts fit no orientable surface. */
+  components: { faces: number; vertices: number; edges: number; boundaries: number; euler: number; genus: number | null }[];
+  /** Edges in more than two faces. */
+  nonManifoldEdges: number;
+  /** Edges between faces of opposite orientation. */
+  misorientedEdges: number;
+  /** In words: "a disk (one boundary loop)", "2 components: ...". */
+  description: string;
 }
 
 /** Grid spacing of a height grid: vertex (i, j) sits at (i dx, j dy). */

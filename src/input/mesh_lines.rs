@@ -1,8 +1,10 @@
 //! A mesh's edges as lines: the edges chosen, every endpoint parametrized.
 
 use crate::input::edges::{mesh_edges, EdgeSelection};
+use crate::input::embedding::{map_quality, mesh_coverage, MapQuality, TriangleMesh};
 use crate::input::parametrization::Parametrization;
 use crate::input::polygon_mesh::PolygonMesh;
+use crate::model::grid_layout::MAX_RESOLUTION;
 use crate::model::{Error, Line, LineSet};
 use glam::DVec2;
 
@@ -34,6 +36,8 @@ pub struct MeshLines {
     pub vertex_uv: Vec<DVec2>,
     /// The parametrization used ([`Parametrization::auto`] resolved).
     pub parametrization: Parametrization,
+    /// How good the parametrization is on this mesh: folded triangles and area spread.
+    pub quality: MapQuality,
 }
 
 impl MeshLines {
@@ -54,6 +58,13 @@ impl MeshLines {
         }
         let parameters = parametrization.apply(mesh)?;
         let uv = &parameters.uv;
+        let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
+        let triangles = TriangleMesh::new(mesh, &faces);
+        let local_uv: Vec<_> = triangles
+            .mesh_vertex
+            .iter()
+            .map(|&v| uv[v as usize])
+            .collect();
         let lines = edges
             .iter()
             .map(|&[a, b]| {
@@ -69,8 +80,43 @@ impl MeshLines {
         Ok(MeshLines {
             lines: LineSet::new(lines, parameters.topology)?,
             edges,
+            quality: map_quality(&triangles, &local_uv, parameters.topology),
             vertex_uv: parameters.uv,
             parametrization,
         })
+    }
+
+    /// Which samples of an `nu x nv` grid (as [`Surface::evaluate_grid`](crate::Surface::evaluate_grid)
+    /// lays them out) lie on `mesh`, the mesh these lines were made from: in the parameter
+    /// image of one of its faces, or within a grid step of one. On an open mesh the rest of the
+    /// grid is extrapolated, with no data under it; a grid triangle whose three vertices are
+    /// covered is on the data. Every sample of a sphere is covered.
+    pub fn coverage(&self, mesh: &PolygonMesh, nu: usize, nv: usize) -> Result<Vec<bool>, Error> {
+        let topology = self.lines.topology();
+        for (argument, n, periodic) in [
+            ("nu", nu, topology.periodic_u()),
+            ("nv", nv, topology.periodic_v()),
+        ] {
+            let min = if periodic { 3 } else { 2 };
+            if !(min..=MAX_RESOLUTION).contains(&n) {
+                return Err(Error::Resolution {
+                    argument,
+                    value: n as f64,
+                    min,
+                    max: MAX_RESOLUTION,
+                });
+            }
+        }
+        if mesh.positions.len() != self.vertex_uv.len() {
+            return Err(Error::InvalidArgument {
+                argument: "mesh",
+                message: format!(
+                    "{} vertices, but these lines parametrize {}: pass the mesh they were made from",
+                    mesh.positions.len(),
+                    self.vertex_uv.len()
+                ),
+            });
+        }
+        Ok(mesh_coverage(mesh, &self.vertex_uv, topology, (nu, nv)))
     }
 }

@@ -4,6 +4,7 @@
 
 pub(crate) mod depth_lines;
 pub(crate) mod edges;
+pub(crate) mod embedding;
 pub(crate) mod gray_image;
 pub(crate) mod height_grid;
 pub(crate) mod mesh_lines;

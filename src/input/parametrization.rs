@@ -2,6 +2,9 @@
 //! or the file's own texture coordinates.
 
 use crate::input::edges::{newell_normal, oriented_face_normals};
+use crate::input::embedding::{
+    disk_map, map_quality, sphere_map, Component, MeshTopology, TriangleMesh,
+};
 use crate::input::polygon_mesh::PolygonMesh;
 use crate::model::bounding_box::{bounds2, bounds3};
 use crate::model::topology::wrap_unit;
@@ -38,6 +41,17 @@ pub enum Parametrization {
     Toroidal,
     /// The mesh's texture coordinates as they are; on the plane.
     TexCoords,
+    /// For a mesh with one boundary loop (a disk: a scan, a cap, a strip), whatever its
+    /// shape: a map computed from the mesh itself (Tutte's embedding with the boundary on the
+    /// circle inscribed in the unit square), with no folded triangle; on the plane.
+    Disk,
+    /// For a closed mesh of genus 0 (an animal with ears and legs, a bone), whatever its
+    /// shape: a map computed from the mesh itself onto the parameter sphere, with no folded
+    /// triangle and areas spread as evenly as the relaxation reaches ([`MapQuality`]
+    /// reports how evenly).
+    ///
+    /// [`MapQuality`]: crate::MapQuality
+    SphereMap,
 }
 
 /// A line in space: a cylinder's axis.
@@ -69,17 +83,22 @@ impl Parametrization {
             Parametrization::Spherical(_) => "spherical",
             Parametrization::Toroidal => "toroidal",
             Parametrization::TexCoords => "texcoords",
+            Parametrization::Disk => "disk",
+            Parametrization::SphereMap => "sphere-map",
         }
     }
 
-    /// The parametrization that fits a mesh when it is clear from the data, in this order:
-    /// the file's texture coordinates if it has them; for a closed mesh (every edge in two
-    /// faces) toroidal when it is a ring (Euler characteristic 0), spherical otherwise; planar
-    /// (x, y) for a height field over the xy plane (with the faces oriented alike, 99% of their
-    /// shadow on the xy plane cast from the same side, and that shadow at least 1% of their
-    /// area); best-fit for one over a tilted plane (the same along the best-fit plane's
-    /// normal); cylindrical otherwise. A mesh without faces, or an
-    /// invalid one (which [`Parametrization::apply`] refuses), gets planar.
+    /// The parametrization that fits a mesh, chosen by its topology first
+    /// ([`MeshTopology`]), in this order: the file's texture coordinates if it has them; for
+    /// one closed part of genus 0, spherical if it is star-shaped about its centroid (the
+    /// projection is then fold-free and fast), else [`Parametrization::SphereMap`]; toroidal
+    /// for a closed ring (Euler characteristic 0); planar (x, y) for a height field over the
+    /// xy plane (with the faces oriented alike, 99% of their shadow on the xy plane cast from
+    /// the same side, and that shadow at least 1% of their area); best-fit for one over a
+    /// tilted plane (the same along the best-fit plane's normal); [`Parametrization::Disk`]
+    /// for another mesh of one part with one boundary loop; cylindrical otherwise. A mesh
+    /// without faces, or an invalid one (which [`Parametrization::apply`] refuses), gets
+    /// planar.
     pub fn auto(mesh: &PolygonMesh) -> Parametrization {
         // A mesh whose public fields were set to something invalid: whatever `apply` refuses.
         if mesh.validate().is_err() {
@@ -91,18 +110,27 @@ impl Parametrization {
         if mesh.face_count() == 0 {
             return Parametrization::Planar(None);
         }
-        if mesh.is_closed() {
+        let topology = MeshTopology::of(mesh);
+        let simple = topology.is_simple();
+        let part = &topology.components[0];
+        if simple && part.boundaries == 0 && part.genus() == Some(0) {
+            // A centre every ray from which meets the surface once makes the projection exact
+            // enough and fast; other closed objects need a map of their own.
+            let center = principal_frame(&mesh.positions).centroid;
+            return if check_star_shaped(mesh, center).is_ok() {
+                Parametrization::Spherical(None)
+            } else {
+                Parametrization::SphereMap
+            };
+        }
+        if topology.components.len() > 1 && found_class(part).is_some() {
+            // Several parts: the map of the largest one's kind, which refuses the mesh with
+            // what was found and how to take one part.
+            return found_class(part).unwrap_or(Parametrization::Disk);
+        }
+        if part.boundaries == 0 && mesh.is_closed() {
             // Euler's characteristic V - E + F tells a ring (0) from a ball (2).
-            let edges =
-                crate::input::edges::mesh_edges(mesh, crate::input::edges::EdgeSelection::All)
-                    .map_or(0, |e| e.len());
-            let mut used = vec![false; mesh.positions.len()];
-            mesh.face_vertices
-                .iter()
-                .for_each(|&v| used[v as usize] = true);
-            let vertices = used.iter().filter(|&&u| u).count();
-            let euler = vertices as i64 - edges as i64 + mesh.face_count() as i64;
-            return if euler == 0 {
+            return if part.euler == 0 && simple {
                 Parametrization::Toroidal
             } else {
                 Parametrization::Spherical(None)
@@ -127,6 +155,25 @@ impl Parametrization {
             }
             up.min(down) <= 0.01 * (up + down) && up + down >= 0.01 * area
         };
+        if simple && part.boundaries == 1 && part.genus() == Some(0) {
+            // A disk: a projection where it is measured to fold nothing (exact and fast),
+            // else the disk's own map.
+            let triangles = TriangleMesh::new(mesh, &part.faces);
+            let folds = |p: Parametrization| {
+                p.apply(mesh).map_or(usize::MAX, |params| {
+                    let local: Vec<DVec2> = triangles
+                        .mesh_vertex
+                        .iter()
+                        .map(|&v| params.uv[v as usize])
+                        .collect();
+                    map_quality(&triangles, &local, params.topology).folded_faces
+                })
+            };
+            return [Parametrization::Planar(None), Parametrization::BestFitPlane]
+                .into_iter()
+                .find(|&p| folds(p) == 0)
+                .unwrap_or(Parametrization::Disk);
+        }
         if single_valued(DVec3::Z) {
             Parametrization::Planar(None)
         } else if single_valued(principal_frame(&mesh.positions).axes.2) {
@@ -203,6 +250,8 @@ impl Parametrization {
                 Ok(VertexParameters { uv, topology: Topology::Sphere })
             }
             Parametrization::Toroidal => toroidal(mesh),
+            Parametrization::Disk => embedded(mesh, self, Topology::Plane),
+            Parametrization::SphereMap => embedded(mesh, self, Topology::Sphere),
             Parametrization::TexCoords => match &mesh.texcoords {
                 Some(t) => plane(t.clone()),
                 None => Err(Error::InvalidMesh(
@@ -262,6 +311,60 @@ pub fn cylinder_axis(mesh: &PolygonMesh) -> Axis {
         origin: frame.centroid,
         direction,
     }
+}
+
+/// The map computed from the mesh that fits a part: the sphere map for a closed surface of
+/// genus 0, the disk map for a disk.
+fn found_class(part: &Component) -> Option<Parametrization> {
+    match (part.boundaries, part.genus()) {
+        (0, Some(0)) => Some(Parametrization::SphereMap),
+        (1, Some(0)) => Some(Parametrization::Disk),
+        _ => None,
+    }
+}
+
+/// The maps of [`crate::input::embedding`]: refused unless the mesh is one part of the
+/// topology the map needs (a disk, or a closed genus-0 surface), with what was found.
+fn embedded(
+    mesh: &PolygonMesh,
+    method: &Parametrization,
+    topology: Topology,
+) -> Result<VertexParameters, Error> {
+    let found = MeshTopology::of(mesh);
+    let part = found.components.first();
+    let wanted = match topology {
+        Topology::Sphere => (0, "a closed surface of genus 0"),
+        _ => (1, "a disk (one boundary loop)"),
+    };
+    let fits =
+        found.is_simple() && part.is_some_and(|p| p.boundaries == wanted.0 && p.genus() == Some(0));
+    let Some(part) = part.filter(|_| fits) else {
+        return Err(Error::InvalidArgument {
+            argument: "parametrization",
+            message: format!(
+                "{:?} needs {}; the mesh is {}{}",
+                method.name(),
+                wanted.1,
+                found.describe(),
+                if found.components.len() > 1 {
+                    " (take one part with component: \"largest\" or its index)"
+                } else {
+                    ""
+                }
+            ),
+        });
+    };
+    let triangles = TriangleMesh::new(mesh, &part.faces);
+    let local = match topology {
+        Topology::Sphere => sphere_map(&triangles)?,
+        _ => disk_map(&triangles)?,
+    };
+    // Vertices no face uses make no edges; they get the domain's first point.
+    let mut uv = vec![DVec2::ZERO; mesh.positions.len()];
+    for (k, &v) in triangles.mesh_vertex.iter().enumerate() {
+        uv[v as usize] = local[k];
+    }
+    Ok(VertexParameters { uv, topology })
 }
 
 /// Refuses a spherical parametrization that folds the surface over: with the faces oriented

@@ -1,6 +1,7 @@
 //! Polygon meshes read from files or built from grids: vertices, faces and their edges.
 
 use crate::input::edges::EdgeUse;
+use crate::input::embedding::MeshTopology;
 use crate::model::bounding_box::bounds3;
 use crate::model::lines::check_finite_at;
 use crate::model::Error;
@@ -109,6 +110,58 @@ impl PolygonMesh {
     pub fn is_closed(&self) -> bool {
         let uses = EdgeUse::collect(self);
         !uses.is_empty() && uses.chunk_by(|a, b| a.edge == b.edge).all(|g| g.len() == 2)
+    }
+
+    /// The mesh's parts, their boundary loops, Euler characteristics and genera, and what keeps
+    /// it from being one manifold surface: what decides how it can be parametrized.
+    pub fn topology(&self) -> MeshTopology {
+        MeshTopology::of(self)
+    }
+
+    /// The part `index` of [`PolygonMesh::topology`]'s components (0 is the largest) as a mesh
+    /// of its own: its faces, and only the vertices they use, in their order here. Fails when
+    /// there is no such part.
+    pub fn component(&self, index: usize) -> Result<PolygonMesh, Error> {
+        let topology = self.topology();
+        let Some(part) = topology.components.get(index) else {
+            return Err(Error::InvalidArgument {
+                argument: "component",
+                message: format!(
+                    "there is no part {index}; the mesh has {} (0 is the largest)",
+                    topology.components.len()
+                ),
+            });
+        };
+        let mut new_index = vec![u32::MAX; self.positions.len()];
+        let mut faces: Vec<u32> = part.faces.clone();
+        faces.sort_unstable();
+        for &f in &faces {
+            for &v in self.face(f as usize) {
+                new_index[v as usize] = 0;
+            }
+        }
+        let mut kept = Vec::new();
+        for (v, slot) in new_index.iter_mut().enumerate() {
+            if *slot == 0 {
+                *slot = kept.len() as u32;
+                kept.push(v);
+            }
+        }
+        let mut face_offsets = vec![0];
+        let mut face_vertices = Vec::new();
+        for &f in &faces {
+            face_vertices.extend(self.face(f as usize).iter().map(|&v| new_index[v as usize]));
+            face_offsets.push(face_vertices.len() as u32);
+        }
+        Ok(PolygonMesh {
+            positions: kept.iter().map(|&v| self.positions[v]).collect(),
+            face_offsets,
+            face_vertices,
+            texcoords: self
+                .texcoords
+                .as_ref()
+                .map(|t| kept.iter().map(|&v| t[v]).collect()),
+        })
     }
 
     /// The number of faces.

@@ -21,3 +21,8 @@ export default function init(
 ): Promise<InitOutput>;
 /** Loads the wasm module synchronously from `{ module }`. */
 export function initSync(options: { module: SyncInitInput }): InitOutput;
+/**
+ * The triangles of a grid's `indices` whose three vertices `coverage` marks (as
+ * `InputMesh.coverage` gives it): the part of the surface with data under it.
+ */
+export function coveredTriangles(indices: Uint32Array, coverage: Uint8Array): Uint32Array;

@@ -53,3 +53,21 @@ export default async function init(options) {
 export function initSync(options) {
   return loaded(initSyncGlue(options));
 }
+
+/**
+ * The triangles of a grid's `indices` whose three vertices `coverage` marks (as
+ * `InputMesh.coverage` gives it): the part of the surface with data under it.
+ */
+export function coveredTriangles(indices, coverage) {
+  const kept = new Uint32Array(indices.length);
+  let n = 0;
+  for (let t = 0; t < indices.length; t += 3) {
+    const a = indices[t], b = indices[t + 1], c = indices[t + 2];
+    if (coverage[a] && coverage[b] && coverage[c]) {
+      kept[n++] = a;
+      kept[n++] = b;
+      kept[n++] = c;
+    }
+  }
+  return kept.slice(0, n);
+}

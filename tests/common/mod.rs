@@ -4,6 +4,7 @@
 
 #[cfg(target_arch = "wasm32")]
 pub mod js;
+pub mod shapes;
 
 use glam::{DVec2, DVec3};
 use raglines::{Line, LineArrays, LineSet, Topology};

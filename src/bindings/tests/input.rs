@@ -175,3 +175,56 @@ tests! {
         assert_error(depth_lines(plain(&depth), w as f64, h as f64, Some(object(&[("farside", true.into())]))), &["options.farside", "unknown option"]);
     }
 }
+
+/// A mesh as OBJ text, to read through the JS API.
+fn obj(mesh: &raglines::PolygonMesh) -> Vec<u8> {
+    let mut text = String::new();
+    for p in &mesh.positions {
+        text += &format!("v {} {} {}\n", p.x, p.y, p.z);
+    }
+    for face in mesh.faces() {
+        let corners: Vec<String> = face.iter().map(|v| (v + 1).to_string()).collect();
+        text += &format!("f {}\n", corners.join(" "));
+    }
+    text.into_bytes()
+}
+
+tests! {
+    fn meshes_report_their_topology_and_the_quality_of_their_map() {
+        let cap = JsInputMesh::read(u8s(&obj(&shapes::hemisphere_cap(400))), Some("cap.obj".into())).unwrap();
+        let topology = cap.topology();
+        let components = js_sys::Array::from(&get(&topology, "components"));
+        assert_eq!(components.length(), 1);
+        let part = components.get(0);
+        assert_eq!((get(&part, "boundaries").as_f64(), get(&part, "genus").as_f64()), (Some(1.0), Some(0.0)));
+        assert!(get(&topology, "description").as_string().unwrap().contains("disk"));
+        assert_eq!(cap.auto_parametrization(), "disk");
+        let lines = cap.lines(None).unwrap();
+        assert_eq!(get(&lines, "parametrization").as_string().as_deref(), Some("disk"));
+        let quality = get(&lines, "quality");
+        assert_eq!(get(&quality, "foldedFaces").as_f64(), Some(0.0));
+        let ratio = js_sys::Array::from(&get(&quality, "areaRatio"));
+        assert!(ratio.get(0).as_f64().unwrap() > 0.3 && ratio.get(1).as_f64().unwrap() < 3.0);
+        // Coverage: the cap's disk covers the middle of the square, not its corners.
+        let covered = js_sys::Uint8Array::new(&cap.coverage(lines.clone(), 32.0, 32.0).unwrap().into()).to_vec();
+        assert_eq!(covered.len(), 32 * 32);
+        assert_eq!((covered[0], covered[16 * 32 + 16]), (0, 1));
+        assert!(message(cap.coverage(lines, 1.0, 32.0)).contains("nu"));
+    }
+
+    fn one_part_is_taken_and_a_map_that_does_not_fit_is_refused() {
+        let two = JsInputMesh::read(u8s(&obj(&shapes::two_parts())), Some("two.obj".into())).unwrap();
+        let m = message(two.lines(Some(object(&[("parametrization", "sphere-map".into())]))));
+        assert!(m.contains("2 components") && m.contains("component"), "{m}");
+        let largest = two.lines(Some(object(&[("component", "largest".into())]))).unwrap();
+        let first = two.lines(Some(object(&[("component", 0.0.into())]))).unwrap();
+        assert_eq!(floats(&get(&largest, "vertexUv")), floats(&get(&first, "vertexUv")));
+        let vertices = floats(&get(&largest, "vertexPositions")).len() / 3;
+        let parts = js_sys::Array::from(&get(&two.topology(), "components"));
+        assert_eq!(Some(vertices as f64), get(&parts.get(0), "vertices").as_f64());
+        for bad in [JsValue::from(-1.0), JsValue::from(0.5), "biggest".into()] {
+            assert!(message(two.lines(Some(object(&[("component", bad)])))).contains("options.component"));
+        }
+        assert!(message(two.lines(Some(object(&[("component", 7.0.into())])))).contains("no part 7"));
+    }
+}

@@ -1,0 +1,70 @@
+//! A disk-like mesh onto the plane: Tutte's embedding with the boundary on a circle.
+
+use super::arap::arap;
+use super::TriangleMesh;
+use crate::model::Error;
+use core::f64::consts::TAU;
+use glam::DVec2;
+
+/// Parameters in the unit square for every vertex of `mesh`, a disk (one boundary loop): the
+/// boundary on the circle inscribed in the square, spaced by its 3-D arc length, and each
+/// other vertex at the weighted mean of its neighbours. No triangle is folded.
+pub(crate) fn disk_map(mesh: &TriangleMesh) -> Result<Vec<DVec2>, Error> {
+    let loops = mesh.boundary_loops();
+    let [boundary] = loops.as_slice() else {
+        return Err(Error::InvalidArgument {
+            argument: "parametrization",
+            message: format!(
+                "\"disk\" needs a mesh with one boundary loop; this part has {}",
+                loops.len()
+            ),
+        });
+    };
+    let length = |k: usize| {
+        let (a, b) = (boundary[k], boundary[(k + 1) % boundary.len()]);
+        (mesh.positions[b as usize] - mesh.positions[a as usize]).length()
+    };
+    let total: f64 = (0..boundary.len()).map(length).sum();
+    let mut fixed = vec![None; mesh.positions.len()];
+    let mut along = 0.0;
+    for (k, &v) in boundary.iter().enumerate() {
+        // Counter-clockwise, the way the faces run along their boundary: the disk inside.
+        let angle = TAU * along / total;
+        fixed[v as usize] = Some([0.5 + 0.5 * angle.cos(), 0.5 + 0.5 * angle.sin()]);
+        along += length(k);
+    }
+    let weights = mesh.edge_weights();
+    let mut uv: Vec<DVec2> = mesh
+        .tutte::<2>(&weights, &fixed, None)
+        .into_iter()
+        .map(DVec2::from)
+        .collect();
+    arap(mesh, &mut uv);
+    Ok(into_unit_square(uv))
+}
+
+/// `uv` turned so that its longer extent runs along u, scaled alike in u and v (a map that
+/// keeps lengths still does) and centred in the unit square.
+fn into_unit_square(uv: Vec<DVec2>) -> Vec<DVec2> {
+    let n = uv.len().max(1) as f64;
+    let mean = uv.iter().copied().sum::<DVec2>() / n;
+    let (mut xx, mut xy, mut yy) = (0.0, 0.0, 0.0);
+    for p in &uv {
+        let d = *p - mean;
+        (xx, xy, yy) = (xx + d.x * d.x, xy + d.x * d.y, yy + d.y * d.y);
+    }
+    let angle = 0.5 * (2.0 * xy).atan2(xx - yy);
+    let (sin, cos) = angle.sin_cos();
+    let turned: Vec<DVec2> = uv
+        .iter()
+        .map(|p| {
+            let d = *p - mean;
+            DVec2::new(cos * d.x + sin * d.y, -sin * d.x + cos * d.y)
+        })
+        .collect();
+    let lo = turned.iter().fold(DVec2::INFINITY, |a, p| a.min(*p));
+    let hi = turned.iter().fold(DVec2::NEG_INFINITY, |a, p| a.max(*p));
+    let scale = 1.0 / (hi - lo).max_element().max(f64::MIN_POSITIVE);
+    let offset = DVec2::splat(0.5) - 0.5 * (hi + lo) * scale;
+    turned.into_iter().map(|p| p * scale + offset).collect()
+}

@@ -1,0 +1,376 @@
+//! A closed genus-0 mesh onto the sphere: punctured, embedded in a triangle, lifted by inverse
+//! stereographic projection, then relaxed towards equal area ratios without a fold.
+
+use super::TriangleMesh;
+use crate::model::{sphere_uv, Error};
+use glam::{DVec2, DVec3};
+
+/// Sweeps of the area relaxation at most.
+const MAX_SWEEPS: usize = 400;
+
+/// Parameters on the sphere (longitude, latitude as [`sphere_uv`] gives them) for every
+/// vertex of `mesh`, a closed surface of genus 0. No triangle is folded: the start is a Tutte
+/// embedding, and each move of the relaxation is taken only where it keeps its triangles
+/// positively oriented.
+pub(crate) fn sphere_map(mesh: &TriangleMesh) -> Result<Vec<DVec2>, Error> {
+    let share = shares(&mesh.areas());
+    let points = lifted_tutte(mesh)
+        .into_iter()
+        .map(|start| relax(mesh, start))
+        .map(|points| (judge(mesh, &points, &share), points))
+        .min_by(|a, b| {
+            (a.0.folds, a.0.energy)
+                .partial_cmp(&(b.0.folds, b.0.energy))
+                .unwrap_or(core::cmp::Ordering::Equal)
+        })
+        .map_or_else(Vec::new, |(_, points)| points);
+    let folded = mesh.triangles.iter().filter(|t| folded(&points, t)).count();
+    if folded > 0 {
+        // A protrusion many times longer than wide is squeezed exponentially by the start,
+        // below what float64 resolves.
+        return Err(Error::InvalidArgument {
+            argument: "parametrization",
+            message: format!(
+                "\"sphere-map\" left {folded} of {} triangles folded: the mesh has parts too \
+                 long and thin for it (a protrusion many times longer than wide)",
+                mesh.triangles.len()
+            ),
+        });
+    }
+    Ok(points.into_iter().map(sphere_uv).collect())
+}
+
+/// Reweighted embeddings before the local relaxation.
+const REWEIGHTS: usize = 20;
+
+/// The starts, one for each of a few holes: the mesh without one triangle, embedded in that triangle (Tutte, with
+/// the weights of [`TriangleMesh::edge_weights`]) and lifted to the unit sphere, then embedded
+/// again with the weights of edges at squeezed vertices lowered, as Yoshizawa, Belyaev and
+/// Seidel's stretch minimization does ("A fast and simple stretch-minimizing mesh
+/// parameterization", 2004): each embedding is a Tutte embedding with positive symmetric
+/// weights, so none folds, and each spreads the squeezed parts further.
+fn lifted_tutte(mesh: &TriangleMesh) -> Vec<Vec<DVec3>> {
+    let areas = mesh.areas();
+    let share = shares(&areas);
+    // The largest triangle, with areas equal to rounding taken as equal (the first of them),
+    // so that a rigid motion of the mesh does not change which; then the triangles farthest
+    // from it and from both: a protrusion far from the hole is squeezed most, and which part
+    // is far depends on where the hole is.
+    let largest = areas.iter().copied().fold(0.0, f64::max);
+    let key = |t: usize| (areas[t] / largest * 1e6).round() as i64;
+    let first = (0..areas.len()).min_by_key(|&t| (-key(t), t)).unwrap_or(0);
+    let centre = |t: usize| {
+        mesh.triangles[t]
+            .iter()
+            .map(|&v| mesh.positions[v as usize])
+            .sum::<DVec3>()
+    };
+    let farthest = |from: &[usize]| {
+        (0..areas.len())
+            .max_by(|&a, &b| {
+                let d = |t: usize| {
+                    from.iter()
+                        .map(|&f| (centre(t) - centre(f)).length())
+                        .fold(f64::INFINITY, f64::min)
+                };
+                d(a).total_cmp(&d(b)).then(b.cmp(&a))
+            })
+            .unwrap_or(0)
+    };
+    let second = farthest(&[first]);
+    let third = farthest(&[first, second]);
+    let mut holes = vec![first, second, third];
+    holes.dedup();
+    holes
+        .into_iter()
+        .map(|hole| embedded_from(mesh, hole, &share))
+        .filter(|(lift, _)| lift.folds == 0)
+        .map(|(_, points)| points)
+        .collect()
+}
+
+/// [`lifted_tutte`] with the hole at triangle `hole`: the lowest energy of the reweighted
+/// embeddings that fold nothing.
+fn embedded_from(mesh: &TriangleMesh, hole: usize, share: &[f64]) -> (Lift, Vec<DVec3>) {
+    let [a, b, c] = mesh.triangles[hole];
+    // Without the hole, the boundary runs a -> c -> b: the other way round its triangle.
+    let mut fixed = vec![None; mesh.positions.len()];
+    for (k, v) in [a, c, b].into_iter().enumerate() {
+        let angle = core::f64::consts::TAU * k as f64 / 3.0;
+        fixed[v as usize] = Some([angle.cos(), angle.sin()]);
+    }
+    let punctured = TriangleMesh {
+        positions: mesh.positions.clone(),
+        triangles: mesh
+            .triangles
+            .iter()
+            .enumerate()
+            .filter(|&(t, _)| t != hole)
+            .map(|(_, t)| *t)
+            .collect(),
+        mesh_vertex: Vec::new(),
+    };
+    let base = punctured.edge_weights();
+    let mut weights = base.clone();
+    let mut factor = vec![1.0; mesh.positions.len()];
+    let mut best: Option<(Lift, Vec<DVec3>)> = None;
+    let mut plane: Vec<[f64; 2]> = Vec::new();
+    for _ in 0..REWEIGHTS {
+        plane = punctured.tutte::<2>(&weights, &fixed, (!plane.is_empty()).then_some(&plane[..]));
+        let (lift, points) = best_lift(mesh, &plane, share);
+        let worse = best.as_ref().is_some_and(|(b, _)| lift.energy >= b.energy);
+        if lift.folds > 0 && best.is_some() || worse {
+            // Further rounds squeeze or stretch beyond what the solves resolve.
+            break;
+        }
+        let stretch = vertex_stretch(mesh, &points, share);
+        if best.as_ref().is_none_or(|(b, _)| lift.better_than(b)) {
+            best = Some((lift, points));
+        }
+        // At most a factor of 4 a round, so that the solves stay well conditioned.
+        for (f, s) in factor.iter_mut().zip(&stretch) {
+            *f *= s.clamp(0.25, 4.0);
+        }
+        for (w, b) in weights.iter_mut().zip(&base) {
+            w.2 = b.2 / (factor[b.0 as usize] * factor[b.1 as usize]);
+        }
+    }
+    best.unwrap_or((
+        Lift {
+            folds: usize::MAX,
+            energy: f64::INFINITY,
+        },
+        Vec::new(),
+    ))
+}
+
+/// How good a lift is: its folded triangles (in exact arithmetic a Tutte embedding has none,
+/// but a long protrusion squeezed exponentially can fall below float64's resolution), then
+/// [`energy`] over the others.
+#[derive(Clone, Copy, Debug)]
+struct Lift {
+    folds: usize,
+    energy: f64,
+}
+
+impl Lift {
+    fn better_than(&self, other: &Lift) -> bool {
+        (self.folds, self.energy) < (other.folds, other.energy)
+    }
+}
+
+/// The lift of `plane` to the sphere at the scale that makes the best [`Lift`].
+fn best_lift(mesh: &TriangleMesh, plane: &[[f64; 2]], share: &[f64]) -> (Lift, Vec<DVec3>) {
+    let mut radii: Vec<f64> = plane.iter().map(|p| DVec2::from(*p).length()).collect();
+    radii.sort_unstable_by(f64::total_cmp);
+    let median = radii[radii.len() / 2].max(1e-12).ln();
+    let at = |log_scale: f64| {
+        let points = lift(plane, (log_scale - median).exp());
+        (judge(mesh, &points, share), points)
+    };
+    // A coarse search over the scale, then a finer one around the best.
+    let mut best = (at(median).0, median);
+    for k in -12..=12 {
+        let x = median + 0.5 * f64::from(k);
+        let l = at(x).0;
+        if l.better_than(&best.0) {
+            best = (l, x);
+        }
+    }
+    for k in -5..=5 {
+        let x = best.1 + 0.1 * f64::from(k);
+        let l = at(x).0;
+        if l.better_than(&best.0) {
+            best = (l, x);
+        }
+    }
+    at(best.1)
+}
+
+/// The folds and the energy of the unfolded triangles.
+fn judge(mesh: &TriangleMesh, points: &[DVec3], share: &[f64]) -> Lift {
+    let volumes: Vec<f64> = mesh
+        .triangles
+        .iter()
+        .map(|t| {
+            volume(
+                points[t[0] as usize],
+                points[t[1] as usize],
+                points[t[2] as usize],
+            )
+        })
+        .collect();
+    let total: f64 = volumes.iter().map(|v| v.max(0.0)).sum();
+    let (mut folds, mut energy) = (0, 0.0);
+    for (v, s) in volumes.iter().zip(share) {
+        if *v > 0.0 {
+            energy += s * s * total / v;
+        } else {
+            folds += 1;
+        }
+    }
+    Lift { folds, energy }
+}
+
+/// Inverse stereographic projection from the north pole of a plane scaled by `scale`, mirrored so that a triangle counter-clockwise in the plane
+/// is counter-clockwise seen from outside the sphere.
+fn lift(plane: &[[f64; 2]], scale: f64) -> Vec<DVec3> {
+    plane
+        .iter()
+        .map(|&[x, y]| {
+            let p = DVec2::new(x, -y) * scale;
+            let r2 = p.length_squared();
+            DVec3::new(2.0 * p.x, 2.0 * p.y, r2 - 1.0) / (r2 + 1.0)
+        })
+        .collect()
+}
+
+/// Each triangle's share of the mesh's area.
+fn shares(areas: &[f64]) -> Vec<f64> {
+    let total: f64 = areas.iter().sum();
+    areas.iter().map(|a| a / total).collect()
+}
+
+/// How squeezed the map is at each vertex: the root mean square, over its triangles weighted
+/// by mesh area, of `sqrt(share of the mesh / share of the sphere)` (a length ratio; 1 where
+/// areas are kept).
+fn vertex_stretch(mesh: &TriangleMesh, points: &[DVec3], share: &[f64]) -> Vec<f64> {
+    let volumes: Vec<f64> = mesh
+        .triangles
+        .iter()
+        .map(|t| {
+            volume(
+                points[t[0] as usize],
+                points[t[1] as usize],
+                points[t[2] as usize],
+            )
+        })
+        .collect();
+    let total: f64 = volumes.iter().map(|v| v.max(0.0)).sum();
+    let mut sums = vec![(0.0, 0.0); points.len()];
+    for ((t, v), s) in mesh.triangles.iter().zip(&volumes).zip(share) {
+        let ratio = s / (v.max(1e-300) / total);
+        for &k in t {
+            sums[k as usize].0 += s * ratio;
+            sums[k as usize].1 += s;
+        }
+    }
+    sums.iter()
+        .map(|&(x, w)| {
+            if w > 0.0 {
+                (x / w).sqrt().clamp(1e-3, 1e3)
+            } else {
+                1.0
+            }
+        })
+        .collect()
+}
+
+/// Whether triangle `t` is flat or reversed on the sphere.
+fn folded(points: &[DVec3], t: &[u32; 3]) -> bool {
+    let v = volume(
+        points[t[0] as usize],
+        points[t[1] as usize],
+        points[t[2] as usize],
+    );
+    v <= 0.0 || v.is_nan()
+}
+
+/// `a . (b x c)`: six times the signed volume of the tetrahedron from the centre, positive
+/// when the triangle runs counter-clockwise seen from outside.
+fn volume(a: DVec3, b: DVec3, c: DVec3) -> f64 {
+    a.dot(b.cross(c))
+}
+
+/// Moves the points on the sphere, vertex by vertex, down the energy
+/// `sum over triangles of share_mesh^2 / share_sphere`, whose minimum (for a fixed total) has
+/// every triangle's share of the sphere equal to its share of the mesh's area, and which is
+/// infinite for a flat or reversed triangle: a move is kept only if it lowers the energy of
+/// the vertex's triangles, so none ever folds.
+fn relax(mesh: &TriangleMesh, mut points: Vec<DVec3>) -> Vec<DVec3> {
+    let areas = mesh.areas();
+    let total_area: f64 = areas.iter().sum();
+    let share: Vec<f64> = areas.iter().map(|a| a / total_area).collect();
+    let mut around: Vec<Vec<u32>> = vec![Vec::new(); points.len()];
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        for &v in tri {
+            around[v as usize].push(t as u32);
+        }
+    }
+    // Each triangle seen from vertex v: the other two corners, in order.
+    let others = |t: u32, v: u32| {
+        let tri = mesh.triangles[t as usize];
+        let k = tri.iter().position(|&x| x == v).unwrap_or(0);
+        (tri[(k + 1) % 3], tri[(k + 2) % 3])
+    };
+    let mut previous = f64::INFINITY;
+    let mut stalls = 0;
+    for _ in 0..MAX_SWEEPS {
+        let total: f64 = mesh
+            .triangles
+            .iter()
+            .map(|t| {
+                volume(
+                    points[t[0] as usize],
+                    points[t[1] as usize],
+                    points[t[2] as usize],
+                )
+            })
+            .sum();
+        let term = |vol: f64, s: f64| -> (f64, f64) {
+            if vol > 0.0 {
+                (s * s / vol, -s * s / (vol * vol))
+            } else {
+                (f64::INFINITY, 0.0)
+            }
+        };
+        for v in 0..points.len() as u32 {
+            let local = |x: DVec3, points: &[DVec3]| {
+                let mut e = 0.0;
+                for &t in &around[v as usize] {
+                    let (j, k) = others(t, v);
+                    let vol = volume(x, points[j as usize], points[k as usize]) / total;
+                    e += term(vol, share[t as usize]).0;
+                }
+                e
+            };
+            let x = points[v as usize];
+            let mut gradient = DVec3::ZERO;
+            let mut reach = f64::INFINITY;
+            for &t in &around[v as usize] {
+                let (j, k) = others(t, v);
+                let (pj, pk) = (points[j as usize], points[k as usize]);
+                let vol = volume(x, pj, pk) / total;
+                gradient += term(vol, share[t as usize]).1 * pj.cross(pk) / total;
+                reach = reach.min((pj - x).length()).min((pk - x).length());
+            }
+            let tangent = gradient - gradient.dot(x) * x;
+            let length = tangent.length();
+            let here = local(x, &points);
+            if length > 0.0 && here.is_finite() {
+                let mut step = 0.25 * reach / length;
+                for _ in 0..6 {
+                    let moved = (x - step * tangent).normalize();
+                    let there = local(moved, &points);
+                    if there < here {
+                        points[v as usize] = moved;
+                        break;
+                    }
+                    step *= 0.5;
+                }
+            }
+        }
+        // Stop once three sweeps in a row gain almost nothing.
+        let now = judge(mesh, &points, &share).energy;
+        stalls = if now > previous * (1.0 - 1e-4) {
+            stalls + 1
+        } else {
+            0
+        };
+        if stalls == 3 {
+            break;
+        }
+        previous = previous.min(now);
+    }
+    points
+}

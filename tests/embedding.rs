@@ -1,0 +1,272 @@
+//! Parametrizations computed from the mesh itself: chosen by topology, fold-free, areas kept
+//! within stated bounds, and surfaces through the vertices; rigid motions and renumbering
+//! change nothing that matters; bad meshes are refused with what was found.
+
+mod common;
+
+use common::shapes::*;
+use common::*;
+use glam::{DMat3, DVec3};
+use raglines::{EdgeSelection, MeshLines, Parametrization, PolygonMesh, Smoothness, Surface};
+
+#[cfg(target_arch = "wasm32")]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+
+/// Small enough for the browser's test page, large enough for the shapes' features.
+const N: usize = 2000;
+
+/// The smallest RMS distance, relative to the diagonal, from the vertices to the surface over
+/// a few small sigmas, and the sigma that gave it.
+fn best_fit(mesh: &PolygonMesh, fit: &MeshLines) -> (f64, f64) {
+    let mut best = (f64::INFINITY, 0.0);
+    for sigma in [0.0005, 0.001, 0.002] {
+        let surface = Surface::new(fit.lines.clone(), Smoothness::new(sigma).unwrap()).unwrap();
+        let report = surface
+            .distance_to_points(&mesh.positions, &fit.vertex_uv)
+            .unwrap();
+        if report.relative_rms() < best.0 {
+            best = (report.relative_rms(), sigma);
+        }
+    }
+    best
+}
+
+fn auto(mesh: &PolygonMesh) -> MeshLines {
+    MeshLines::new(mesh, EdgeSelection::All, None).unwrap()
+}
+
+tests! {
+    fn the_topology_of_each_class_is_found() {
+        // (mesh, parts, boundary loops of the largest, its genus)
+        let cases: [(&str, PolygonMesh, usize, usize, Option<u32>); 8] = [
+            ("dumbbell", dumbbell(N), 1, 0, Some(0)),
+            ("hemisphere cap", hemisphere_cap(N), 1, 1, Some(0)),
+            ("s strip", s_strip(N), 1, 1, Some(0)),
+            ("flared tube", flared_tube(N), 1, 2, Some(0)),
+            ("torus knot", torus_knot_tube(N), 1, 0, Some(1)),
+            ("plate with a hole", plate_with_hole(N), 1, 0, Some(1)),
+            ("two parts", two_parts(), 2, 0, Some(0)),
+            ("atlas", with_atlas(), 3, 1, Some(0)),
+        ];
+        for (name, mesh, parts, boundaries, genus) in cases {
+            let found = mesh.topology();
+            assert_eq!(found.components.len(), parts, "{name}: {}", found.describe());
+            let largest = &found.components[0];
+            assert_eq!((largest.boundaries, largest.genus()), (boundaries, genus), "{name}: {}", found.describe());
+            assert_eq!((found.non_manifold_edges, found.misoriented_edges), (0, 0), "{name}");
+            let faces: usize = found.components.iter().map(|c| c.faces.len()).sum();
+            assert_eq!(faces, mesh.face_count(), "{name}: every face in one part");
+        }
+    }
+
+    fn auto_picks_by_topology_then_by_measured_folds() {
+        let cases: [(&str, PolygonMesh, &str); 9] = [
+            ("dumbbell", dumbbell(N), "sphere-map"),
+            ("concave blob", concave_blob(N), "sphere-map"),
+            ("noisy sphere (star-shaped)", noisy_sphere(N, 5), "spherical"),
+            ("hemisphere cap", hemisphere_cap(N), "disk"),
+            ("saddle (a height field)", saddle(N), "planar"),
+            ("tilted relief", tilted_relief(N), "best-fit"),
+            ("s strip", s_strip(N), "disk"),
+            ("partial tube", partial_tube(N), "disk"),
+            ("plate with a hole", plate_with_hole(N), "toroidal"),
+        ];
+        for (name, mesh, expected) in cases {
+            assert_eq!(Parametrization::auto(&mesh).name(), expected, "{name}");
+        }
+    }
+
+    fn closed_meshes_map_to_the_sphere_with_no_fold_areas_kept_and_a_close_fit() {
+        check_maps([
+            ("dumbbell", dumbbell(N), Parametrization::SphereMap),
+            ("concave blob", concave_blob(N), Parametrization::SphereMap),
+            ("noisy sphere", noisy_sphere(N, 5), Parametrization::SphereMap),
+        ], 3e-3);
+    }
+
+    fn disks_map_to_the_plane_with_no_fold_areas_kept_and_a_close_fit() {
+        check_maps([
+            ("hemisphere cap", hemisphere_cap(N), Parametrization::Disk),
+            ("saddle", saddle(N), Parametrization::Disk),
+            ("tilted relief", tilted_relief(N), Parametrization::Disk),
+        ], 2e-3);
+        check_maps([
+            ("s strip", s_strip(N), Parametrization::Disk),
+            ("partial tube", partial_tube(N), Parametrization::Disk),
+        ], 2e-3);
+    }
+
+    fn projections_report_their_folds() {
+        // The planar projection of a tilted relief folds where the relief leans over; the
+        // quality says so, where the disk map has none.
+        let mesh = tilted_relief(N);
+        let planar = MeshLines::new(&mesh, EdgeSelection::All, Some(Parametrization::Planar(None))).unwrap();
+        assert!(planar.quality.folded_faces > 0, "{:?}", planar.quality);
+        let disk = MeshLines::new(&mesh, EdgeSelection::All, Some(Parametrization::Disk)).unwrap();
+        assert_eq!(disk.quality.folded_faces, 0);
+    }
+
+    fn a_rigid_motion_moves_the_surface_with_it() {
+        for (name, mesh, map) in [
+            ("dumbbell", dumbbell(N), Parametrization::SphereMap),
+            ("s strip", s_strip(N), Parametrization::Disk),
+        ] {
+            let turn = DMat3::from_rotation_z(0.7) * DMat3::from_rotation_x(-1.1);
+            let shift = DVec3::new(3.0, -2.0, 5.0);
+            let mut moved = mesh.clone();
+            moved.positions.iter_mut().for_each(|p| *p = turn * *p + shift);
+            let (a, b) = (
+                MeshLines::new(&mesh, EdgeSelection::All, Some(map)).unwrap(),
+                MeshLines::new(&moved, EdgeSelection::All, Some(map)).unwrap(),
+            );
+            for k in 0..2 {
+                assert_close(name, b.quality.area_ratio[k], a.quality.area_ratio[k], 0.02 * a.quality.area_ratio[k]);
+            }
+            let smoothness = Smoothness::new(0.001).unwrap();
+            let (sa, sb) = (
+                Surface::new(a.lines, smoothness).unwrap(),
+                Surface::new(b.lines, smoothness).unwrap(),
+            );
+            let diagonal = {
+                let (lo, hi) = mesh.bounding_box();
+                (hi - lo).length()
+            };
+            // The maps are found iteratively, so rounding makes them differ a little: the
+            // surfaces agree within the fit's own accuracy (the maps test's bound), and fit
+            // their meshes alike.
+            let (mut sum, mut count) = (0.0, 0);
+            for v in (0..mesh.positions.len()).step_by(7) {
+                let pa = sa.evaluate(a.vertex_uv[v]).position;
+                let pb = sb.evaluate(b.vertex_uv[v]).position;
+                sum += (pb - (turn * pa + shift)).length_squared();
+                count += 1;
+            }
+            let rms = (sum / count as f64).sqrt() / diagonal;
+            assert!(rms <= 2e-3, "{name}: the surfaces differ by {rms:.2e} of the diagonal (RMS)");
+            let ra = sa.distance_to_points(&mesh.positions, &a.vertex_uv).unwrap().relative_rms();
+            let rb = sb.distance_to_points(&moved.positions, &b.vertex_uv).unwrap().relative_rms();
+            assert!((rb / ra - 1.0).abs() < 0.25, "{name}: RMS {ra:.3e} then {rb:.3e}");
+        }
+    }
+
+    fn renumbering_the_vertices_changes_the_quality_only_within_noise() {
+        for (name, mesh, map) in [
+            ("concave blob", concave_blob(N), Parametrization::SphereMap),
+            ("hemisphere cap", hemisphere_cap(N), Parametrization::Disk),
+        ] {
+            let n = mesh.positions.len();
+            // A fixed permutation: vertex v becomes (v * 7919 + 11) mod n (7919 is prime).
+            let step = (0..).map(|k| 7919 + k).find(|s| gcd(*s, n) == 1).unwrap();
+            let new_index: Vec<u32> = (0..n).map(|v| ((v * step + 11) % n) as u32).collect();
+            let mut positions = vec![DVec3::ZERO; n];
+            for v in 0..n {
+                positions[new_index[v] as usize] = mesh.positions[v];
+            }
+            let vertices = mesh.face_vertices.iter().map(|&v| new_index[v as usize]).collect();
+            let renumbered = PolygonMesh::new(positions, mesh.face_offsets.clone(), vertices, None).unwrap();
+            let (a, b) = (
+                MeshLines::new(&mesh, EdgeSelection::All, Some(map)).unwrap().quality,
+                MeshLines::new(&renumbered, EdgeSelection::All, Some(map)).unwrap().quality,
+            );
+            assert_eq!(b.folded_faces, 0, "{name}");
+            for k in 0..2 {
+                let change = (b.area_ratio[k] / a.area_ratio[k] - 1.0).abs();
+                assert!(change < 0.05, "{name}: {a:?} then {b:?}");
+            }
+        }
+    }
+
+    fn meshes_the_maps_do_not_fit_are_refused_with_what_was_found() {
+        let message = |mesh: &PolygonMesh, map: Parametrization| {
+            MeshLines::new(mesh, EdgeSelection::All, Some(map)).unwrap_err().to_string()
+        };
+        let m = message(&two_parts(), Parametrization::SphereMap);
+        for word in ["sphere-map", "2 components", "component"] {
+            assert!(m.contains(word), "{m}");
+        }
+        // Auto on several parts takes the largest one's kind of map, and says so.
+        let m = MeshLines::new(&two_parts(), EdgeSelection::All, None).unwrap_err().to_string();
+        assert!(m.contains("2 components") && m.contains("\"largest\""), "{m}");
+        let m = message(&dumbbell(N), Parametrization::Disk);
+        assert!(m.contains("needs a disk") && m.contains("closed surface of genus 0"), "{m}");
+        let m = message(&flared_tube(N), Parametrization::SphereMap);
+        assert!(m.contains("annulus"), "{m}");
+        // Three faces on one edge: not a manifold.
+        let p = |x: f64, y: f64, z: f64| DVec3::new(x, y, z);
+        let fan = PolygonMesh::new(
+            vec![p(0.0, 0.0, 0.0), p(1.0, 0.0, 0.0), p(0.0, 1.0, 0.0), p(0.0, -1.0, 0.0), p(0.0, 0.0, 1.0)],
+            vec![0, 3, 6, 9],
+            vec![0, 1, 2, 1, 0, 3, 0, 1, 4],
+            None,
+        )
+        .unwrap();
+        let m = message(&fan, Parametrization::Disk);
+        assert!(m.contains("1 edges in more than two faces"), "{m}");
+    }
+
+    fn one_part_of_several_can_be_taken() {
+        let mesh = two_parts();
+        let found = mesh.topology();
+        let largest = mesh.component(0).unwrap();
+        assert_eq!(largest.face_count(), found.components[0].faces.len());
+        assert_eq!(largest.positions.len(), found.components[0].vertices);
+        assert!(largest.topology().is_simple());
+        let small = mesh.component(1).unwrap();
+        assert_eq!(small.positions.len() + largest.positions.len(), mesh.positions.len());
+        let fit = auto(&largest);
+        assert_eq!(fit.quality.folded_faces, 0);
+        let m = mesh.component(2).unwrap_err().to_string();
+        assert!(m.contains("component") && m.contains("no part 2"), "{m}");
+    }
+
+    fn coverage_marks_the_grid_samples_on_the_data() {
+        // A strip laid flat along u covers a band of the square: its samples are covered,
+        // the rest are not; a sphere covers everything.
+        let mesh = s_strip(N);
+        let fit = MeshLines::new(&mesh, EdgeSelection::All, Some(Parametrization::Disk)).unwrap();
+        let (nu, nv) = (64, 64);
+        let covered = fit.coverage(&mesh, nu, nv).unwrap();
+        assert_eq!(covered.len(), nu * nv);
+        let fraction = covered.iter().filter(|&&c| c).count() as f64 / (nu * nv) as f64;
+        // The strip is about 0.8 by 8: a tenth of the square, plus a grid step each side.
+        assert!(fraction > 0.08 && fraction < 0.2, "covered {fraction}");
+        for uv in fit.vertex_uv.iter().step_by(7) {
+            let (i, j) = ((uv.x * (nu - 1) as f64).round() as usize, (uv.y * (nv - 1) as f64).round() as usize);
+            assert!(covered[j * nu + i], "vertex at {uv} not covered");
+        }
+        assert!(!covered[0] && !covered[nu * nv - 1], "corners covered");
+        let sphere = noisy_sphere(N, 5);
+        let fit = auto(&sphere);
+        assert!(fit.coverage(&sphere, 16, 9).unwrap().iter().all(|&c| c));
+        assert!(fit.coverage(&mesh, 16, 9).is_err(), "another mesh's vertex count");
+    }
+}
+
+/// Each map folds nothing, keeps the middle 90% of the mesh's area within a factor of 2 of its
+/// share, and gives a surface within `bound` (RMS, relative to the diagonal: SPEC's 3e-3 for
+/// closed meshes, 2e-3 for open ones) of the vertices at the best of a few sigmas.
+fn check_maps<const K: usize>(cases: [(&str, PolygonMesh, Parametrization); K], bound: f64) {
+    for (name, mesh, map) in cases {
+        let fit = MeshLines::new(&mesh, EdgeSelection::All, Some(map)).unwrap();
+        let q = fit.quality;
+        assert_eq!(q.folded_faces, 0, "{name}: {q:?}");
+        assert_eq!(q.faces, mesh.face_count(), "{name}");
+        assert!(
+            q.area_ratio[0] >= 0.5 && q.area_ratio[1] <= 2.0,
+            "{name}: {q:?}"
+        );
+        let (rms, sigma) = best_fit(&mesh, &fit);
+        assert!(
+            rms <= bound,
+            "{name}: RMS {rms:.2e} of the diagonal at best (sigma {sigma})"
+        );
+    }
+}
+
+fn gcd(a: usize, b: usize) -> usize {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
+}
