@@ -22,6 +22,10 @@ fn main() {
         std::fs::write("target/bench/scenarios.json", text).unwrap();
         return;
     }
+    if name == "parametrize" {
+        parametrize();
+        return;
+    }
     if name == "hash" {
         // A fingerprint of every scenario's grid (positions and normals, bit for bit), to show
         // that a change leaves the outputs as they were.
@@ -67,4 +71,41 @@ fn main() {
 #[inline(never)]
 fn evaluate(surface: &Surface, nu: usize, nv: usize) -> raglines::Mesh {
     surface.evaluate_grid(nu, nv).unwrap()
+}
+
+/// Times the parametrizations computed from the mesh on the benchmark meshes, natively, and
+/// writes them as OBJ files for `benches/parametrize.mjs` (the same in wasm).
+fn parametrize() {
+    use scenarios::common::shapes;
+    use std::fmt::Write;
+    std::fs::create_dir_all("target/bench").unwrap();
+    for (name, mesh) in [
+        ("dumbbell-30k", shapes::dumbbell(30_000)),
+        ("concave-blob-30k", shapes::concave_blob(30_000)),
+        ("cap-85k", shapes::hemisphere_cap(85_000)),
+        ("s-strip-85k", shapes::s_strip(85_000)),
+    ] {
+        let start = std::time::Instant::now();
+        let fit = raglines::MeshLines::new(&mesh, raglines::EdgeSelection::All, None);
+        let seconds = start.elapsed().as_secs_f64();
+        match fit {
+            Ok(fit) => println!(
+                "{name}: {} vertices, {} in {seconds:.2} s natively; {} folded, area ratio {:.2}-{:.2}",
+                mesh.positions.len(),
+                fit.parametrization.name(),
+                fit.quality.folded_faces,
+                fit.quality.area_ratio[0],
+                fit.quality.area_ratio[1]
+            ),
+            Err(e) => println!("{name}: {e} ({seconds:.2} s)"),
+        }
+        let mut obj = String::new();
+        for p in &mesh.positions {
+            writeln!(obj, "v {} {} {}", p.x, p.y, p.z).unwrap();
+        }
+        for face in mesh.faces() {
+            writeln!(obj, "f {} {} {}", face[0] + 1, face[1] + 1, face[2] + 1).unwrap();
+        }
+        std::fs::write(format!("target/bench/{name}.obj"), obj).unwrap();
+    }
 }

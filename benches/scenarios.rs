@@ -2,7 +2,7 @@
 //! (through `target/bench/scenarios.json`) the browser benches.
 
 #[path = "../tests/common/mod.rs"]
-mod common;
+pub mod common;
 
 use glam::{DVec2, DVec3};
 use raglines::sphere_point;

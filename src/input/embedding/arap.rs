@@ -7,7 +7,7 @@ use super::TriangleMesh;
 use glam::{DMat2, DVec2};
 
 /// Local/global rounds at most.
-const ROUNDS: usize = 24;
+const ROUNDS: usize = 10;
 
 /// Improves the fold-free parameters `uv` of a disk-like `mesh` towards an isometry,
 /// boundary free; every triangle that is positively oriented in `uv` stays so.
@@ -86,7 +86,8 @@ pub(crate) fn arap(mesh: &TriangleMesh, uv: &mut [DVec2]) {
         for d in 0..2 {
             let b: Vec<f64> = rhs.iter().map(|r| r[d]).collect();
             let mut x: Vec<f64> = target.iter().map(|p| p[d]).collect();
-            matrix.solve(&b, &mut x, 1e-9, 4 * n + 100);
+            // Each round only needs to head the right way: the next one corrects it.
+            matrix.solve(&b, &mut x, 1e-6, 4 * n + 100);
             for (p, xk) in target.iter_mut().zip(x) {
                 p[d] = xk;
             }
