@@ -4,6 +4,7 @@ import { describeInput } from "./datasets.js";
 import { PRESETS, presetOf } from "./presets.js";
 import { SAMPLES, sampleOf } from "./samples.js";
 import { RES_MAX, RES_MIN } from "./state.js";
+import { trimApplies } from "./trim.js";
 import { $, fmt } from "./ui.js";
 
 /**
@@ -80,6 +81,8 @@ export function createControls({ state, messages, scheduler, datasets, camera, d
     $("lines").checked = state.lines;
     $("through").checked = state.through;
     $("through").disabled = !state.lines;
+    $("trim").checked = state.trim;
+    $("trim").disabled = !trimApplies(state); // only an open mesh's surface has data to trim to
     display.readout();
   }
 
@@ -244,6 +247,11 @@ export function createControls({ state, messages, scheduler, datasets, camera, d
         redraw();
       });
     }
+    $("trim").addEventListener("change", () => {
+      state.trim = $("trim").checked;
+      display.retrim();
+      redraw();
+    });
     $("view-reset").addEventListener("click", () => camera.setView("reset"));
     $("view-front").addEventListener("click", () => camera.setView("front"));
     $("view-back").addEventListener("click", () => camera.setView("back"));
@@ -276,7 +284,7 @@ export function createControls({ state, messages, scheduler, datasets, camera, d
       if (e.target.closest?.("input, select, textarea") || e.ctrlKey || e.metaKey || e.altKey) return;
       const actions = {
         r: () => camera.setView("reset"), f: () => camera.setView("front"), b: () => camera.setView("back"), t: () => camera.setView("top"),
-        w: () => $("wireframe").click(), l: () => $("lines").click(), s: () => $("through").click(),
+        w: () => $("wireframe").click(), l: () => $("lines").click(), s: () => $("through").click(), d: () => $("trim").click(),
       };
       actions[e.key]?.();
     });

@@ -45,7 +45,7 @@ export function createDatasets(deps) {
       lines: overrides.lines ?? true,
       through: overrides.through ?? preset.through ?? false,
     });
-    for (const key of ["colourBy", "wireframe"]) if (overrides[key] !== undefined) state[key] = overrides[key];
+    for (const key of ["colourBy", "wireframe", "trim"]) if (overrides[key] !== undefined) state[key] = overrides[key];
     state.camera = overrides.camera ?? camera.defaultCamera();
     surface.autoFrame = !overrides.camera;
     if (!overrides.preset) messages.clear();
@@ -160,6 +160,10 @@ export function createDatasets(deps) {
     });
     data.id = ++loading.datasets;
     data.parametrization = lines.parametrization;
+    data.quality = lines.quality; // a mesh's map: { foldedFaces, faces, areaRatio }, or null
+    // the mesh and lines the input worker measures the grid's coverage of the data for (a
+    // depth map's lines come from no mesh)
+    data.meshLines = lines.id ? { mesh: input.id, lines: lines.id } : null;
     data.points = lines.vertexPositions && lines.vertexUv
       ? { positions: lines.vertexPositions, uv: lines.vertexUv, diagonal: boxDiagonal(lines.vertexPositions) }
       : null;
@@ -228,7 +232,7 @@ export function createDatasets(deps) {
       lines: o.lines ?? data.count <= LINES_SHOWN_UP_TO,
       through: o.through ?? false,
     });
-    for (const key of ["colourBy", "wireframe"]) if (o[key] !== undefined) state[key] = o[key];
+    for (const key of ["colourBy", "wireframe", "trim"]) if (o[key] !== undefined) state[key] = o[key];
     surface.distance = null;
     surface.costPerVertex = null; // a new data set: its first grid is the coarse default
     state.camera = o.camera ?? camera.defaultCamera();

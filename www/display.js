@@ -3,6 +3,7 @@
 import { cameraView } from "./camera.js";
 import { boundingBox, distanceToLines, fillMissingNormals } from "./io.js";
 import { MAP_DISTANCE, MAP_HEIGHT, MAP_LINES, mapColour } from "./render.js";
+import { drawnTriangles } from "./trim.js";
 import { $, fmt } from "./ui.js";
 
 /**
@@ -10,8 +11,11 @@ import { $, fmt } from "./ui.js";
  * `defaultCamera` frames a new data set once its first full mesh is there.
  */
 export function createDisplay({ state, surface, drawing, services, canvas, defaultCamera, writeHash }) {
-  /** Puts the evaluation `result` of `job` on screen; the mesh it replaces becomes the spare. */
-  function show(result, job, ms) {
+  /**
+   * Puts the evaluation `result` of `job` on screen; the mesh it replaces becomes the spare.
+   * `coverage`: which grid samples lie on an open mesh's data (trim.js), or null.
+   */
+  function show(result, job, ms, coverage = null) {
     const renderer = services.renderer, coarse = job.coarse;
     fillMissingNormals(result);
     if (surface.lines !== job.data) {
@@ -21,7 +25,7 @@ export function createDisplay({ state, surface, drawing, services, canvas, defau
       surface.lines = d;
     }
     surface.spare = surface.mesh;
-    const mesh = Object.assign(result, { key: job.key, sigma: job.sigma, stretch: job.stretch, topology: job.mode === "height" ? "plane" : job.topology, data: job.data, coarse, ms, distance: null });
+    const mesh = Object.assign(result, { key: job.key, sigma: job.sigma, stretch: job.stretch, topology: job.mode === "height" ? "plane" : job.topology, data: job.data, coarse, ms, distance: null, coverage, trimmed: null });
     surface.mesh = mesh;
     const [lo, hi] = boundingBox(mesh.positions);
     Object.assign(mesh, { min: lo, max: hi });
@@ -30,7 +34,7 @@ export function createDisplay({ state, surface, drawing, services, canvas, defau
       state.camera = defaultCamera();
       writeHash();
     }
-    renderer.setMesh(mesh, colourValues(), mesh.topology);
+    renderer.setMesh(mesh, colourValues(), mesh.topology, drawnTriangles(mesh, state.trim));
     renderer.setInward(mesh.topology !== "plane" && pointsInward(mesh));
     surface.evaluations++;
     if (!coarse) surface.fullShownAt = performance.now();
@@ -49,6 +53,12 @@ export function createDisplay({ state, surface, drawing, services, canvas, defau
       for (let v = 0; v < n; v++) values[v] = mesh.positions[3 * v + 2];
     }
     return values;
+  }
+
+  /** After "trim to data" changed: the surface's triangles on the data, or all of them. */
+  function retrim() {
+    if (surface.mesh) services.renderer.setTriangles(drawnTriangles(surface.mesh, state.trim));
+    invalidate();
   }
 
   /** After the colouring changed. */
@@ -134,7 +144,7 @@ export function createDisplay({ state, surface, drawing, services, canvas, defau
     watchRatio();
   }
 
-  /** The readout over the view: lines, grid, timing, workers, and the vertex distance. */
+  /** The readout over the view: lines, grid, timing, workers, the vertex distance, a mesh's map. */
   function readout() {
     const d = state.data, mesh = surface.mesh, pool = services.pool;
     const cells = {
@@ -160,6 +170,22 @@ export function createDisplay({ state, surface, drawing, services, canvas, defau
         : `RMS ${pct(dist.relativeRms)} · max ${pct(dist.relativeMax)} of diagonal${measuring}`;
     }
     $("r-form").textContent = state.mode === "height" ? "z = f(x, y)" : `F(u, v) · ${state.topology}`;
+    mapReadout();
+  }
+
+  /**
+   * A mesh's parametrization and how good it is: "sphere-map · 0 folded · area ratio
+   * 0.82-1.16". Folded triangles tear the surface, so a count above 0 is in the warning colour.
+   */
+  function mapReadout() {
+    const quality = state.data?.quality;
+    $("r-map-row").hidden = !quality;
+    if (!quality) return;
+    const [p5, p95] = quality.areaRatio;
+    $("r-map-name").textContent = state.data.parametrization;
+    $("r-map-folded").textContent = `${quality.foldedFaces} folded`;
+    $("r-map-folded").classList.toggle("warn", quality.foldedFaces > 0);
+    $("r-map-area").textContent = `area ratio ${ratio(p5)}-${ratio(p95)}`;
   }
 
   function legend() {
@@ -177,8 +203,11 @@ export function createDisplay({ state, surface, drawing, services, canvas, defau
     element.hidden = rows.length === 0;
   }
 
-  return { show, recolour, invalidate, frame, watchSize, readout };
+  return { show, retrim, recolour, invalidate, frame, watchSize, readout };
 }
+
+/** An area ratio to two decimals, or two significant digits when it is that small. */
+const ratio = (x) => (x >= 0.1 ? x.toFixed(2) : fmt(x, 2));
 
 /** Whether most normals point towards the mesh's centroid (so its outside is the back side). */
 function pointsInward({ positions: P, normals: N }) {

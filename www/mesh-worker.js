@@ -6,6 +6,12 @@ import init, * as raglines from "/pkg/raglines.js";
 
 const meshes = new Map(); // id -> InputMesh
 let nextId = 1;
+// Per open mesh, what mesh.coverage needs of the lines made from it: Map(lines id -> { vertexUv,
+// topology }), a copy, since the reply transfers the lines' own arrays to the page. The last
+// two: the lines on screen and newer ones, which the page may yet refuse and go back from.
+const madeLines = new Map();
+const LINES_KEPT = 2;
+let nextLinesId = 1;
 
 /** A function of the package, or an error saying this build does not have it. */
 function need(name) {
@@ -64,12 +70,21 @@ function depthPoints(depth, width, height) {
   return { vertexPositions: Float64Array.from(positions), vertexUv: Float64Array.from(uv) };
 }
 
+/** Keeps what coverage needs of lines `linesId` of mesh `id`, and forgets the oldest past LINES_KEPT. */
+function keepLines(id, linesId, kept) {
+  if (!madeLines.has(id)) madeLines.set(id, new Map());
+  const made = madeLines.get(id);
+  made.set(linesId, kept);
+  if (made.size > LINES_KEPT) made.delete(made.keys().next().value);
+}
+
 /** The lines as a plain object of typed arrays, to be transferred. */
 function plain(lines) {
   return {
     p0: lines.p0, p1: lines.p1, uv0: lines.uv0, uv1: lines.uv1,
     topology: lines.topology, parametrization: lines.parametrization ?? null, lineCount: lines.lineCount,
     vertexPositions: lines.vertexPositions ?? null, vertexUv: lines.vertexUv ?? null,
+    quality: lines.quality ?? null, // a mesh's: { foldedFaces, faces, areaRatio: [p5, p95] }
   };
 }
 
@@ -118,13 +133,26 @@ const handlers = {
     if (!mesh) throw new Error(`mesh ${id} is not open`);
     const t0 = performance.now();
     const lines = mesh.lines(options);
-    return { lines: plain(lines), linesMs: performance.now() - t0 };
+    const linesId = nextLinesId++;
+    keepLines(id, linesId, { vertexUv: lines.vertexUv.slice(), topology: lines.topology });
+    return { lines: { ...plain(lines), id: linesId }, linesMs: performance.now() - t0 };
+  },
+
+  /**
+   * Which samples of an nu x nv grid lie on open mesh `mesh`'s data, for its lines `lines`
+   * (their id): a Uint8Array, or null when the mesh or those lines are no longer kept (the
+   * grid asking is stale).
+   */
+  coverage({ mesh: id, lines, nu, nv }) {
+    const mesh = meshes.get(id), kept = madeLines.get(id)?.get(lines);
+    return { coverage: mesh && kept ? mesh.coverage(kept, nu, nv) : null };
   },
 
   /** Frees open mesh `mesh` (nothing when it is not open). */
   release({ mesh: id }) {
     meshes.get(id)?.free();
     meshes.delete(id);
+    madeLines.delete(id);
     return {};
   },
 };

@@ -65,9 +65,20 @@ export class MeshInput {
     return this.#call({ type: "open", bytes, name, kind, scale: scale ?? undefined }, [bytes]);
   }
 
-  /** The lines of open mesh `id` for MeshLineOptions; resolves to { lines, linesMs }. */
+  /**
+   * The lines of open mesh `id` for MeshLineOptions; resolves to { lines, linesMs }, where
+   * lines.id names them for coverage().
+   */
   lines(id, options) {
     return this.#call({ type: "lines", mesh: id, options });
+  }
+
+  /**
+   * Which samples of an nu x nv grid lie on open mesh `id`'s data, for its lines `linesId`:
+   * resolves to a Uint8Array of nu * nv, or null when the worker has newer lines of the mesh.
+   */
+  async coverage(id, linesId, nu, nv) {
+    return (await this.#call({ type: "coverage", mesh: id, lines: linesId, nu, nv })).coverage;
   }
 
   /** Frees open mesh `id` in the worker. */

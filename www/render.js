@@ -227,6 +227,25 @@ function compile(gl, vs, fs) {
   return { program, uniforms };
 }
 
+/**
+ * The wireframe: an nu x nv grid's u and v edges as index pairs, wrapping on periodic axes;
+ * with `covered` (a flag per vertex), only the edges whose two ends it marks.
+ */
+function gridEdges({ nu, nv, topology }, covered) {
+  const wrapU = topology !== "plane", wrapV = topology === "torus";
+  const edges = new Uint32Array(2 * ((wrapU ? nu : nu - 1) * nv + (wrapV ? nv : nv - 1) * nu));
+  const shown = (a, b) => !covered || (covered[a] && covered[b]);
+  let k = 0;
+  for (let j = 0; j < nv; j++) {
+    for (let i = 0; i < nu; i++) {
+      const v = j * nu + i, right = j * nu + ((i + 1) % nu), up = ((j + 1) % nv) * nu + i;
+      if ((i + 1 < nu || wrapU) && shown(v, right)) { edges[k++] = v; edges[k++] = right; }
+      if ((j + 1 < nv || wrapV) && shown(v, up)) { edges[k++] = v; edges[k++] = up; }
+    }
+  }
+  return edges.subarray(0, k);
+}
+
 export class Renderer {
   constructor(canvas) {
     const gl = canvas.getContext("webgl2", { antialias: true, preserveDrawingBuffer: true, alpha: false, premultipliedAlpha: false });
@@ -289,37 +308,42 @@ export class Renderer {
     }
     gl.bindVertexArray(null);
 
+    this.grid = null; // the uploaded mesh's { nu, nv, topology }, for its wireframe
     this.triangleCount = 0;
     this.wireCount = 0;
     this.lineCount = 0;
   }
 
-  /** Uploads a mesh and its per-vertex colour values (heights or distances). */
-  setMesh(mesh, values, topology) {
+  /**
+   * Uploads a mesh and its per-vertex colour values (heights or distances). `drawn`: which of
+   * its triangles to draw and which vertices the wireframe covers (see setTriangles); by
+   * default all of them.
+   */
+  setMesh(mesh, values, topology, drawn = { indices: mesh.indices, covered: null }) {
     const gl = this.gl;
     gl.bindBuffer(gl.ARRAY_BUFFER, this.positionBuffer);
     gl.bufferData(gl.ARRAY_BUFFER, mesh.positions, gl.DYNAMIC_DRAW);
     gl.bindBuffer(gl.ARRAY_BUFFER, this.normalBuffer);
     gl.bufferData(gl.ARRAY_BUFFER, mesh.normals, gl.DYNAMIC_DRAW);
     this.setValues(values);
+    this.grid = { nu: mesh.nu, nv: mesh.nv, topology };
+    this.setTriangles(drawn);
+  }
+
+  /**
+   * Draws only the triangles `indices` of the mesh uploaded last (a surface trimmed to its
+   * data), and the wireframe's grid edges between vertices that `covered` (a flag per vertex)
+   * marks; `covered` null: every edge.
+   */
+  setTriangles({ indices, covered }) {
+    const gl = this.gl;
     gl.bindVertexArray(this.surfaceVao);
-    gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, mesh.indices, gl.DYNAMIC_DRAW);
-    this.triangleCount = mesh.indices.length / 3;
-    // wireframe: the grid's u and v edges, wrapping on periodic axes
-    const { nu, nv } = mesh;
-    const wrapU = topology !== "plane", wrapV = topology === "torus";
-    const edges = new Uint32Array(2 * ((wrapU ? nu : nu - 1) * nv + (wrapV ? nv : nv - 1) * nu));
-    let k = 0;
-    for (let j = 0; j < nv; j++) {
-      for (let i = 0; i < nu; i++) {
-        const v = j * nu + i;
-        if (i + 1 < nu || wrapU) { edges[k++] = v; edges[k++] = j * nu + ((i + 1) % nu); }
-        if (j + 1 < nv || wrapV) { edges[k++] = v; edges[k++] = ((j + 1) % nv) * nu + i; }
-      }
-    }
+    gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, indices, gl.DYNAMIC_DRAW);
+    this.triangleCount = indices.length / 3;
+    const edges = gridEdges(this.grid, covered);
     gl.bindVertexArray(this.wireVao);
     gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, edges, gl.DYNAMIC_DRAW);
-    this.wireCount = k;
+    this.wireCount = edges.length;
     gl.bindVertexArray(null);
   }
 

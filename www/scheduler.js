@@ -1,9 +1,11 @@
 // Evaluations in the surface workers, one job at a time: a request made while a job runs waits,
 // and of the requests waiting only the newest is kept. While a slider moves, each request is
 // for a coarse grid sized to come back within COARSE_BUDGET_MS; the full grid follows once the
-// hand has stopped. After a full grid, the vertex distance (distance.js).
+// hand has stopped. An open mesh's grid comes with its coverage of the data (trim.js). After a
+// full grid, the vertex distance (distance.js).
 import { measureDistance } from "./distance.js";
 import { RES_MIN, surfaceKey } from "./state.js";
+import { gridCoverage } from "./trim.js";
 
 const COARSE_BUDGET_MS = 30; // a coarse grid while a slider moves should come back this fast
 const REFINE_AFTER_MS = 250; // the hand has stopped when no input came for this long
@@ -67,17 +69,20 @@ export function createScheduler(deps) {
         const t0 = performance.now();
         reuse = surface.spare;
         surface.spare = null;
+        // which of the grid's samples lie on an open mesh's data: in the input worker, meanwhile
+        const coverage = gridCoverage(job, n, nv, services.meshes);
         const result = job.mode === "height"
           ? await services.pool.evaluateMesh(...job.data.bounds, n, nv, reuse)
           : await services.pool.evaluateGrid(n, nv, reuse);
         const ms = performance.now() - t0, cost = surface.costPerVertex;
         surface.costPerVertex = cost === null ? ms / (n * nv) : 0.5 * cost + 0.5 * (ms / (n * nv));
+        const covered = await coverage;
         if (surfaceKey(state) !== job.key) {
           jobs.dropped++; // a newer request changed the surface itself: this result is stale
           surface.spare = result;
           continue;
         }
-        show(result, job, ms);
+        show(result, job, ms, covered);
         messages.clear("surface");
       } catch (error) {
         surface.spare ??= reuse; // a failed grid leaves the arrays it was given as they were

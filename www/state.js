@@ -19,6 +19,7 @@ export function createState() {
       resolution: 128,
       colourBy: "material", // "material" | "height" | "distance"
       wireframe: false,
+      trim: true, // an open mesh's surface only where its data is (trim.js)
       lines: true,
       through: false,
       camera: { yaw: -58, pitch: 30, distance: 200, target: [0, 0, 0] },

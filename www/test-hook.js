@@ -23,6 +23,9 @@ export function installTestHook({ state, surface, jobs, drawing, loading, messag
     get loads() { return loading.loads; }, // per mesh or image load: { name, lineCount, readMs, parseMs, linesMs, firstSurfaceMs, fullMs, distanceMs }
     get distance() { return surface.distance; }, // the vertex distance on screen
     get parametrization() { return state.data?.parametrization ?? null; }, // what the lines on screen use ("auto" resolved)
+    get quality() { return state.data?.quality ?? null; }, // a mesh's map: { foldedFaces, faces, areaRatio: [p5, p95] }
+    get trianglesDrawn() { return services.renderer?.triangleCount ?? 0; }, // fewer than the grid's when trimmed to the data
+    get gridTriangles() { return surface.mesh ? surface.mesh.indices.length / 3 : 0; },
     /** A copy of the state, with the input's description instead of its bytes. */
     get state() {
       const { data, camera, input, ...rest } = state;

@@ -22,6 +22,7 @@ export function createUrlState(state) {
     if (state.wireframe) params.set("wire", "1");
     if (!state.lines) params.set("lines", "0");
     if (state.through) params.set("through", "1");
+    if (!state.trim) params.set("trim", "0");
     if (state.input?.summary.kind === "mesh") {
       if (state.input.parametrization !== "auto") params.set("param", state.input.parametrization);
       if (state.input.edges !== "all") params.set("edges", `${state.input.edges}:${state.input.edges === "creases" ? state.input.angle : state.input.fraction}`);
@@ -59,7 +60,7 @@ export function readHash() {
     preset: params.get("preset") ?? undefined,
     mode: ["parametric", "height"].includes(params.get("mode")) ? params.get("mode") : undefined,
     topology: ["plane", "cylinder", "torus", "sphere"].includes(params.get("topology")) ? params.get("topology") : undefined,
-    parametrization: ["planar", "best-fit", "cylindrical", "spherical", "toroidal", "texcoords"].includes(params.get("param")) ? params.get("param") : undefined,
+    parametrization: ["planar", "best-fit", "cylindrical", "spherical", "toroidal", "texcoords", "disk", "sphere-map"].includes(params.get("param")) ? params.get("param") : undefined,
     ...edgesParam(params.get("edges")),
     sigma: number("sigma", (x) => x > 0),
     stretch: number("stretch", (x) => x >= 0),
@@ -68,6 +69,7 @@ export function readHash() {
     wireframe: params.has("wire") ? params.get("wire") === "1" : undefined,
     lines: params.has("lines") ? params.get("lines") !== "0" : undefined,
     through: params.has("through") ? params.get("through") === "1" : undefined,
+    trim: params.has("trim") ? params.get("trim") !== "0" : undefined,
     camera: view?.length === 6 && view.every(Number.isFinite) && view[2] > 0
       ? { yaw: view[0], pitch: Math.max(-89.9, Math.min(89.9, view[1])), distance: view[2], target: view.slice(3) }
       : undefined,

@@ -4,7 +4,7 @@ import assert from "node:assert/strict";
 import { mkdirSync, readFileSync } from "node:fs";
 import { join } from "node:path";
 import { after, before, test } from "node:test";
-import { depthLines, initSync as initPackage, InputMesh, readDepthImage, Surface } from "../../pkg/raglines.js";
+import { coveredTriangles, depthLines, initSync as initPackage, InputMesh, readDepthImage, Surface } from "../../pkg/raglines.js";
 import { formatNumber, parseLineFile } from "../../www/io.js";
 import { bumpySphere, edgeKeys, gridEdgeCount, kneeTube, ridgeHeights, samples, toObj, toOff, toPly, toStl } from "../../www/samples/make-samples.mjs";
 import { demoMounts, serve } from "../../www/serve.mjs";
@@ -870,6 +870,146 @@ test("a 50,000-edge mesh loads in stages with a progress indication while the pa
     // a large mesh's distance is measured on an even sample of its vertices, and says so
     assert.ok(v.distance.sampled && v.distance.count >= 256 && v.distance.vertexCount === 125 * 134);
     assert.match(await page.textContent("#r-distance"), new RegExp(`^RMS ≈ [\\d.]+% · max ≥ [\\d.]+% of diagonal \\(${v.distance.count} of 16750 vertices\\)$`));
+    assert.deepEqual(errors, []);
+  } finally {
+    await page.close();
+  }
+});
+
+// ---- a mesh's own map, its quality, and the surface trimmed to the data --------------------
+
+/**
+ * A cap of the unit sphere from the pole (+z) to `degrees` from it: a pole vertex and `rings`
+ * rings of `around` vertices. Past 90 degrees it overhangs, so it is a height field over no
+ * plane: one boundary loop, which auto maps as a disk.
+ */
+function sphericalCap({ degrees = 120, rings = 12, around = 32 } = {}) {
+  const positions = [0, 0, 1], faces = [];
+  for (let k = 1; k <= rings; k++) {
+    const polar = (k / rings) * (degrees * Math.PI) / 180;
+    for (let i = 0; i < around; i++) {
+      const a = (2 * Math.PI * i) / around;
+      positions.push(Math.sin(polar) * Math.cos(a), Math.sin(polar) * Math.sin(a), Math.cos(polar));
+    }
+  }
+  const ring = (k, i) => 1 + (k - 1) * around + (i % around); // vertex i of ring k (1-based)
+  for (let i = 0; i < around; i++) faces.push([0, ring(1, i), ring(1, i + 1)]);
+  for (let k = 1; k < rings; k++) {
+    for (let i = 0; i < around; i++) {
+      faces.push([ring(k, i), ring(k + 1, i), ring(k + 1, i + 1)], [ring(k, i), ring(k + 1, i + 1), ring(k, i + 1)]);
+    }
+  }
+  return { positions, faces };
+}
+
+/** Clicks the "trim to data" checkbox; resolves once the frame after it is drawn. */
+async function toggleTrim(page) {
+  await page.click("#trim");
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  return viewer(page);
+}
+
+test("a disk-like mesh: the readout names its map and quality, and the surface is trimmed to the data", async (t) => {
+  const cap = sphericalCap();
+  const bytes = toObj(cap);
+  const { page, errors } = await openViewer("preset=table1&res=48");
+  try {
+    assert.equal(await page.locator("#trim").isDisabled(), true, "line files have no data to trim to");
+    assert.equal(await page.locator("#r-map-row").isHidden(), true, "nor a mesh's map");
+    let v = await openFile(page, "cap.obj", bytes);
+    assert.equal(v.error, null);
+    assert.equal(v.parametrization, "disk");
+    assert.equal(v.state.topology, "plane");
+    assert.equal(v.quality.foldedFaces, 0);
+    assert.equal(v.quality.faces, cap.faces.length);
+    const [p5, p95] = v.quality.areaRatio;
+    assert.ok(p5 > 0 && p5 <= p95, `area ratio ${p5}-${p95}`);
+    // the readout: the map, its folds (none, so not in the warning colour) and its area ratios
+    assert.equal(await page.locator("#r-map-row").isVisible(), true);
+    assert.equal(await page.textContent("#r-map-row dd"), `disk · 0 folded · area ratio ${p5.toFixed(2)}-${p95.toFixed(2)}`);
+    assert.equal(await page.locator("#r-map-folded.warn").count(), 0);
+
+    // trimmed by default: the covered triangles, as the package counts them in Node
+    assert.equal(v.state.trim, true);
+    assert.equal(await page.locator("#trim").isChecked(), true);
+    assert.equal(await page.locator("#trim").isDisabled(), false);
+    assert.equal(v.gridTriangles, 2 * 47 * 47);
+    nodePackage();
+    const mesh = InputMesh.read(bytes, "cap.obj");
+    const lines = mesh.lines();
+    const surface = new Surface(lines, { topology: lines.topology, sigma: v.state.sigma, stretch: v.state.stretch });
+    const want = coveredTriangles(surface.evaluateGrid(48, 48).indices, mesh.coverage(lines, 48, 48)).length / 3;
+    surface.free();
+    mesh.free();
+    assert.equal(v.trianglesDrawn, want);
+    // the disk's image is a round region of the unit square: its corners are off the data
+    assert.ok(v.trianglesDrawn > 0.5 * v.gridTriangles && v.trianglesDrawn < 0.95 * v.gridTriangles, `${v.trianglesDrawn} of ${v.gridTriangles} triangles drawn`);
+    const trimmed = await pixels(page);
+    assertSurface(trimmed, "cap.obj, trimmed");
+    t.diagnostic(`cap.obj: "${await page.textContent("#r-map-row dd")}"; 48 x 48: ${v.trianglesDrawn} of ${v.gridTriangles} triangles drawn trimmed`);
+
+    // off: the whole grid, and the link says so
+    const on = v.trianglesDrawn;
+    v = await toggleTrim(page);
+    assert.equal(v.state.trim, false);
+    assert.equal(v.trianglesDrawn, v.gridTriangles);
+    assert.match(new URL(page.url()).hash, /&trim=0/);
+    const whole = await pixels(page);
+    assert.ok(whole.covered > trimmed.covered, `the extrapolated rim shows: ${whole.covered} vs ${trimmed.covered} of the canvas`);
+    // on again, by its key (which the checkbox, focused by the click, would not take)
+    await page.evaluate(() => document.activeElement.blur());
+    await page.keyboard.press("d");
+    await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+    v = await viewer(page);
+    assert.equal(v.state.trim, true);
+    assert.equal(v.trianglesDrawn, on);
+    assert.doesNotMatch(new URL(page.url()).hash, /trim=/);
+    assert.ok(difference(trimmed, await pixels(page)) < 0.5, "the trimmed surface again");
+    // a new resolution: its own coverage
+    await page.fill("#resolution-value", "64");
+    await page.press("#resolution-value", "Enter");
+    await page.waitForFunction(() => window.raglinesViewer.vertexCount === 64 * 64);
+    await idle(page);
+    v = await viewer(page);
+    assert.equal(v.gridTriangles, 2 * 63 * 63);
+    assert.ok(v.trianglesDrawn < 0.95 * v.gridTriangles && v.trianglesDrawn > on, `${v.trianglesDrawn} of ${v.gridTriangles} at 64 x 64`);
+    t.diagnostic(`64 x 64: ${v.trianglesDrawn} of ${v.gridTriangles} triangles drawn trimmed`);
+
+    // a map the mesh does not fit: the package's message, and the disk stays
+    await page.selectOption("#parametrization", "sphere-map");
+    await page.waitForFunction(() => window.raglinesViewer.error !== null);
+    await idle(page);
+    assert.match(await page.textContent("#message-text"), /^cap\.obj: parametrization: "sphere-map" needs a closed surface of genus 0; the mesh is .*The lines were not changed\.$/);
+    const after = await viewer(page);
+    assert.equal(after.parametrization, "disk");
+    assert.equal(after.lineCount, v.lineCount);
+    assert.equal(after.trianglesDrawn, v.trianglesDrawn);
+    assert.equal(await page.inputValue("#parametrization"), "auto");
+    assert.equal(await page.textContent("#r-map-row dd"), `disk · 0 folded · area ratio ${p5.toFixed(2)}-${p95.toFixed(2)}`);
+    assert.deepEqual(errors, []);
+  } finally {
+    await page.close();
+  }
+});
+
+test("trim=0 in a link opens the surface untrimmed; a closed mesh has nothing to trim", async (t) => {
+  const { page, errors } = await openViewer("preset=sample-knee&res=32&trim=0");
+  try {
+    let v = await viewer(page);
+    assert.equal(v.state.trim, false);
+    assert.equal(await page.locator("#trim").isChecked(), false);
+    assert.equal(v.trianglesDrawn, v.gridTriangles);
+    assert.match(await page.textContent("#r-map-row dd"), /^cylindrical · \d+ folded · area ratio [\d.]+-[\d.]+$/);
+    t.diagnostic(`knee-tube.obj: "${await page.textContent("#r-map-row dd")}"`);
+    await page.selectOption("#preset", "sample-sphere");
+    await page.waitForFunction(() => window.raglinesViewer.state.preset === "sample-sphere");
+    await idle(page);
+    v = await viewer(page);
+    assert.equal(v.state.topology, "sphere");
+    assert.equal(await page.locator("#trim").isDisabled(), true);
+    assert.equal(v.trianglesDrawn, v.gridTriangles);
+    assert.match(await page.textContent("#r-map-row dd"), /^spherical · /);
+    t.diagnostic(`bumpy-sphere.stl: "${await page.textContent("#r-map-row dd")}"`);
     assert.deepEqual(errors, []);
   } finally {
     await page.close();
