@@ -131,3 +131,35 @@ test("the README's mesh example works as written", () => {
   const rms = Number(match[1]);
   assert.ok(rms >= 0 && rms < 0.05, out);
 });
+
+test("an open mesh's grid is trimmed to the triangles on its data", () => {
+  // A triangular sheet of z = x^2 - y^2: its "disk" map lays it flat, an obtuse triangle
+  // (sides about 1.48, 1.48 and 2.45 in 3-D) with its long side along u, so it covers about
+  // a sixth of the unit square and most of the grid is off the data.
+  const out = JSON.parse(run(`${init}import { InputMesh, coveredTriangles } from "raglines";
+const n = 12, v = [], f = [];
+const id = (i, j) => j * (n + 1) + i + 1;
+for (let j = 0; j <= n; j++) for (let i = 0; i <= n; i++) { const x = i / n, y = j / n; v.push(\`v \${x} \${y} \${x * x - y * y}\`); }
+for (let j = 0; j < n; j++) for (let i = 0; i + j < n; i++) {
+  f.push(\`f \${id(i, j)} \${id(i + 1, j)} \${id(i, j + 1)}\`);
+  if (i + j + 1 < n) f.push(\`f \${id(i + 1, j)} \${id(i + 1, j + 1)} \${id(i, j + 1)}\`);
+}
+const mesh = InputMesh.read(new TextEncoder().encode(v.concat(f).join("\\n")), "sheet.obj");
+const lines = mesh.lines({ parametrization: "disk" });
+const surface = new Surface(lines, { topology: lines.topology, sigma: 0.02 });
+const grid = surface.evaluateGrid(40, 40);
+const coverage = mesh.coverage(lines, 40, 40);
+const kept = coveredTriangles(grid.indices, coverage);
+const covered = coverage.reduce((a, b) => a + b, 0);
+console.log(JSON.stringify({ name: lines.parametrization, folded: lines.quality.foldedFaces, topology: mesh.topology.description,
+  all: grid.indices.length / 3, kept: kept.length / 3, covered, corners: [0, 39, 1560, 1599].map((k) => coverage[k]),
+  small: [...coveredTriangles(new Uint32Array([0, 1, 2, 1, 2, 3]), new Uint8Array([1, 1, 1, 0]))] }));`));
+  assert.equal(out.name, "disk");
+  assert.equal(out.folded, 0);
+  assert.match(out.topology, /disk/);
+  assert.ok(out.corners.includes(0), `corners ${out.corners}`);
+  // A sixth of the square, plus a grid step along the triangle's rim.
+  assert.ok(out.covered > 0.15 * 1600 && out.covered < 0.45 * 1600, `${out.covered} of 1600 samples covered`);
+  assert.ok(out.kept > 0.1 * out.all && out.kept < 0.45 * out.all, `${out.kept} of ${out.all} triangles kept`);
+  assert.deepEqual(out.small, [0, 1, 2]);
+});

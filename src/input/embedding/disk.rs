@@ -43,24 +43,35 @@ pub(crate) fn disk_map(mesh: &TriangleMesh) -> Result<Vec<DVec2>, Error> {
     Ok(into_unit_square(uv))
 }
 
-/// `uv` turned so that its longer extent runs along u, scaled alike in u and v (a map that
-/// keeps lengths still does) and centred in the unit square.
+/// `uv` turned so that it fills as much of the unit square as it can (of turns by whole
+/// degrees, the one with the smallest bounding square, its longer side along u), scaled alike
+/// in u and v (a map that keeps lengths still does) and centred in the square.
 fn into_unit_square(uv: Vec<DVec2>) -> Vec<DVec2> {
-    let n = uv.len().max(1) as f64;
-    let mean = uv.iter().copied().sum::<DVec2>() / n;
-    let (mut xx, mut xy, mut yy) = (0.0, 0.0, 0.0);
-    for p in &uv {
-        let d = *p - mean;
-        (xx, xy, yy) = (xx + d.x * d.x, xy + d.x * d.y, yy + d.y * d.y);
+    let extent = |angle: f64| {
+        let (sin, cos) = angle.sin_cos();
+        let turned = |p: DVec2| DVec2::new(cos * p.x + sin * p.y, -sin * p.x + cos * p.y);
+        let lo = uv.iter().fold(DVec2::INFINITY, |a, p| a.min(turned(*p)));
+        let hi = uv
+            .iter()
+            .fold(DVec2::NEG_INFINITY, |a, p| a.max(turned(*p)));
+        hi - lo
+    };
+    let mut angle = (0..90)
+        .map(|k| f64::from(k).to_radians())
+        .min_by(|a, b| {
+            extent(*a)
+                .max_element()
+                .total_cmp(&extent(*b).max_element())
+        })
+        .unwrap_or(0.0);
+    let size = extent(angle);
+    if size.y > size.x {
+        angle += core::f64::consts::FRAC_PI_2;
     }
-    let angle = 0.5 * (2.0 * xy).atan2(xx - yy);
     let (sin, cos) = angle.sin_cos();
     let turned: Vec<DVec2> = uv
         .iter()
-        .map(|p| {
-            let d = *p - mean;
-            DVec2::new(cos * d.x + sin * d.y, -sin * d.x + cos * d.y)
-        })
+        .map(|p| DVec2::new(cos * p.x + sin * p.y, -sin * p.x + cos * p.y))
         .collect();
     let lo = turned.iter().fold(DVec2::INFINITY, |a, p| a.min(*p));
     let hi = turned.iter().fold(DVec2::NEG_INFINITY, |a, p| a.max(*p));
