@@ -51,16 +51,7 @@ pub(crate) fn arap(mesh: &TriangleMesh, uv: &mut [DVec2]) {
             .iter()
             .zip(&frames)
             .zip(&cotangents)
-            .map(|((t, x), cot)| {
-                let mut s = DMat2::ZERO;
-                for k in 0..3 {
-                    let (i, j) = (k, (k + 1) % 3);
-                    let du = uv[t[i] as usize] - uv[t[j] as usize];
-                    let dx = x[i] - x[j];
-                    s += cot[(k + 2) % 3] * DMat2::from_cols(du * dx.x, du * dx.y);
-                }
-                nearest_rotation(s)
-            })
+            .map(|((t, x), cot)| nearest_rotation(covariance(uv, t, x, cot)))
             .collect();
         // Global step: the parameters that best follow the rotated frames.
         let mut rhs = vec![DVec2::ZERO; n];
@@ -148,6 +139,19 @@ fn signed_area(uv: &[DVec2], t: &[u32; 3]) -> f64 {
     (b - a).perp_dot(c - a)
 }
 
+/// `sum of cot * (u_i - u_j) (x_i - x_j)^T` over triangle `t`'s edges: the matrix whose
+/// nearest rotation maps its frame `x` closest to its parameters.
+fn covariance(uv: &[DVec2], t: &[u32; 3], x: &[DVec2; 3], cot: &[f64; 3]) -> DMat2 {
+    let mut s = DMat2::ZERO;
+    for k in 0..3 {
+        let (i, j) = (k, (k + 1) % 3);
+        let du = uv[t[i] as usize] - uv[t[j] as usize];
+        let dx = x[i] - x[j];
+        s += cot[(k + 2) % 3] * DMat2::from_cols(du * dx.x, du * dx.y);
+    }
+    s
+}
+
 /// The rotation nearest `s` (polar decomposition in 2-D).
 fn nearest_rotation(s: DMat2) -> DMat2 {
     let (a, b) = (s.x_axis.x + s.y_axis.y, s.x_axis.y - s.y_axis.x);
@@ -169,14 +173,7 @@ fn energy(
 ) -> f64 {
     let mut e = 0.0;
     for ((t, x), cot) in mesh.triangles.iter().zip(frames).zip(cotangents) {
-        let mut s = DMat2::ZERO;
-        for k in 0..3 {
-            let (i, j) = (k, (k + 1) % 3);
-            let du = uv[t[i] as usize] - uv[t[j] as usize];
-            let dx = x[i] - x[j];
-            s += cot[(k + 2) % 3] * DMat2::from_cols(du * dx.x, du * dx.y);
-        }
-        let r = nearest_rotation(s);
+        let r = nearest_rotation(covariance(uv, t, x, cot));
         for k in 0..3 {
             let (i, j) = (k, (k + 1) % 3);
             let du = uv[t[i] as usize] - uv[t[j] as usize];

@@ -189,17 +189,7 @@ fn best_lift(mesh: &TriangleMesh, plane: &[[f64; 2]], share: &[f64]) -> (Lift, V
 
 /// The folds and the energy of the unfolded triangles.
 fn judge(mesh: &TriangleMesh, points: &[DVec3], share: &[f64]) -> Lift {
-    let volumes: Vec<f64> = mesh
-        .triangles
-        .iter()
-        .map(|t| {
-            volume(
-                points[t[0] as usize],
-                points[t[1] as usize],
-                points[t[2] as usize],
-            )
-        })
-        .collect();
+    let volumes = volumes(mesh, points);
     let total: f64 = volumes.iter().map(|v| v.max(0.0)).sum();
     let (mut folds, mut energy) = (0, 0.0);
     for (v, s) in volumes.iter().zip(share) {
@@ -235,17 +225,7 @@ fn shares(areas: &[f64]) -> Vec<f64> {
 /// by mesh area, of `sqrt(share of the mesh / share of the sphere)` (a length ratio; 1 where
 /// areas are kept).
 fn vertex_stretch(mesh: &TriangleMesh, points: &[DVec3], share: &[f64]) -> Vec<f64> {
-    let volumes: Vec<f64> = mesh
-        .triangles
-        .iter()
-        .map(|t| {
-            volume(
-                points[t[0] as usize],
-                points[t[1] as usize],
-                points[t[2] as usize],
-            )
-        })
-        .collect();
+    let volumes = volumes(mesh, points);
     let total: f64 = volumes.iter().map(|v| v.max(0.0)).sum();
     let mut sums = vec![(0.0, 0.0); points.len()];
     for ((t, v), s) in mesh.triangles.iter().zip(&volumes).zip(share) {
@@ -262,6 +242,20 @@ fn vertex_stretch(mesh: &TriangleMesh, points: &[DVec3], share: &[f64]) -> Vec<f
             } else {
                 1.0
             }
+        })
+        .collect()
+}
+
+/// [`volume`] of every triangle of `mesh` at `points`.
+fn volumes(mesh: &TriangleMesh, points: &[DVec3]) -> Vec<f64> {
+    mesh.triangles
+        .iter()
+        .map(|t| {
+            volume(
+                points[t[0] as usize],
+                points[t[1] as usize],
+                points[t[2] as usize],
+            )
         })
         .collect()
 }
@@ -306,17 +300,7 @@ fn relax(mesh: &TriangleMesh, mut points: Vec<DVec3>) -> Vec<DVec3> {
     let mut previous = f64::INFINITY;
     let mut stalls = 0;
     for _ in 0..MAX_SWEEPS {
-        let total: f64 = mesh
-            .triangles
-            .iter()
-            .map(|t| {
-                volume(
-                    points[t[0] as usize],
-                    points[t[1] as usize],
-                    points[t[2] as usize],
-                )
-            })
-            .sum();
+        let total: f64 = volumes(mesh, &points).iter().sum();
         let term = |vol: f64, s: f64| -> (f64, f64) {
             if vol > 0.0 {
                 (s * s / vol, -s * s / (vol * vol))
