@@ -35,8 +35,10 @@ extern crate self as raglines;
 #[macro_use]
 #[path = "../tests/common/mod.rs"]
 mod test_support;
+// In a worker, a long test keeps no page busy: ChromeDriver stops waiting for a page whose
+// main thread is blocked for 30 s.
 #[cfg(all(test, target_arch = "wasm32"))]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 mod api;
 mod eval;

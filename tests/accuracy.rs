@@ -8,7 +8,7 @@ use raglines::reference;
 use raglines::{grid, HeightField, LineSet, PlanarDomain, Smoothness, Surface, Topology};
 
 #[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 /// SPEC.md: positions within 1e-5 of the bounding-box diagonal.
 const POSITION_TOLERANCE: f64 = 1e-5;

@@ -11,7 +11,7 @@ use raglines::{
 };
 
 #[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 const WIDTH: usize = 160;
 const HEIGHT: usize = 120;

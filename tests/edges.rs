@@ -10,7 +10,7 @@ use std::collections::HashMap;
 mod common;
 
 #[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 /// A mesh from polygons given as position lists, equal positions merged into one vertex.
 fn mesh_from_polygons(polygons: &[Vec<DVec3>]) -> PolygonMesh {

@@ -10,7 +10,7 @@ use glam::{DMat3, DVec3};
 use raglines::{EdgeSelection, MeshLines, Parametrization, PolygonMesh, Smoothness, Surface};
 
 #[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 /// Small enough for the browser's test page, large enough for the shapes' features.
 const N: usize = 2000;
@@ -201,7 +201,21 @@ tests! {
         )
         .unwrap();
         let m = message(&fan, Parametrization::Disk);
-        assert!(m.contains("1 edges in more than two faces"), "{m}");
+        assert!(m.contains("1 edge in more than two faces"), "{m}");
+        // A facet welded to an edge (a corner given twice) is left out, not a part of its own.
+        let mut welded = hemisphere_cap(N);
+        let [a, b] = [welded.face(0)[0], welded.face(0)[1]];
+        welded.face_vertices.extend([a, b, b]);
+        welded.face_offsets.push(welded.face_vertices.len() as u32);
+        let found = welded.topology();
+        assert_eq!((found.components.len(), found.degenerate_faces), (1, 1), "{}", found.describe());
+        let fit = MeshLines::new(&welded, EdgeSelection::All, Some(Parametrization::Disk)).unwrap();
+        assert_eq!(fit.quality.folded_faces, 0);
+        // Ears many times longer than wide: refused with a message, never a torn surface.
+        match MeshLines::new(&eared_body(N), EdgeSelection::All, Some(Parametrization::SphereMap)) {
+            Ok(fit) => assert_eq!(fit.quality.folded_faces, 0),
+            Err(e) => assert!(e.to_string().contains("folded"), "{e}"),
+        }
     }
 
     fn one_part_of_several_can_be_taken() {

@@ -7,7 +7,7 @@ use raglines::{
 };
 
 #[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 fn build(p0: &[f64], p1: &[f64], uv: Option<(&[f64], &[f64])>) -> Result<LineSet, Error> {
     let arrays = LineArrays {

@@ -8,7 +8,7 @@ use raglines::reference::{self, Images};
 use raglines::{grid, HeightField, Line, LineSet, Smoothness, Surface, Topology};
 
 #[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 fn surface(lines: &LineSet, sigma: f64) -> Surface {
     Surface::new(lines.clone(), Smoothness::new(sigma).unwrap()).unwrap()

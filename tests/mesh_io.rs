@@ -11,7 +11,7 @@ use std::collections::BTreeSet;
 mod common;
 
 #[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 /// A fixture of tests/fixtures/meshes/, built in so that the tests run in the browser too.
 fn fixture(name: &str) -> Vec<u8> {

@@ -8,7 +8,7 @@ use glam::{DVec2, DVec3};
 use raglines::{HeightField, Smoothness, Surface, Topology};
 
 #[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 fn surfaces(f: &Fixture) -> Vec<Surface> {
     f.sigmas

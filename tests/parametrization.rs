@@ -9,7 +9,7 @@ use raglines::sphere_point;
 use raglines::{cylinder_axis, Axis, Error, Parametrization, PolygonMesh, Topology};
 
 #[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 fn points_only(positions: Vec<DVec3>) -> PolygonMesh {
     PolygonMesh::new(positions, vec![0], vec![], None).unwrap()

@@ -9,7 +9,7 @@ use glam::{DVec2, DVec3};
 use raglines::{EdgeSelection, MeshLines, Parametrization, PolygonMesh, Smoothness, Surface};
 
 #[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 /// A knee-like tube: radius varying slowly with height and angle, and the same tube with
 /// seeded radial noise of RMS `noise`.

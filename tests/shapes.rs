@@ -12,7 +12,7 @@ use raglines::PolygonMesh;
 use std::collections::HashMap;
 
 #[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 /// The size the tests build, small enough for the browser.
 const N: usize = 1000;

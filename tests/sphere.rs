@@ -9,7 +9,7 @@ use raglines::{grid, reference, LineSet, Parametrization, Smoothness, Surface, T
 use raglines::{sphere_point, sphere_uv};
 
 #[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 fn at(a: &[f32], vertex: usize) -> DVec3 {
     DVec3::new(

@@ -11,7 +11,7 @@ use raglines::{
 };
 
 #[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 /// Asserts a PNG parse error and returns its position and message.
 fn png_error(result: Result<GrayImage, Error>) -> (String, String) {

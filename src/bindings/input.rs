@@ -242,6 +242,12 @@ impl JsInputMesh {
                 self.mesh.positions.len()
             )));
         }
+        if let Some(k) = uv.iter().position(|x| !x.is_finite()) {
+            return Err(JsError::new(&format!(
+                "lines.vertexUv[{k}]: {} is not a finite number",
+                uv[k]
+            )));
+        }
         let uv: Vec<DVec2> = uv.chunks_exact(2).map(|p| DVec2::new(p[0], p[1])).collect();
         let covered = mesh_coverage(&self.mesh, &uv, topology, (nu, nv));
         let bytes: Vec<u8> = covered.into_iter().map(u8::from).collect();

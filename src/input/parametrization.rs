@@ -124,9 +124,26 @@ impl Parametrization {
             };
         }
         if topology.components.len() > 1 && found_class(part).is_some() {
-            // Several parts: the map of the largest one's kind, which refuses the mesh with
-            // what was found and how to take one part.
-            return found_class(part).unwrap_or(Parametrization::Disk);
+            // Several parts: a projection that is measured to fold nothing over all of them
+            // (terrain with islands), else the map of the largest part's kind, which refuses
+            // the mesh with what was found and how to take one part.
+            let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
+            let all = TriangleMesh::new(mesh, &faces);
+            let unfolded = |p: Parametrization| {
+                p.apply(mesh).is_ok_and(|params| {
+                    let local: Vec<DVec2> = all
+                        .mesh_vertex
+                        .iter()
+                        .map(|&v| params.uv[v as usize])
+                        .collect();
+                    map_quality(&all, &local, params.topology).folded_faces == 0
+                })
+            };
+            return [Parametrization::Planar(None), Parametrization::BestFitPlane]
+                .into_iter()
+                .find(|&p| unfolded(p))
+                .or_else(|| found_class(part))
+                .unwrap_or(Parametrization::Disk);
         }
         if part.boundaries == 0 && mesh.is_closed() {
             // Euler's characteristic V - E + F tells a ring (0) from a ball (2).
@@ -347,7 +364,7 @@ fn embedded(
                 wanted.1,
                 found.describe(),
                 if found.components.len() > 1 {
-                    " (take one part with component: \"largest\" or its index)"
+                    " (take one part: PolygonMesh::component, or component: \"largest\" or an index in JS)"
                 } else {
                     ""
                 }

@@ -53,10 +53,23 @@ fn grid_coverage(
         }
         let lo = a.min(b).min(c) - margin * step;
         let hi = a.max(b).max(c) + margin * step;
-        let first = (lo / step).floor();
-        let last = (hi / step).ceil();
-        for jj in first.y as i64..=last.y as i64 {
-            for ii in first.x as i64..=last.x as i64 {
+        if !(lo.is_finite() && hi.is_finite()) {
+            continue;
+        }
+        // Samples of the triangle's box: within the grid on an open axis, at most one period
+        // on a periodic one (parameters far outside the domain cost nothing more).
+        let span = |lo: f64, hi: f64, step: f64, n: usize, periodic: bool| {
+            let (first, last) = ((lo / step).floor(), (hi / step).ceil());
+            if periodic {
+                (first as i64, (last as i64).min(first as i64 + n as i64))
+            } else {
+                (first.max(0.0) as i64, last.min(n as f64 - 1.0) as i64)
+            }
+        };
+        let (i0, i1) = span(lo.x, hi.x, step.x, nu, periodic_u);
+        let (j0, j1) = span(lo.y, hi.y, step.y, nv, periodic_v);
+        for jj in j0..=j1 {
+            for ii in i0..=i1 {
                 let (Some(i), Some(j)) = (
                     wrap_index(ii, nu, periodic_u),
                     wrap_index(jj, nv, periodic_v),

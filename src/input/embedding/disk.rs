@@ -40,6 +40,27 @@ pub(crate) fn disk_map(mesh: &TriangleMesh) -> Result<Vec<DVec2>, Error> {
         .map(DVec2::from)
         .collect();
     arap(mesh, &mut uv);
+    let folded = mesh
+        .triangles
+        .iter()
+        .filter(|t| {
+            let [a, b, c] = t.map(|v| uv[v as usize]);
+            let area = (b - a).perp_dot(c - a);
+            area <= 0.0 || area.is_nan()
+        })
+        .count();
+    if folded > 0 {
+        // Tutte's theorem holds in exact arithmetic; flat or needle triangles can still
+        // defeat it in float64.
+        return Err(Error::InvalidArgument {
+            argument: "parametrization",
+            message: format!(
+                "\"disk\" left {folded} of {} triangles folded: the mesh has flat or \
+                 needle-thin triangles it cannot place",
+                mesh.triangles.len()
+            ),
+        });
+    }
     Ok(into_unit_square(uv))
 }
 

@@ -68,7 +68,11 @@ impl TriangleMesh {
                 })
                 .collect();
             for k in 1..face.len() - 1 {
-                triangles.push([face[0], face[k], face[k + 1]]);
+                let t = [face[0], face[k], face[k + 1]];
+                // A corner given twice makes no triangle (STL facets welded to an edge).
+                if t[0] != t[1] && t[1] != t[2] && t[0] != t[2] {
+                    triangles.push(t);
+                }
             }
         }
         TriangleMesh {
@@ -99,7 +103,13 @@ impl TriangleMesh {
                 let (i, j, o) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
                 let [pi, pj, po] = [i, j, o].map(|v| self.positions[v as usize]);
                 let (u, v) = (pi - po, pj - po);
-                let cot = u.dot(v) / u.cross(v).length().max(1e-300);
+                // A flat triangle (repeated or collinear corners) gets a large but finite
+                // cotangent, not an infinite one that would swamp every other weight.
+                let cot = u.dot(v)
+                    / u.cross(v)
+                        .length()
+                        .max(1e-12 * u.length() * v.length())
+                        .max(1e-300);
                 entries.push((i.min(j), i.max(j), 0.5 * cot));
             }
         }
@@ -108,7 +118,8 @@ impl TriangleMesh {
             .chunk_by(|a, b| (a.0, a.1) == (b.0, b.1))
             .map(|g| (g[0].0, g[0].1, g.iter().map(|e| e.2).sum()))
             .collect();
-        let mean = weights.iter().map(|w| w.2.abs()).sum::<f64>() / weights.len().max(1) as f64;
+        let finite = weights.iter().filter(|w| w.2.is_finite());
+        let mean = finite.clone().map(|w| w.2.abs()).sum::<f64>() / finite.count().max(1) as f64;
         let floor = 1e-3 * mean.max(f64::MIN_POSITIVE);
         for w in &mut weights {
             if w.2 < floor || w.2.is_nan() {

@@ -37,15 +37,11 @@ pub(crate) fn map_quality(mesh: &TriangleMesh, uv: &[DVec2], topology: Topology)
             }
         })
         .collect();
-    // A plane map mirrored as a whole is no fold: what disagrees with most of the area is.
-    // On the sphere the orientation is the surface's own (outward).
+    // A map mirrored as a whole (or a mesh wound inside out) is no fold: what disagrees with
+    // most of the area is.
     let positive: f64 = domain.iter().filter(|d| **d > 0.0).sum();
     let negative: f64 = -domain.iter().filter(|d| **d < 0.0).sum::<f64>();
-    let sign = if topology != Topology::Sphere && negative > positive {
-        -1.0
-    } else {
-        1.0
-    };
+    let sign = if negative > positive { -1.0 } else { 1.0 };
     let domain: Vec<f64> = domain.into_iter().map(|d| sign * d).collect();
     let folded_faces = domain.iter().filter(|&&d| d <= 0.0 || d.is_nan()).count();
     let (mesh_total, domain_total): (f64, f64) =

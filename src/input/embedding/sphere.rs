@@ -24,7 +24,11 @@ pub(crate) fn sphere_map(mesh: &TriangleMesh) -> Result<Vec<DVec2>, Error> {
                 .unwrap_or(core::cmp::Ordering::Equal)
         })
         .map_or_else(Vec::new, |(_, points)| points);
-    let folded = mesh.triangles.iter().filter(|t| folded(&points, t)).count();
+    let folded = if points.is_empty() {
+        mesh.triangles.len()
+    } else {
+        mesh.triangles.iter().filter(|t| folded(&points, t)).count()
+    };
     if folded > 0 {
         // A protrusion many times longer than wide is squeezed exponentially by the start,
         // below what float64 resolves.
@@ -161,17 +165,15 @@ impl Lift {
 
 /// The lift of `plane` to the sphere at the scale that makes the best [`Lift`].
 fn best_lift(mesh: &TriangleMesh, plane: &[[f64; 2]], share: &[f64]) -> (Lift, Vec<DVec3>) {
-    let mut radii: Vec<f64> = plane.iter().map(|p| DVec2::from(*p).length()).collect();
-    radii.sort_unstable_by(f64::total_cmp);
-    let median = radii[radii.len() / 2].max(1e-12).ln();
+    // Scales from e^-6 to e^6 of the hole's triangle (circumradius 1), then finer around the
+    // best: the energy, not a statistic of the points, decides.
     let at = |log_scale: f64| {
-        let points = lift(plane, (log_scale - median).exp());
+        let points = lift(plane, log_scale.exp());
         (judge(mesh, &points, share), points)
     };
-    // A coarse search over the scale, then a finer one around the best.
-    let mut best = (at(median).0, median);
+    let mut best = (at(0.0).0, 0.0);
     for k in -12..=12 {
-        let x = median + 0.5 * f64::from(k);
+        let x = 0.5 * f64::from(k);
         let l = at(x).0;
         if l.better_than(&best.0) {
             best = (l, x);

@@ -13,6 +13,9 @@ pub struct MeshTopology {
     pub non_manifold_edges: usize,
     /// Edges used twice in the same direction: faces whose orientations disagree.
     pub misoriented_edges: usize,
+    /// Faces with fewer than three distinct vertices (an STL facet welded to an edge): left
+    /// out of the parts.
+    pub degenerate_faces: usize,
 }
 
 /// One connected part of a mesh.
@@ -67,7 +70,17 @@ impl MeshTopology {
     /// The topology of `mesh` (assumed valid: [`PolygonMesh::validate`]).
     pub fn of(mesh: &PolygonMesh) -> MeshTopology {
         let mut halves = Vec::with_capacity(mesh.face_vertices.len());
+        let distinct = |face: &[u32]| {
+            let mut v = face.to_vec();
+            v.sort_unstable();
+            v.dedup();
+            v.len()
+        };
+        let valid: Vec<bool> = mesh.faces().map(|face| distinct(face) >= 3).collect();
         for (f, face) in mesh.faces().enumerate() {
+            if !valid[f] {
+                continue;
+            }
             for (k, &a) in face.iter().enumerate() {
                 let b = face[(k + 1) % face.len()];
                 if a != b {
@@ -104,7 +117,9 @@ impl MeshTopology {
         }
         let mut by_root: Vec<Vec<u32>> = vec![Vec::new(); mesh.face_count()];
         for f in 0..mesh.face_count() as u32 {
-            by_root[faces.find(f) as usize].push(f);
+            if valid[f as usize] {
+                by_root[faces.find(f) as usize].push(f);
+            }
         }
         let mut components: Vec<Component> = by_root
             .into_iter()
@@ -148,10 +163,12 @@ impl MeshTopology {
             components,
             non_manifold_edges,
             misoriented_edges,
+            degenerate_faces: valid.iter().filter(|&&v| !v).count(),
         }
     }
 
-    /// Whether the mesh is one manifold, consistently oriented part.
+    /// Whether the mesh is one manifold, consistently oriented part (faces with fewer than
+    /// three distinct vertices aside).
     pub fn is_simple(&self) -> bool {
         self.components.len() == 1 && self.non_manifold_edges == 0 && self.misoriented_edges == 0
     }
@@ -159,7 +176,7 @@ impl MeshTopology {
     /// What was found, for messages: "2 components: a closed surface of genus 0 (...), ...".
     pub fn describe(&self) -> String {
         let mut text = match self.components.as_slice() {
-            [] => "no faces".to_string(),
+            [] => "without faces".to_string(),
             [one] => one.describe(),
             many => {
                 let parts: Vec<String> = many.iter().take(3).map(Component::describe).collect();
@@ -167,13 +184,24 @@ impl MeshTopology {
                 format!("{} components: {}{more}", many.len(), parts.join(", "))
             }
         };
+        let plural =
+            |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
         if self.non_manifold_edges > 0 {
-            text += &format!("; {} edges in more than two faces", self.non_manifold_edges);
+            text += &format!(
+                "; {} in more than two faces",
+                plural(self.non_manifold_edges, "edge", "edges")
+            );
         }
         if self.misoriented_edges > 0 {
             text += &format!(
-                "; {} edges between faces of opposite orientation",
-                self.misoriented_edges
+                "; {} between faces of opposite orientation",
+                plural(self.misoriented_edges, "edge", "edges")
+            );
+        }
+        if self.degenerate_faces > 0 {
+            text += &format!(
+                "; {} with fewer than three distinct vertices, left out",
+                plural(self.degenerate_faces, "face", "faces")
             );
         }
         text
@@ -182,7 +210,8 @@ impl MeshTopology {
 
 /// The face of one boundary half-edge of each boundary loop. Loops are followed from each
 /// half-edge to the one that starts where it ends; at a vertex where several loops touch,
-/// any continuation closes a loop, so the count is right even there.
+/// the walk takes any continuation, so loops that touch there may be counted as one (such a
+/// mesh is not a manifold surface anyway).
 fn boundary_loops(boundary: &[(u32, (u32, u32))]) -> Vec<u32> {
     let mut starts: Vec<(u32, usize)> = boundary
         .iter()
