@@ -129,19 +129,9 @@ impl Parametrization {
             // the mesh with what was found and how to take one part.
             let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
             let all = TriangleMesh::new(mesh, &faces);
-            let unfolded = |p: Parametrization| {
-                p.apply(mesh).is_ok_and(|params| {
-                    let local: Vec<DVec2> = all
-                        .mesh_vertex
-                        .iter()
-                        .map(|&v| params.uv[v as usize])
-                        .collect();
-                    map_quality(&all, &local, params.topology).folded_faces == 0
-                })
-            };
             return [Parametrization::Planar(None), Parametrization::BestFitPlane]
                 .into_iter()
-                .find(|&p| unfolded(p))
+                .find(|&p| measured_folds(mesh, &all, p) == 0)
                 .or_else(|| found_class(part))
                 .unwrap_or(Parametrization::Disk);
         }
@@ -176,19 +166,9 @@ impl Parametrization {
             // A disk: a projection where it is measured to fold nothing (exact and fast),
             // else the disk's own map.
             let triangles = TriangleMesh::new(mesh, &part.faces);
-            let folds = |p: Parametrization| {
-                p.apply(mesh).map_or(usize::MAX, |params| {
-                    let local: Vec<DVec2> = triangles
-                        .mesh_vertex
-                        .iter()
-                        .map(|&v| params.uv[v as usize])
-                        .collect();
-                    map_quality(&triangles, &local, params.topology).folded_faces
-                })
-            };
             return [Parametrization::Planar(None), Parametrization::BestFitPlane]
                 .into_iter()
-                .find(|&p| folds(p) == 0)
+                .find(|&p| measured_folds(mesh, &triangles, p) == 0)
                 .unwrap_or(Parametrization::Disk);
         }
         if single_valued(DVec3::Z) {
@@ -328,6 +308,19 @@ pub fn cylinder_axis(mesh: &PolygonMesh) -> Axis {
         origin: frame.centroid,
         direction,
     }
+}
+
+/// The triangles of `triangles` (faces of `mesh`) that `p` folds; all of them where `p` does
+/// not apply.
+fn measured_folds(mesh: &PolygonMesh, triangles: &TriangleMesh, p: Parametrization) -> usize {
+    p.apply(mesh).map_or(usize::MAX, |params| {
+        let local: Vec<DVec2> = triangles
+            .mesh_vertex
+            .iter()
+            .map(|&v| params.uv[v as usize])
+            .collect();
+        map_quality(triangles, &local, params.topology).folded_faces
+    })
 }
 
 /// The map computed from the mesh that fits a part: the sphere map for a closed surface of
