@@ -2,7 +2,7 @@
 //! Gortler, "A local/global approach to mesh parameterization", 2008), kept fold-free: each
 //! global step is taken only as far as no triangle turns over.
 
-use super::sparse::SparseMatrix;
+use super::sparse::Cholesky;
 use super::TriangleMesh;
 use glam::{DMat2, DVec2};
 
@@ -41,7 +41,10 @@ pub(crate) fn arap(mesh: &TriangleMesh, uv: &mut [DVec2]) {
         }
     }
     entries.push((pinned as u32, pinned as u32, 1.0));
-    let matrix = SparseMatrix::from_entries(n, entries);
+    // One factorization serves every round: the matrix depends on the mesh alone.
+    let Ok(matrix) = Cholesky::factor(n, &entries, None) else {
+        return;
+    };
     let signs: Vec<f64> = mesh.triangles.iter().map(|t| signed_area(uv, t)).collect();
     let mut previous = energy(mesh, &frames, &cotangents, uv);
     for _ in 0..ROUNDS {
@@ -75,10 +78,8 @@ pub(crate) fn arap(mesh: &TriangleMesh, uv: &mut [DVec2]) {
         rhs[pinned] = uv[pinned];
         let mut target = uv.to_vec();
         for d in 0..2 {
-            let b: Vec<f64> = rhs.iter().map(|r| r[d]).collect();
-            let mut x: Vec<f64> = target.iter().map(|p| p[d]).collect();
-            // Each round only needs to head the right way: the next one corrects it.
-            matrix.solve(&b, &mut x, 1e-6, 4 * n + 100);
+            let mut x: Vec<f64> = rhs.iter().map(|r| r[d]).collect();
+            matrix.solve(&mut x);
             for (p, xk) in target.iter_mut().zip(x) {
                 p[d] = xk;
             }

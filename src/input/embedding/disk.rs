@@ -35,7 +35,7 @@ pub(crate) fn disk_map(mesh: &TriangleMesh) -> Result<Vec<DVec2>, Error> {
     }
     let weights = mesh.edge_weights();
     let mut uv: Vec<DVec2> = mesh
-        .tutte::<2>(&weights, &fixed, None)
+        .tutte::<2>(&weights, &fixed, &mut None)?
         .into_iter()
         .map(DVec2::from)
         .collect();

@@ -36,6 +36,7 @@ pub(crate) use quality::map_quality;
 pub(crate) use sphere::sphere_map;
 
 use crate::input::polygon_mesh::PolygonMesh;
+use crate::model::Error;
 use glam::DVec3;
 
 /// One component of a mesh as triangles over its own vertices.
@@ -163,14 +164,14 @@ impl TriangleMesh {
     }
 
     /// Solves for the free vertices of a Tutte embedding: every vertex not `fixed` at the
-    /// weighted mean of its neighbours, coordinate by coordinate, from `start` (an earlier
-    /// embedding of the same mesh) or from zero.
+    /// weighted mean of its neighbours, coordinate by coordinate. `pattern` carries the
+    /// system's analysis from one call to the next with the same edges and fixed vertices.
     pub(crate) fn tutte<const D: usize>(
         &self,
         weights: &[(u32, u32, f64)],
         fixed: &[Option<[f64; D]>],
-        start: Option<&[[f64; D]]>,
-    ) -> Vec<[f64; D]> {
+        pattern: &mut Option<sparse::Pattern>,
+    ) -> Result<Vec<[f64; D]>, Error> {
         let n = self.positions.len();
         let mut index = vec![u32::MAX; n];
         let mut free = 0u32;
@@ -195,25 +196,17 @@ impl TriangleMesh {
                 }
             }
         }
-        let matrix = sparse::SparseMatrix::from_entries(free as usize, entries);
+        let matrix = sparse::Cholesky::factor(free as usize, &entries, Some(pattern))?;
         let mut solution = vec![[0.0; D]; free as usize];
         for d in 0..D {
-            let b: Vec<f64> = rhs.iter().map(|r| r[d]).collect();
-            let mut x = vec![0.0; free as usize];
-            if let Some(start) = start {
-                for v in 0..n {
-                    if index[v] != u32::MAX {
-                        x[index[v] as usize] = start[v][d];
-                    }
-                }
-            }
-            matrix.solve(&b, &mut x, 1e-11, 20 * free as usize + 100);
+            let mut x: Vec<f64> = rhs.iter().map(|r| r[d]).collect();
+            matrix.solve(&mut x);
             for (s, xk) in solution.iter_mut().zip(x) {
                 s[d] = xk;
             }
         }
-        (0..n)
+        Ok((0..n)
             .map(|v| fixed[v].unwrap_or_else(|| solution[index[v] as usize]))
-            .collect()
+            .collect())
     }
 }

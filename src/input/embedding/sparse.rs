@@ -1,134 +1,137 @@
-//! Symmetric positive definite sparse systems, solved by conjugate gradients with a Jacobi
-//! preconditioner.
+//! Symmetric positive definite sparse systems, solved by a sparse Cholesky factorization
+//! (faer's supernodal `LL^T` with a fill-reducing ordering).
 //!
 //! The systems here are graph Laplacians with fixed (Dirichlet) vertices: symmetric, positive
-//! definite, diagonally dominant, a few nonzeros per row. Conjugate gradients need nothing but
-//! products with the matrix, so memory stays at the matrix and four vectors, and the same code
-//! runs in wasm32 without a factorization's fill-in.
+//! definite, a few nonzeros per row. The maps solve many of them with one sparsity pattern
+//! (Tutte embeddings reweighted round after round) or one matrix against many right-hand
+//! sides (ARAP's global steps), so the ordering and symbolic analysis are done once per
+//! pattern and the numeric factorization once per matrix. BENCHMARKS.md has the comparison
+//! with conjugate gradients that chose this (12 to 15 times faster on these systems, and
+//! exact where the reweighted systems are ill-conditioned).
 
-/// A square sparse matrix in compressed rows, symmetric by construction.
-pub(crate) struct SparseMatrix {
-    row_starts: Vec<usize>,
-    columns: Vec<u32>,
-    values: Vec<f64>,
-    diagonal: Vec<f64>,
+use crate::model::Error;
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{MatMut, Side};
+
+/// The ordering and symbolic analysis of one sparsity pattern, for factoring matrices that
+/// share it.
+#[derive(Clone)]
+pub(crate) struct Pattern(SymbolicLlt<usize>);
+
+/// A factored symmetric positive definite matrix.
+pub(crate) struct Cholesky {
+    factor: Llt<usize, f64>,
+    n: usize,
 }
 
-impl SparseMatrix {
-    /// The matrix of `n` unknowns from `(row, column, value)` entries (repeats are added).
-    pub(crate) fn from_entries(n: usize, mut entries: Vec<(u32, u32, f64)>) -> Self {
-        entries.sort_unstable_by_key(|&(r, c, _)| (r, c));
-        let mut row_starts = vec![0; n + 1];
-        let (mut columns, mut values) = (Vec::new(), Vec::new());
-        let mut diagonal = vec![0.0; n];
-        for group in entries.chunk_by(|a, b| (a.0, a.1) == (b.0, b.1)) {
-            let (r, c) = (group[0].0, group[0].1);
-            let value: f64 = group.iter().map(|e| e.2).sum();
-            if r == c {
-                diagonal[r as usize] = value;
-            }
-            columns.push(c);
-            values.push(value);
-            row_starts[r as usize + 1] += 1;
-        }
-        for r in 0..n {
-            row_starts[r + 1] += row_starts[r];
-        }
-        SparseMatrix {
-            row_starts,
-            columns,
-            values,
-            diagonal,
-        }
-    }
-
-    fn multiply(&self, x: &[f64], out: &mut [f64]) {
-        for (r, o) in out.iter_mut().enumerate() {
-            let range = self.row_starts[r]..self.row_starts[r + 1];
-            *o = self.columns[range.clone()]
-                .iter()
-                .zip(&self.values[range])
-                .map(|(&c, &v)| v * x[c as usize])
-                .sum();
-        }
-    }
-
-    /// Solves `A x = b` from the start `x` until the residual is below `tolerance` of `|b|`
-    /// (or `max_iterations`); returns the iterations taken.
-    pub(crate) fn solve(
-        &self,
-        b: &[f64],
-        x: &mut [f64],
-        tolerance: f64,
-        max_iterations: usize,
-    ) -> usize {
-        let n = b.len();
-        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-        let mut r = vec![0.0; n];
-        self.multiply(x, &mut r);
-        for (ri, bi) in r.iter_mut().zip(b) {
-            *ri = bi - *ri;
-        }
-        let precondition = |r: &[f64], z: &mut [f64]| {
-            for ((zi, ri), d) in z.iter_mut().zip(r).zip(&self.diagonal) {
-                *zi = ri / d;
-            }
+impl Cholesky {
+    /// Factors the `n x n` matrix given by `(row, column, value)` entries (repeats are added;
+    /// only those with `row >= column` are read, so a caller may give both halves). With
+    /// `pattern`, its analysis is used when it has one and recorded when it is empty: the
+    /// entries' rows and columns must then be those of the matrix it was recorded for.
+    pub(crate) fn factor(
+        n: usize,
+        entries: &[(u32, u32, f64)],
+        pattern: Option<&mut Option<Pattern>>,
+    ) -> Result<Cholesky, Error> {
+        let fail = |what: &str| Error::InvalidArgument {
+            argument: "parametrization",
+            message: format!("the map's linear system of {n} unknowns could not be {what}"),
         };
-        let mut z = vec![0.0; n];
-        precondition(&r, &mut z);
-        let mut p = z.clone();
-        let mut q = vec![0.0; n];
-        let mut rz = dot(&r, &z);
-        let goal = tolerance * dot(b, b).sqrt().max(f64::MIN_POSITIVE);
-        for iteration in 0..max_iterations {
-            if dot(&r, &r).sqrt() <= goal {
-                return iteration;
-            }
-            self.multiply(&p, &mut q);
-            let alpha = rz / dot(&p, &q);
-            for k in 0..n {
-                x[k] += alpha * p[k];
-                r[k] -= alpha * q[k];
-            }
-            precondition(&r, &mut z);
-            let rz_next = dot(&r, &z);
-            let beta = rz_next / rz;
-            rz = rz_next;
-            for k in 0..n {
-                p[k] = z[k] + beta * p[k];
-            }
+        let mut lower = Vec::new();
+        lower
+            .try_reserve_exact(entries.len() / 2 + n)
+            .map_err(|_| fail("stored (out of memory)"))?;
+        lower.extend(
+            entries
+                .iter()
+                .filter(|e| e.0 >= e.1)
+                .map(|&(r, c, v)| Triplet::new(r as usize, c as usize, v)),
+        );
+        let matrix = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &lower)
+            .map_err(|_| fail("stored (out of memory)"))?;
+        let symbolic = match pattern.as_ref().and_then(|p| p.as_ref()) {
+            Some(Pattern(s)) => s.clone(),
+            None => SymbolicLlt::try_new(matrix.symbolic(), Side::Lower)
+                .map_err(|_| fail("ordered (out of memory)"))?,
+        };
+        if let Some(p) = pattern {
+            p.get_or_insert_with(|| Pattern(symbolic.clone()));
         }
-        max_iterations
+        let factor = Llt::try_new_with_symbolic(symbolic, matrix.as_ref(), Side::Lower)
+            .map_err(|_| fail("factored (it is not positive definite)"))?;
+        Ok(Cholesky { factor, n })
+    }
+
+    /// Overwrites `x`, a right-hand side, with the solution.
+    pub(crate) fn solve(&self, x: &mut [f64]) {
+        debug_assert_eq!(x.len(), self.n);
+        self.factor
+            .solve_in_place(MatMut::from_column_major_slice_mut(x, self.n, 1));
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::SparseMatrix;
+    use super::{Cholesky, Pattern};
+
+    /// `-x[k-1] + c x[k] - x[k+1]` over `n` unknowns, both halves given.
+    fn path_laplacian(n: u32, c: f64) -> Vec<(u32, u32, f64)> {
+        let mut entries = Vec::new();
+        for k in 0..n {
+            entries.push((k, k, c));
+            if k > 0 {
+                entries.push((k, k - 1, -1.0));
+                entries.push((k - 1, k, -1.0));
+            }
+        }
+        entries
+    }
 
     tests! {
-        fn conjugate_gradients_solve_a_path_laplacian() {
-            // -x[k-1] + 2 x[k] - x[k+1] = 0 with x[-1] = 0 and x[n] = 1 moved to the right:
-            // the solution is the straight line x[k] = (k + 1) / (n + 1).
+        fn cholesky_solves_a_path_laplacian() {
+            // x[-1] = 0 and x[n] = 1 moved to the right: the solution is the straight line
+            // x[k] = (k + 1) / (n + 1).
             let n = 200;
-            let mut entries = Vec::new();
-            for k in 0..n as u32 {
-                entries.push((k, k, 2.0));
-                if k > 0 {
-                    entries.push((k, k - 1, -1.0));
-                    entries.push((k - 1, k, -1.0));
-                }
-            }
-            let matrix = SparseMatrix::from_entries(n, entries);
-            let mut b = vec![0.0; n];
-            b[n - 1] = 1.0;
+            let matrix = Cholesky::factor(n, &path_laplacian(n as u32, 2.0), None).unwrap();
             let mut x = vec![0.0; n];
-            let iterations = matrix.solve(&b, &mut x, 1e-12, 10 * n);
-            assert!(iterations <= n + 1, "{iterations} iterations");
+            x[n - 1] = 1.0;
+            matrix.solve(&mut x);
             for (k, xk) in x.iter().enumerate() {
                 let exact = (k + 1) as f64 / (n + 1) as f64;
-                assert!((xk - exact).abs() < 1e-9, "x[{k}] = {xk}, exact {exact}");
+                assert!((xk - exact).abs() < 1e-12, "x[{k}] = {xk}, exact {exact}");
             }
+        }
+
+        fn a_recorded_pattern_factors_other_values() {
+            let n = 50;
+            let mut pattern: Option<Pattern> = None;
+            Cholesky::factor(n, &path_laplacian(n as u32, 2.0), Some(&mut pattern)).unwrap();
+            assert!(pattern.is_some());
+            // 3 on the diagonal: x = A^-1 b checked by multiplying back.
+            let entries = path_laplacian(n as u32, 3.0);
+            let matrix = Cholesky::factor(n, &entries, Some(&mut pattern)).unwrap();
+            let b: Vec<f64> = (0..n).map(|k| (k as f64 * 0.3).sin()).collect();
+            let mut x = b.clone();
+            matrix.solve(&mut x);
+            let mut back = vec![0.0; n];
+            for &(r, c, v) in &entries {
+                back[r as usize] += v * x[c as usize];
+            }
+            for k in 0..n {
+                assert!((back[k] - b[k]).abs() < 1e-13, "row {k}: {} against {}", back[k], b[k]);
+            }
+        }
+
+        fn a_singular_matrix_is_refused() {
+            // A Laplacian with nothing fixed has the constants in its kernel.
+            let mut entries = path_laplacian(10, 2.0);
+            entries.push((0, 0, -1.0));
+            entries.push((9, 9, -1.0));
+            let e = Cholesky::factor(10, &entries, None).err().unwrap().to_string();
+            assert!(e.contains("positive definite"), "{e}");
         }
     }
 }

@@ -5,8 +5,9 @@ use super::TriangleMesh;
 use crate::model::{sphere_uv, Error};
 use glam::{DVec2, DVec3};
 
-/// Sweeps of the area relaxation at most.
-const MAX_SWEEPS: usize = 400;
+/// Sweeps of the area relaxation at most: its moves are local, so it polishes what the
+/// reweighted embeddings (global moves) leave, at about 11 ms a sweep for 30,000 vertices.
+const MAX_SWEEPS: usize = 200;
 
 /// Parameters on the sphere (longitude, latitude as [`sphere_uv`] gives them) for every
 /// vertex of `mesh`, a closed surface of genus 0. No triangle is folded: the start is a Tutte
@@ -14,16 +15,16 @@ const MAX_SWEEPS: usize = 400;
 /// positively oriented.
 pub(crate) fn sphere_map(mesh: &TriangleMesh) -> Result<Vec<DVec2>, Error> {
     let share = shares(&mesh.areas());
-    let points = lifted_tutte(mesh)
+    // The start nearest equal areas is relaxed; the others are squeezed where it is not.
+    let best = lifted_tutte(mesh)
         .into_iter()
-        .map(|start| relax(mesh, start))
         .map(|points| (judge(mesh, &points, &share), points))
         .min_by(|a, b| {
             (a.0.folds, a.0.energy)
                 .partial_cmp(&(b.0.folds, b.0.energy))
                 .unwrap_or(core::cmp::Ordering::Equal)
-        })
-        .map_or_else(Vec::new, |(_, points)| points);
+        });
+    let points = best.map_or_else(Vec::new, |(_, points)| relax(mesh, points));
     let folded = if points.is_empty() {
         mesh.triangles.len()
     } else {
@@ -44,8 +45,14 @@ pub(crate) fn sphere_map(mesh: &TriangleMesh) -> Result<Vec<DVec2>, Error> {
     Ok(points.into_iter().map(sphere_uv).collect())
 }
 
-/// Reweighted embeddings before the local relaxation.
-const REWEIGHTS: usize = 20;
+/// Reweighted embeddings at most, for each hole.
+const REWEIGHTS: usize = 40;
+
+/// The smallest step (power of the stretch) of the reweighting tried before it stops.
+const MIN_STEP: f64 = 0.05;
+
+/// The reweighting stops once a round lowers the energy by less than this fraction.
+const MIN_GAIN: f64 = 0.002;
 
 /// The starts, one for each of a few holes: the mesh without one triangle, embedded in that triangle (Tutte, with
 /// the weights of [`TriangleMesh::edge_weights`]) and lifted to the unit sphere, then embedded
@@ -94,7 +101,10 @@ fn lifted_tutte(mesh: &TriangleMesh) -> Vec<Vec<DVec3>> {
 }
 
 /// [`lifted_tutte`] with the hole at triangle `hole`: the lowest energy of the reweighted
-/// embeddings that fold nothing.
+/// embeddings that fold nothing. Each round reweights from the best embedding so far by a
+/// power of its stretch, the step: after a round that lowers the energy the step grows
+/// (up to Yoshizawa's full step), after one that does not it is halved, so the rounds go
+/// on lowering the energy where full steps would overshoot.
 fn embedded_from(mesh: &TriangleMesh, hole: usize, share: &[f64]) -> (Lift, Vec<DVec3>) {
     let [a, b, c] = mesh.triangles[hole];
     // Without the hole, the boundary runs a -> c -> b: the other way round its triangle.
@@ -116,24 +126,38 @@ fn embedded_from(mesh: &TriangleMesh, hole: usize, share: &[f64]) -> (Lift, Vec<
     };
     let base = punctured.edge_weights();
     let mut weights = base.clone();
-    let mut factor = vec![1.0; mesh.positions.len()];
+    // The step, as the power of the stretch the weights follow: 1 is Yoshizawa's full step.
+    let mut gamma: f64 = 1.0;
+    let n = mesh.positions.len();
+    // The factors of this round's weights; those of the best embedding so far, and its
+    // stretch.
+    let mut factor = vec![1.0; n];
+    let (mut best_factor, mut best_stretch) = (vec![1.0; n], vec![1.0; n]);
     let mut best: Option<(Lift, Vec<DVec3>)> = None;
-    let mut plane: Vec<[f64; 2]> = Vec::new();
+    let mut pattern = None;
     for _ in 0..REWEIGHTS {
-        plane = punctured.tutte::<2>(&weights, &fixed, (!plane.is_empty()).then_some(&plane[..]));
-        let (lift, points) = best_lift(mesh, &plane, share);
-        let worse = best.as_ref().is_some_and(|(b, _)| lift.energy >= b.energy);
-        if lift.folds > 0 && best.is_some() || worse {
-            // Further rounds squeeze or stretch beyond what the solves resolve.
+        let Ok(plane) = punctured.tutte::<2>(&weights, &fixed, &mut pattern) else {
             break;
-        }
-        let stretch = vertex_stretch(mesh, &points, share);
+        };
+        let (lift, points) = best_lift(mesh, &plane, share);
         if best.as_ref().is_none_or(|(b, _)| lift.better_than(b)) {
+            best_stretch = vertex_stretch(mesh, &points, share);
+            best_factor = factor.clone();
+            let gain = best.as_ref().map_or(1.0, |(b, _)| 1.0 - lift.energy / b.energy);
             best = Some((lift, points));
+            gamma = (1.5 * gamma).min(1.0);
+            if gain < MIN_GAIN {
+                break;
+            }
+        } else {
+            // Too far: back to the best factors, a shorter step.
+            gamma *= 0.5;
+            if gamma < MIN_STEP {
+                break;
+            }
         }
-        // At most a factor of 4 a round, so that the solves stay well conditioned.
-        for (f, s) in factor.iter_mut().zip(&stretch) {
-            *f *= s.clamp(0.25, 4.0);
+        for ((f, b), s) in factor.iter_mut().zip(&best_factor).zip(&best_stretch) {
+            *f = b * s.clamp(0.25, 4.0).powf(gamma);
         }
         for (w, b) in weights.iter_mut().zip(&base) {
             w.2 = b.2 / (factor[b.0 as usize] * factor[b.1 as usize]);
