@@ -38,11 +38,12 @@ fn auto(mesh: &PolygonMesh) -> MeshLines {
 tests! {
     fn the_topology_of_each_class_is_found() {
         // (mesh, parts, boundary loops of the largest, its genus)
-        let cases: [(&str, PolygonMesh, usize, usize, Option<u32>); 8] = [
+        let cases: [(&str, PolygonMesh, usize, usize, Option<u32>); 9] = [
             ("dumbbell", dumbbell(N), 1, 0, Some(0)),
             ("hemisphere cap", hemisphere_cap(N), 1, 1, Some(0)),
             ("s strip", s_strip(N), 1, 1, Some(0)),
             ("flared tube", flared_tube(N), 1, 2, Some(0)),
+            ("bent tube", bent_tube(N), 1, 2, Some(0)),
             ("torus knot", torus_knot_tube(N), 1, 0, Some(1)),
             ("plate with a hole", plate_with_hole(N), 1, 0, Some(1)),
             ("two parts", two_parts(), 2, 0, Some(0)),
@@ -60,7 +61,7 @@ tests! {
     }
 
     fn auto_picks_by_topology_then_by_measured_folds() {
-        let cases: [(&str, PolygonMesh, &str); 9] = [
+        let cases: [(&str, PolygonMesh, &str); 11] = [
             ("dumbbell", dumbbell(N), "sphere-map"),
             ("concave blob", concave_blob(N), "sphere-map"),
             ("noisy sphere (star-shaped)", noisy_sphere(N, 5), "spherical"),
@@ -70,6 +71,8 @@ tests! {
             ("s strip", s_strip(N), "disk"),
             ("partial tube", partial_tube(N), "disk"),
             ("plate with a hole", plate_with_hole(N), "toroidal"),
+            ("flared tube (folded around its axis at the flares)", flared_tube(N), "cylinder-map"),
+            ("bent tube (folded around any axis)", bent_tube(N), "cylinder-map"),
         ];
         for (name, mesh, expected) in cases {
             assert_eq!(Parametrization::auto(&mesh).name(), expected, "{name}");
@@ -93,6 +96,13 @@ tests! {
         check_maps([
             ("s strip", s_strip(N), Parametrization::Disk),
             ("partial tube", partial_tube(N), Parametrization::Disk),
+        ], 2e-3);
+    }
+
+    fn annuli_map_to_the_cylinder_with_no_fold_areas_kept_and_a_close_fit() {
+        check_maps([
+            ("bent tube", bent_tube(N), Parametrization::CylinderMap),
+            ("flared tube", flared_tube(N), Parametrization::CylinderMap),
         ], 2e-3);
     }
 

@@ -207,7 +207,8 @@ impl JsInputMesh {
     /// has them; for one closed part of genus 0 "spherical" if it is star-shaped about its
     /// centroid, else "sphere-map"; "toroidal" for a ring; "planar" for a height field over
     /// xy, "best-fit" for one over a tilted plane, "disk" for another mesh with one boundary
-    /// loop, else "cylindrical".
+    /// loop; for an annulus (two boundary loops, genus 0) "cylindrical" if that projection
+    /// folds nothing, else "cylinder-map"; else "cylindrical".
     #[wasm_bindgen(getter, js_name = autoParametrization)]
     pub fn auto_parametrization(&self) -> String {
         Parametrization::auto(&self.mesh).name().to_string()
@@ -436,9 +437,10 @@ fn line_options(options: &JsValue) -> Result<LineOptions, JsError> {
         "texcoords" => Some(Parametrization::TexCoords),
         "disk" => Some(Parametrization::Disk),
         "sphere-map" => Some(Parametrization::SphereMap),
+        "cylinder-map" => Some(Parametrization::CylinderMap),
         other => {
             return Err(JsError::new(&format!(
-                "options.parametrization: unknown parametrization {other:?}; expected \"auto\", \"planar\", \"best-fit\", \"cylindrical\", \"spherical\", \"toroidal\", \"texcoords\", \"disk\" or \"sphere-map\""
+                "options.parametrization: unknown parametrization {other:?}; expected \"auto\", \"planar\", \"best-fit\", \"cylindrical\", \"spherical\", \"toroidal\", \"texcoords\", \"disk\", \"sphere-map\" or \"cylinder-map\""
             )))
         }
     };

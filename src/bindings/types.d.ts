@@ -71,7 +71,7 @@ export interface MeshLineOptions {
    * far from flat, plus boundary edges; { fraction, seed? }: a seeded random part of the edges. */
   edges?: "all" | { minDihedral: number } | { fraction: number; seed?: number };
   /** Default "auto": see InputMesh.autoParametrization. */
-  parametrization?: "auto" | "planar" | "best-fit" | "cylindrical" | "spherical" | "toroidal" | "texcoords" | "disk" | "sphere-map";
+  parametrization?: "auto" | "planar" | "best-fit" | "cylindrical" | "spherical" | "toroidal" | "texcoords" | "disk" | "sphere-map" | "cylinder-map";
   /** cylindrical (also when "auto" picks it): the axis (default: found from the face normals). */
   axis?: { origin: [number, number, number]; direction: [number, number, number] };
   /** spherical (also when "auto" picks it): the centre (default: the vertices' centroid). */

@@ -3,7 +3,7 @@
 
 use crate::input::edges::{newell_normal, oriented_face_normals};
 use crate::input::embedding::{
-    disk_map, map_quality, sphere_map, Component, MeshTopology, TriangleMesh,
+    cylinder_map, disk_map, map_quality, sphere_map, Component, MeshTopology, TriangleMesh,
 };
 use crate::input::polygon_mesh::PolygonMesh;
 use crate::model::bounding_box::{bounds2, bounds3};
@@ -52,6 +52,12 @@ pub enum Parametrization {
     ///
     /// [`MapQuality`]: crate::MapQuality
     SphereMap,
+    /// For a mesh with two boundary loops and genus 0 (an annulus: an open tube, bent or
+    /// flared, a ring-shaped band), whatever its shape: a map computed from the mesh itself
+    /// onto the cylinder (a periodic Tutte embedding, cut open between the loops, one loop at
+    /// v = 0 and the other at v = 1), with no folded triangle and areas spread as evenly as
+    /// its reweighting reaches; u periodic.
+    CylinderMap,
 }
 
 /// A line in space: a cylinder's axis.
@@ -74,7 +80,8 @@ pub struct VertexParameters {
 
 impl Parametrization {
     /// The name used in options objects: `"planar"`, `"best-fit"`, `"cylindrical"`,
-    /// `"spherical"`, `"toroidal"` or `"texcoords"`.
+    /// `"spherical"`, `"toroidal"`, `"texcoords"`, `"disk"`, `"sphere-map"` or
+    /// `"cylinder-map"`.
     pub fn name(&self) -> &'static str {
         match self {
             Parametrization::Planar(_) => "planar",
@@ -85,6 +92,7 @@ impl Parametrization {
             Parametrization::TexCoords => "texcoords",
             Parametrization::Disk => "disk",
             Parametrization::SphereMap => "sphere-map",
+            Parametrization::CylinderMap => "cylinder-map",
         }
     }
 
@@ -96,7 +104,9 @@ impl Parametrization {
     /// xy plane (with the faces oriented alike, 99% of their shadow on the xy plane cast from
     /// the same side, and that shadow at least 1% of their area); best-fit for one over a
     /// tilted plane (the same along the best-fit plane's normal); [`Parametrization::Disk`]
-    /// for another mesh of one part with one boundary loop; cylindrical otherwise. A mesh
+    /// for another mesh of one part with one boundary loop; for one part with two boundary
+    /// loops and genus 0 (an annulus), cylindrical if that projection is measured to fold
+    /// nothing, else [`Parametrization::CylinderMap`]; cylindrical otherwise. A mesh
     /// without faces, or an invalid one (which [`Parametrization::apply`] refuses), gets
     /// planar.
     pub fn auto(mesh: &PolygonMesh) -> Parametrization {
@@ -125,12 +135,15 @@ impl Parametrization {
         }
         if topology.components.len() > 1 && found_class(part).is_some() {
             // Several parts: a projection that is measured to fold nothing over all of them
-            // (terrain with islands), else the map of the largest part's kind, which refuses
-            // the mesh with what was found and how to take one part.
+            // (terrain with islands; tubes around one axis when the largest is an annulus),
+            // else the map of the largest part's kind, which refuses the mesh with what was
+            // found and how to take one part.
             let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
             let all = TriangleMesh::new(mesh, &faces);
+            let around = found_class(part) == Some(Parametrization::CylinderMap);
             return [Parametrization::Planar(None), Parametrization::BestFitPlane]
                 .into_iter()
+                .chain(around.then_some(Parametrization::Cylindrical(None)))
                 .find(|&p| measured_folds(mesh, &all, p) == 0)
                 .or_else(|| found_class(part))
                 .unwrap_or(Parametrization::Disk);
@@ -170,6 +183,16 @@ impl Parametrization {
                 .into_iter()
                 .find(|&p| measured_folds(mesh, &triangles, p) == 0)
                 .unwrap_or(Parametrization::Disk);
+        }
+        if simple && part.boundaries == 2 && part.genus() == Some(0) {
+            // An annulus: the projection around the found axis where it folds nothing, else
+            // the annulus's own map.
+            let triangles = TriangleMesh::new(mesh, &part.faces);
+            return if measured_folds(mesh, &triangles, Parametrization::Cylindrical(None)) == 0 {
+                Parametrization::Cylindrical(None)
+            } else {
+                Parametrization::CylinderMap
+            };
         }
         if single_valued(DVec3::Z) {
             Parametrization::Planar(None)
@@ -249,6 +272,7 @@ impl Parametrization {
             Parametrization::Toroidal => toroidal(mesh),
             Parametrization::Disk => embedded(mesh, self, Topology::Plane),
             Parametrization::SphereMap => embedded(mesh, self, Topology::Sphere),
+            Parametrization::CylinderMap => embedded(mesh, self, Topology::Cylinder),
             Parametrization::TexCoords => match &mesh.texcoords {
                 Some(t) => plane(t.clone()),
                 None => Err(Error::InvalidMesh(
@@ -324,17 +348,19 @@ fn measured_folds(mesh: &PolygonMesh, triangles: &TriangleMesh, p: Parametrizati
 }
 
 /// The map computed from the mesh that fits a part: the sphere map for a closed surface of
-/// genus 0, the disk map for a disk.
+/// genus 0, the disk map for a disk, the cylinder map for an annulus.
 fn found_class(part: &Component) -> Option<Parametrization> {
     match (part.boundaries, part.genus()) {
         (0, Some(0)) => Some(Parametrization::SphereMap),
         (1, Some(0)) => Some(Parametrization::Disk),
+        (2, Some(0)) => Some(Parametrization::CylinderMap),
         _ => None,
     }
 }
 
 /// The maps of [`crate::input::embedding`]: refused unless the mesh is one part of the
-/// topology the map needs (a disk, or a closed genus-0 surface), with what was found.
+/// topology the map needs (a disk, an annulus, or a closed genus-0 surface), with what was
+/// found.
 fn embedded(
     mesh: &PolygonMesh,
     method: &Parametrization,
@@ -344,6 +370,7 @@ fn embedded(
     let part = found.components.first();
     let wanted = match topology {
         Topology::Sphere => (0, "a closed surface of genus 0"),
+        Topology::Cylinder => (2, "an annulus (two boundary loops)"),
         _ => (1, "a disk (one boundary loop)"),
     };
     let fits =
@@ -367,6 +394,7 @@ fn embedded(
     let triangles = TriangleMesh::new(mesh, &part.faces);
     let local = match topology {
         Topology::Sphere => sphere_map(&triangles)?,
+        Topology::Cylinder => cylinder_map(&triangles)?,
         _ => disk_map(&triangles)?,
     };
     // Vertices no face uses make no edges; they get the domain's first point.

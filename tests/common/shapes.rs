@@ -592,6 +592,21 @@ pub fn flared_tube(n: usize) -> PolygonMesh {
     ring_surface(n, [End::Open, End::Open], true, |t, u| spine.point(t, u))
 }
 
+/// An annulus: a round tube of radius 0.3 around 200 degrees of a circle of radius 1, open at
+/// both ends. The ends face each other across the gap, so the projection around any axis
+/// folds it (rays from the axis through the bend meet the tube twice). Two boundary loops.
+pub fn bent_tube(n: usize) -> PolygonMesh {
+    const STEPS: usize = 512;
+    let samples = (0..=STEPS)
+        .map(|i| {
+            let angle = i as f64 / STEPS as f64 * 200f64.to_radians();
+            (DVec3::new(angle.sin(), 0.0, 1.0 - angle.cos()), 0.3, 1.0)
+        })
+        .collect();
+    let spine = Spine::new(samples, false);
+    ring_surface(n, [End::Open, End::Open], true, |t, u| spine.point(t, u))
+}
+
 /// Closed genus 1: a tube of radius 0.3 around the (2, 3) torus knot (a trefoil:
 /// `((2 + cos 3s) cos 2s, (2 + cos 3s) sin 2s, sin 3s)`). A grid of rings.
 pub fn torus_knot_tube(n: usize) -> PolygonMesh {

@@ -21,6 +21,7 @@
 
 mod arap;
 mod coverage;
+mod cylinder;
 mod disk;
 mod quality;
 mod sparse;
@@ -31,6 +32,7 @@ pub use quality::MapQuality;
 pub use topology::{Component, MeshTopology};
 
 pub(crate) use coverage::mesh_coverage;
+pub(crate) use cylinder::cylinder_map;
 pub(crate) use disk::disk_map;
 pub(crate) use quality::map_quality;
 pub(crate) use sphere::sphere_map;
@@ -171,6 +173,19 @@ impl TriangleMesh {
         fixed: &[Option<[f64; D]>],
         start: Option<&[[f64; D]]>,
     ) -> Vec<[f64; D]> {
+        self.tutte_with_jumps(weights, &[], fixed, start)
+    }
+
+    /// [`TriangleMesh::tutte`] on a periodic domain: `jumps[k]` (none: all zero) is added to
+    /// the second vertex of `weights[k]` as its first sees it, so that each free vertex `i`
+    /// solves `sum_j w_ij (x_j + jump_ij - x_i) = 0` (with `jump_ji = -jump_ij`).
+    pub(crate) fn tutte_with_jumps<const D: usize>(
+        &self,
+        weights: &[(u32, u32, f64)],
+        jumps: &[[f64; D]],
+        fixed: &[Option<[f64; D]>],
+        start: Option<&[[f64; D]]>,
+    ) -> Vec<[f64; D]> {
         let n = self.positions.len();
         let mut index = vec![u32::MAX; n];
         let mut free = 0u32;
@@ -182,13 +197,15 @@ impl TriangleMesh {
         }
         let mut entries = Vec::with_capacity(4 * weights.len());
         let mut rhs = vec![[0.0; D]; free as usize];
-        for &(i, j, w) in weights {
-            for (a, b) in [(i, j), (j, i)] {
+        for (k, &(i, j, w)) in weights.iter().enumerate() {
+            let jump = jumps.get(k).copied().unwrap_or([0.0; D]);
+            for (a, b, sign) in [(i, j, 1.0), (j, i, -1.0)] {
                 let ia = index[a as usize];
                 if ia == u32::MAX {
                     continue;
                 }
                 entries.push((ia, ia, w));
+                (0..D).for_each(|d| rhs[ia as usize][d] += w * sign * jump[d]);
                 match fixed[b as usize] {
                     Some(p) => (0..D).for_each(|d| rhs[ia as usize][d] += w * p[d]),
                     None => entries.push((ia, index[b as usize], -w)),

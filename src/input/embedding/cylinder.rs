@@ -1,0 +1,457 @@
+//! An annulus (two boundary loops, genus 0) onto the cylinder: a periodic Tutte embedding.
+//!
+//! The mesh is cut open along a shortest path from one boundary loop to the other. On the
+//! universal cover of the cylinder (a strip `0 <= v <= 1`, u unbounded) the cut-open mesh and
+//! its translates by whole periods tile a strip whose boundaries are two straight lines; a
+//! Tutte embedding with positive, symmetric weights of such a periodic graph, the boundary
+//! vertices placed monotonically along the lines, is one-to-one (Floater's theorem applied to
+//! the cover). In the cylinder's own coordinates that is: every vertex off the boundary at the
+//! weighted mean of its neighbours, where a neighbour across the cut counts one period further
+//! (the edge's jump), and u wrapped into [0, 1) at the end.
+
+use super::TriangleMesh;
+use crate::model::topology::wrap_unit;
+use crate::model::{Error, Topology};
+use core::cmp::Ordering;
+use glam::DVec2;
+use std::collections::BinaryHeap;
+
+/// Reweighted embeddings tried at most, after the first.
+const REWEIGHTS: usize = 20;
+
+/// Parameters on the cylinder (u in [0, 1), periodic; v in [0, 1]) for every vertex of
+/// `mesh`, an annulus. The boundary loop holding the lowest-numbered boundary vertex goes to
+/// v = 0 (a rule of the numbering, not of the geometry: the map of a renumbered mesh may be
+/// the same one turned upside down), the other to v = 1, each spaced by its 3-D arc length
+/// from where the cut meets it; the faces' orientation sets the direction u runs in, so that
+/// triangles counter-clockwise on the mesh are counter-clockwise in (u, v). The weights are
+/// then lowered where the map squeezes the mesh (Yoshizawa, Belyaev and Seidel's stretch
+/// minimization, as the sphere map does), each round again a Tutte embedding: no triangle is
+/// folded.
+pub(crate) fn cylinder_map(mesh: &TriangleMesh) -> Result<Vec<DVec2>, Error> {
+    let loops = mesh.boundary_loops();
+    let [first, second] = loops.as_slice() else {
+        return Err(Error::InvalidArgument {
+            argument: "parametrization",
+            message: format!(
+                "\"cylinder-map\" needs a mesh with two boundary loops (an annulus); this part \
+                 has {}",
+                loops.len()
+            ),
+        });
+    };
+    // The loops come in the order of their lowest vertex: `first` holds the lowest one.
+    let (bottom, top) = (first.as_slice(), second.as_slice());
+    let cut = shortest_cut(mesh, bottom, top).ok_or_else(|| Error::InvalidArgument {
+        argument: "parametrization",
+        message: "\"cylinder-map\" found no path between the two boundary loops through the \
+                  mesh's interior"
+            .into(),
+    })?;
+    let offsets = corner_offsets(mesh, &cut)?;
+    let weights = mesh.edge_weights();
+    let jumps = edge_jumps(mesh, &offsets, &weights);
+    let fixed = boundary_positions(mesh, bottom, top, &cut);
+
+    let share = shares(&mesh.areas());
+    let mut factor = vec![1.0; mesh.positions.len()];
+    let mut current = weights.clone();
+    let mut plane: Vec<[f64; 2]> = Vec::new();
+    let mut best: Option<(f64, Vec<DVec2>)> = None;
+    for _ in 0..=REWEIGHTS {
+        plane = mesh.tutte_with_jumps::<2>(
+            &current,
+            &jumps,
+            &fixed,
+            (!plane.is_empty()).then_some(&plane[..]),
+        );
+        let uv: Vec<DVec2> = plane
+            .iter()
+            .map(|&[u, v]| DVec2::new(wrap_unit(u), v))
+            .collect();
+        let areas = domain_areas(mesh, &uv);
+        if areas.iter().any(|a| !(*a > 0.0)) {
+            // Squeezed below what the solve resolves: the rounds before were better.
+            break;
+        }
+        let total: f64 = areas.iter().sum();
+        let energy: f64 = share
+            .iter()
+            .zip(&areas)
+            .map(|(s, a)| s * s * total / a)
+            .sum();
+        if best.as_ref().is_some_and(|(e, _)| energy >= *e) {
+            break;
+        }
+        // At most a factor of 4 a round, so that the solves stay well conditioned.
+        for (f, s) in factor.iter_mut().zip(vertex_stretch(mesh, &areas, &share)) {
+            *f *= s.clamp(0.25, 4.0);
+        }
+        for (w, b) in current.iter_mut().zip(&weights) {
+            w.2 = b.2 / (factor[b.0 as usize] * factor[b.1 as usize]);
+        }
+        best = Some((energy, uv));
+    }
+    let Some((_, uv)) = best else {
+        // Tutte's theorem holds in exact arithmetic; flat or needle triangles can still
+        // defeat it in float64.
+        let uv: Vec<DVec2> = plane
+            .iter()
+            .map(|&[u, v]| DVec2::new(wrap_unit(u), v))
+            .collect();
+        let folded = domain_areas(mesh, &uv)
+            .iter()
+            .filter(|a| !(**a > 0.0))
+            .count();
+        return Err(Error::InvalidArgument {
+            argument: "parametrization",
+            message: format!(
+                "\"cylinder-map\" left {folded} of {} triangles folded: the mesh has flat or \
+                 needle-thin triangles it cannot place",
+                mesh.triangles.len()
+            ),
+        });
+    };
+    Ok(uv)
+}
+
+/// A shortest path along the mesh's edges (by 3-D length) from a vertex of `bottom` to one of
+/// `top`, every vertex between them off the boundary: the first vertex on `bottom`, the last
+/// on `top`. Ties go to the lower vertex numbers.
+fn shortest_cut(mesh: &TriangleMesh, bottom: &[u32], top: &[u32]) -> Option<Vec<u32>> {
+    let n = mesh.positions.len();
+    let neighbours = neighbours(mesh);
+    // 0 off the boundary, 1 on `bottom`, 2 on `top`.
+    let mut side = vec![0u8; n];
+    bottom.iter().for_each(|&v| side[v as usize] = 1);
+    top.iter().for_each(|&v| side[v as usize] = 2);
+    let mut distance = vec![f64::INFINITY; n];
+    let mut previous = vec![u32::MAX; n];
+    let mut heap = BinaryHeap::new();
+    for &v in bottom {
+        distance[v as usize] = 0.0;
+        heap.push(Visit(0.0, v));
+    }
+    while let Some(Visit(d, v)) = heap.pop() {
+        if d > distance[v as usize] {
+            continue;
+        }
+        if side[v as usize] == 2 {
+            let mut path = vec![v];
+            while previous[*path.last()? as usize] != u32::MAX {
+                path.push(previous[*path.last()? as usize]);
+            }
+            path.reverse();
+            return Some(path);
+        }
+        for &w in &neighbours[v as usize] {
+            if side[w as usize] == 1 {
+                continue;
+            }
+            let next = d + (mesh.positions[w as usize] - mesh.positions[v as usize]).length();
+            if next < distance[w as usize] {
+                distance[w as usize] = next;
+                previous[w as usize] = v;
+                heap.push(Visit(next, w));
+            }
+        }
+    }
+    None
+}
+
+/// A vertex to visit at a distance: the heap's order is the nearest first, then the lowest
+/// vertex.
+struct Visit(f64, u32);
+
+impl PartialEq for Visit {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+
+impl Eq for Visit {}
+
+impl PartialOrd for Visit {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Visit {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
+    }
+}
+
+/// Each vertex's neighbours along edges, in increasing order.
+fn neighbours(mesh: &TriangleMesh) -> Vec<Vec<u32>> {
+    let mut around = vec![Vec::new(); mesh.positions.len()];
+    for t in &mesh.triangles {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            around[a as usize].push(b);
+            around[b as usize].push(a);
+        }
+    }
+    for list in &mut around {
+        list.sort_unstable();
+        list.dedup();
+    }
+    around
+}
+
+/// The period each triangle's corners are lifted by: 1 at a vertex of the cut where the
+/// triangle lies on the cut's left (the side the faces' orientation puts on the left of the
+/// path walked from its first vertex to its last), 0 elsewhere.
+fn corner_offsets(mesh: &TriangleMesh, cut: &[u32]) -> Result<Vec<[u8; 3]>, Error> {
+    let mut offsets = vec![[0u8; 3]; mesh.triangles.len()];
+    let mut cut_edges: Vec<(u32, u32)> = cut.windows(2).map(|w| key(w[0], w[1])).collect();
+    cut_edges.sort_unstable();
+    let is_cut = |a: u32, b: u32| cut_edges.binary_search(&key(a, b)).is_ok();
+    let mut fans = vec![Vec::new(); mesh.positions.len()];
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        for &v in tri {
+            fans[v as usize].push(t as u32);
+        }
+    }
+    for (k, &c) in cut.iter().enumerate() {
+        let fan = &fans[c as usize];
+        let corner = |t: u32| {
+            let tri = mesh.triangles[t as usize];
+            let i = tri.iter().position(|&x| x == c).unwrap_or(0);
+            (i, tri[(i + 1) % 3], tri[(i + 2) % 3])
+        };
+        // The fan's triangles in groups joined across edges at `c` that are not cut edges:
+        // one group each side of the cut.
+        let mut group: Vec<usize> = (0..fan.len()).collect();
+        fn root(group: &mut [usize], mut a: usize) -> usize {
+            while group[a] != a {
+                group[a] = group[group[a]];
+                a = group[a];
+            }
+            a
+        }
+        let mut spokes: Vec<(u32, usize)> = Vec::with_capacity(2 * fan.len());
+        for (f, &t) in fan.iter().enumerate() {
+            let (_, next, last) = corner(t);
+            spokes.extend([(next, f), (last, f)]);
+        }
+        spokes.sort_unstable();
+        for pair in spokes.chunk_by(|a, b| a.0 == b.0) {
+            if pair.len() == 2 && !is_cut(c, pair[0].0) {
+                let (a, b) = (root(&mut group, pair[0].1), root(&mut group, pair[1].1));
+                group[a] = b;
+            } else if pair.len() > 2 {
+                return Err(not_manifold(c));
+            }
+        }
+        let roots: Vec<usize> = (0..fan.len()).map(|f| root(&mut group, f)).collect();
+        let mut distinct = roots.clone();
+        distinct.sort_unstable();
+        distinct.dedup();
+        if distinct.len() != 2 {
+            return Err(not_manifold(c));
+        }
+        // The triangle that runs along the cut edge in the cut's direction lies on its left.
+        let mut left = None;
+        for (f, &t) in fan.iter().enumerate() {
+            let (_, next, last) = corner(t);
+            let along = (k + 1 < cut.len() && next == cut[k + 1]) || (k > 0 && last == cut[k - 1]);
+            if along {
+                debug_assert!(left.is_none_or(|l| l == roots[f]), "both cut edges on one side");
+                left = Some(roots[f]);
+            }
+        }
+        let left = left.ok_or_else(|| not_manifold(c))?;
+        for (f, &t) in fan.iter().enumerate() {
+            if roots[f] == left {
+                let (i, _, _) = corner(t);
+                offsets[t as usize][i] = 1;
+            }
+        }
+    }
+    Ok(offsets)
+}
+
+fn not_manifold(v: u32) -> Error {
+    Error::InvalidArgument {
+        argument: "parametrization",
+        message: format!(
+            "\"cylinder-map\" cannot cut the mesh open at vertex {v}: its triangles do not make \
+             one fan"
+        ),
+    }
+}
+
+fn key(a: u32, b: u32) -> (u32, u32) {
+    (a.min(b), a.max(b))
+}
+
+/// The jump in u across each edge of `weights` (in their order, from their first vertex to
+/// their second): the offset of the second's corner less the first's, the same in both
+/// triangles on the edge.
+fn edge_jumps(
+    mesh: &TriangleMesh,
+    offsets: &[[u8; 3]],
+    weights: &[(u32, u32, f64)],
+) -> Vec<[f64; 2]> {
+    let seen = directed_jumps(mesh, offsets);
+    weights
+        .iter()
+        .map(|&(i, j, _)| {
+            let k = seen.partition_point(|e| (e.0, e.1) < (i, j));
+            debug_assert!(seen.get(k).is_some_and(|e| (e.0, e.1) == (i, j)));
+            let jump = seen.get(k).map_or(0, |e| e.2);
+            debug_assert!(
+                seen[k..]
+                    .iter()
+                    .take_while(|e| (e.0, e.1) == (i, j))
+                    .all(|e| e.2 == jump),
+                "the two triangles on edge ({i}, {j}) disagree on its jump"
+            );
+            [f64::from(jump), 0.0]
+        })
+        .collect()
+}
+
+/// Every triangle's edges as `(lower vertex, higher vertex, jump from lower to higher)`,
+/// sorted: an interior edge twice.
+fn directed_jumps(mesh: &TriangleMesh, offsets: &[[u8; 3]]) -> Vec<(u32, u32, i8)> {
+    let mut seen = Vec::with_capacity(3 * mesh.triangles.len());
+    for (t, s) in mesh.triangles.iter().zip(offsets) {
+        for k in 0..3 {
+            let (i, j) = (t[k], t[(k + 1) % 3]);
+            let jump = s[(k + 1) % 3] as i8 - s[k] as i8;
+            seen.push(if i < j { (i, j, jump) } else { (j, i, -jump) });
+        }
+    }
+    seen.sort_unstable();
+    seen
+}
+
+/// `bottom` at v = 0, u running along it (the way the faces run) by arc length from the cut's
+/// first vertex; `top` at v = 1, u running against it from the cut's last vertex. The faces
+/// run along `bottom` with the mesh on their left, so u increasing along it puts the mesh at
+/// v > 0; along `top` they run the other way round the cylinder.
+fn boundary_positions(
+    mesh: &TriangleMesh,
+    bottom: &[u32],
+    top: &[u32],
+    cut: &[u32],
+) -> Vec<Option<[f64; 2]>> {
+    let mut fixed = vec![None; mesh.positions.len()];
+    let place = |fixed: &mut Vec<Option<[f64; 2]>>, ring: &[u32], start: u32, v: f64, sign: f64| {
+        let begin = ring.iter().position(|&x| x == start).unwrap_or(0);
+        let ring: Vec<u32> = ring[begin..].iter().chain(&ring[..begin]).copied().collect();
+        let length = |k: usize| {
+            let (a, b) = (ring[k], ring[(k + 1) % ring.len()]);
+            (mesh.positions[b as usize] - mesh.positions[a as usize]).length()
+        };
+        let total: f64 = (0..ring.len()).map(length).sum::<f64>().max(f64::MIN_POSITIVE);
+        let mut along = 0.0;
+        for (k, &x) in ring.iter().enumerate() {
+            fixed[x as usize] = Some([wrap_unit(sign * along / total), v]);
+            along += length(k);
+        }
+    };
+    place(&mut fixed, bottom, cut[0], 0.0, 1.0);
+    place(&mut fixed, top, cut[cut.len() - 1], 1.0, -1.0);
+    fixed
+}
+
+/// Each triangle's signed area in (u, v), u differences taken the short way round.
+fn domain_areas(mesh: &TriangleMesh, uv: &[DVec2]) -> Vec<f64> {
+    mesh.triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|v| uv[v as usize]);
+            let wrap = |d: DVec2| Topology::Cylinder.wrap_delta(d);
+            0.5 * wrap(b - a).perp_dot(wrap(c - a))
+        })
+        .collect()
+}
+
+/// Each triangle's share of the mesh's area.
+fn shares(areas: &[f64]) -> Vec<f64> {
+    let total: f64 = areas.iter().sum::<f64>().max(f64::MIN_POSITIVE);
+    areas.iter().map(|a| a / total).collect()
+}
+
+/// How squeezed the map is at each vertex: the root mean square, over its triangles weighted
+/// by mesh area, of the ratio of a triangle's share of the mesh to its share of the domain
+/// (its square root: a length ratio, 1 where areas are kept).
+fn vertex_stretch(mesh: &TriangleMesh, areas: &[f64], share: &[f64]) -> Vec<f64> {
+    let total: f64 = areas.iter().map(|a| a.max(0.0)).sum();
+    let mut sums = vec![(0.0, 0.0); mesh.positions.len()];
+    for ((t, a), s) in mesh.triangles.iter().zip(areas).zip(share) {
+        let ratio = s / (a.max(1e-300) / total);
+        for &k in t {
+            sums[k as usize].0 += s * ratio;
+            sums[k as usize].1 += s;
+        }
+    }
+    sums.iter()
+        .map(|&(x, w)| {
+            if w > 0.0 {
+                (x / w).sqrt().clamp(1e-3, 1e3)
+            } else {
+                1.0
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+    use crate::test_support::shapes::flared_tube;
+    use crate::test_support::{grid_mesh, Faces};
+
+    fn all_faces(mesh: &crate::PolygonMesh) -> TriangleMesh {
+        let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
+        TriangleMesh::new(mesh, &faces)
+    }
+
+    tests! {
+        fn the_two_triangles_on_an_edge_agree_on_its_jump_and_only_the_cut_jumps() {
+            let tube = grid_mesh(12, 20, true, Faces::Triangles, |i, j| {
+                let angle = core::f64::consts::TAU * i as f64 / 20.0;
+                DVec3::new(angle.cos(), angle.sin(), 0.2 * j as f64)
+            });
+            for (name, mesh) in [("grid tube", all_faces(&tube)), ("flared tube", all_faces(&flared_tube(800)))] {
+                let loops = mesh.boundary_loops();
+                assert_eq!(loops.len(), 2, "{name}");
+                let cut = shortest_cut(&mesh, &loops[0], &loops[1]).unwrap();
+                assert!(cut.len() >= 2, "{name}: {cut:?}");
+                let offsets = corner_offsets(&mesh, &cut).unwrap();
+                let seen = directed_jumps(&mesh, &offsets);
+                let mut crossing = 0;
+                for edge in seen.chunk_by(|a, b| (a.0, a.1) == (b.0, b.1)) {
+                    assert!(edge.iter().all(|e| e.2 == edge[0].2), "{name}: {edge:?}");
+                    if edge[0].2 != 0 {
+                        crossing += 1;
+                    }
+                }
+                // Around each cut vertex, the edges to the left side jump; the whole cut
+                // is crossed by at least one edge per vertex of it.
+                assert!(crossing >= cut.len() - 1, "{name}: {crossing} edges cross the cut");
+                // Going once round any ring of triangles adds a period: the boundary's own
+                // jumps sum to one.
+                let ring = &loops[0];
+                let total: i32 = (0..ring.len())
+                    .map(|k| {
+                        let (a, b) = (ring[k], ring[(k + 1) % ring.len()]);
+                        let e = seen[seen.partition_point(|e| (e.0, e.1) < key(a, b))];
+                        i32::from(if a < b { e.2 } else { -e.2 })
+                    })
+                    .sum();
+                assert_eq!(total, 1, "{name}");
+                let uv = cylinder_map(&mesh).unwrap();
+                let areas = domain_areas(&mesh, &uv);
+                assert!(areas.iter().all(|a| *a > 0.0), "{name}: folded");
+                assert!(uv.iter().all(|p| (0.0..1.0).contains(&p.x) && (0.0..=1.0).contains(&p.y)), "{name}");
+            }
+        }
+    }
+}
