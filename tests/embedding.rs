@@ -120,6 +120,7 @@ tests! {
         for (name, mesh, map) in [
             ("dumbbell", dumbbell(N), Parametrization::SphereMap),
             ("s strip", s_strip(N), Parametrization::Disk),
+            ("bent tube", bent_tube(N), Parametrization::CylinderMap),
         ] {
             let turn = DMat3::from_rotation_z(0.7) * DMat3::from_rotation_x(-1.1);
             let shift = DVec3::new(3.0, -2.0, 5.0);
@@ -163,6 +164,7 @@ tests! {
         for (name, mesh, map) in [
             ("concave blob", concave_blob(N), Parametrization::SphereMap),
             ("hemisphere cap", hemisphere_cap(N), Parametrization::Disk),
+            ("flared tube", flared_tube(N), Parametrization::CylinderMap),
         ] {
             let n = mesh.positions.len();
             // A fixed permutation: vertex v becomes (v * 7919 + 11) mod n (7919 is prime).
@@ -201,6 +203,8 @@ tests! {
         assert!(m.contains("needs a disk") && m.contains("closed surface of genus 0"), "{m}");
         let m = message(&flared_tube(N), Parametrization::SphereMap);
         assert!(m.contains("annulus"), "{m}");
+        let m = message(&hemisphere_cap(N), Parametrization::CylinderMap);
+        assert!(m.contains("cylinder-map") && m.contains("needs an annulus (two boundary loops)"), "{m}");
         // Three faces on one edge: not a manifold.
         let p = |x: f64, y: f64, z: f64| DVec3::new(x, y, z);
         let fan = PolygonMesh::new(

@@ -60,7 +60,7 @@ export function readHash() {
     preset: params.get("preset") ?? undefined,
     mode: ["parametric", "height"].includes(params.get("mode")) ? params.get("mode") : undefined,
     topology: ["plane", "cylinder", "torus", "sphere"].includes(params.get("topology")) ? params.get("topology") : undefined,
-    parametrization: ["planar", "best-fit", "cylindrical", "spherical", "toroidal", "texcoords", "disk", "sphere-map"].includes(params.get("param")) ? params.get("param") : undefined,
+    parametrization: ["planar", "best-fit", "cylindrical", "spherical", "toroidal", "texcoords", "disk", "sphere-map", "cylinder-map"].includes(params.get("param")) ? params.get("param") : undefined,
     ...edgesParam(params.get("edges")),
     sigma: number("sigma", (x) => x > 0),
     stretch: number("stretch", (x) => x >= 0),

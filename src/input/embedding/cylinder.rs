@@ -70,7 +70,7 @@ pub(crate) fn cylinder_map(mesh: &TriangleMesh) -> Result<Vec<DVec2>, Error> {
             .map(|&[u, v]| DVec2::new(wrap_unit(u), v))
             .collect();
         let areas = domain_areas(mesh, &uv);
-        if areas.iter().any(|a| !(*a > 0.0)) {
+        if areas.iter().any(|a| folded(*a)) {
             // Squeezed below what the solve resolves: the rounds before were better.
             break;
         }
@@ -80,7 +80,10 @@ pub(crate) fn cylinder_map(mesh: &TriangleMesh) -> Result<Vec<DVec2>, Error> {
             .zip(&areas)
             .map(|(s, a)| s * s * total / a)
             .sum();
-        if best.as_ref().is_some_and(|(e, _)| energy >= *e) {
+        let gain = best
+            .as_ref()
+            .map_or(f64::INFINITY, |(e, _)| 1.0 - energy / e);
+        if gain <= 0.0 {
             break;
         }
         // At most a factor of 4 a round, so that the solves stay well conditioned.
@@ -91,6 +94,10 @@ pub(crate) fn cylinder_map(mesh: &TriangleMesh) -> Result<Vec<DVec2>, Error> {
             w.2 = b.2 / (factor[b.0 as usize] * factor[b.1 as usize]);
         }
         best = Some((energy, uv));
+        if gain < 1e-5 {
+            // The energy is 1 where every area is kept; it has settled.
+            break;
+        }
     }
     let Some((_, uv)) = best else {
         // Tutte's theorem holds in exact arithmetic; flat or needle triangles can still
@@ -101,7 +108,7 @@ pub(crate) fn cylinder_map(mesh: &TriangleMesh) -> Result<Vec<DVec2>, Error> {
             .collect();
         let folded = domain_areas(mesh, &uv)
             .iter()
-            .filter(|a| !(**a > 0.0))
+            .filter(|a| folded(**a))
             .count();
         return Err(Error::InvalidArgument {
             argument: "parametrization",
@@ -258,7 +265,10 @@ fn corner_offsets(mesh: &TriangleMesh, cut: &[u32]) -> Result<Vec<[u8; 3]>, Erro
             let (_, next, last) = corner(t);
             let along = (k + 1 < cut.len() && next == cut[k + 1]) || (k > 0 && last == cut[k - 1]);
             if along {
-                debug_assert!(left.is_none_or(|l| l == roots[f]), "both cut edges on one side");
+                debug_assert!(
+                    left.is_none_or(|l| l == roots[f]),
+                    "both cut edges on one side"
+                );
                 left = Some(roots[f]);
             }
         }
@@ -342,12 +352,19 @@ fn boundary_positions(
     let mut fixed = vec![None; mesh.positions.len()];
     let place = |fixed: &mut Vec<Option<[f64; 2]>>, ring: &[u32], start: u32, v: f64, sign: f64| {
         let begin = ring.iter().position(|&x| x == start).unwrap_or(0);
-        let ring: Vec<u32> = ring[begin..].iter().chain(&ring[..begin]).copied().collect();
+        let ring: Vec<u32> = ring[begin..]
+            .iter()
+            .chain(&ring[..begin])
+            .copied()
+            .collect();
         let length = |k: usize| {
             let (a, b) = (ring[k], ring[(k + 1) % ring.len()]);
             (mesh.positions[b as usize] - mesh.positions[a as usize]).length()
         };
-        let total: f64 = (0..ring.len()).map(length).sum::<f64>().max(f64::MIN_POSITIVE);
+        let total: f64 = (0..ring.len())
+            .map(length)
+            .sum::<f64>()
+            .max(f64::MIN_POSITIVE);
         let mut along = 0.0;
         for (k, &x) in ring.iter().enumerate() {
             fixed[x as usize] = Some([wrap_unit(sign * along / total), v]);
@@ -369,6 +386,11 @@ fn domain_areas(mesh: &TriangleMesh, uv: &[DVec2]) -> Vec<f64> {
             0.5 * wrap(b - a).perp_dot(wrap(c - a))
         })
         .collect()
+}
+
+/// Whether a triangle of signed area `area` in the domain is flat or turned over.
+fn folded(area: f64) -> bool {
+    area <= 0.0 || area.is_nan()
 }
 
 /// Each triangle's share of the mesh's area.
@@ -404,9 +426,9 @@ fn vertex_stretch(mesh: &TriangleMesh, areas: &[f64], share: &[f64]) -> Vec<f64>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use glam::DVec3;
     use crate::test_support::shapes::flared_tube;
     use crate::test_support::{grid_mesh, Faces};
+    use glam::DVec3;
 
     fn all_faces(mesh: &crate::PolygonMesh) -> TriangleMesh {
         let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
@@ -449,7 +471,7 @@ mod tests {
                 assert_eq!(total, 1, "{name}");
                 let uv = cylinder_map(&mesh).unwrap();
                 let areas = domain_areas(&mesh, &uv);
-                assert!(areas.iter().all(|a| *a > 0.0), "{name}: folded");
+                assert!(!areas.iter().any(|a| folded(*a)), "{name}: folded");
                 assert!(uv.iter().all(|p| (0.0..1.0).contains(&p.x) && (0.0..=1.0).contains(&p.y)), "{name}");
             }
         }
