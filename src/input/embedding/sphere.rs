@@ -1,6 +1,7 @@
 //! A closed genus-0 mesh onto the sphere: punctured, embedded in a triangle, lifted by inverse
 //! stereographic projection, then relaxed towards equal area ratios without a fold.
 
+use super::reweight::{reweighted, shares, Spread};
 use super::TriangleMesh;
 use crate::model::{sphere_uv, Error};
 use glam::{DVec2, DVec3};
@@ -18,7 +19,7 @@ pub(crate) fn sphere_map(mesh: &TriangleMesh) -> Result<Vec<DVec2>, Error> {
     // The start nearest equal areas is relaxed; the others are squeezed where it is not.
     let best = lifted_tutte(mesh)
         .into_iter()
-        .map(|points| (judge(mesh, &points, &share), points))
+        .map(|points| (Spread::of(&volumes(mesh, &points), &share), points))
         .min_by(|a, b| {
             (a.0.folds, a.0.energy)
                 .partial_cmp(&(b.0.folds, b.0.energy))
@@ -45,21 +46,10 @@ pub(crate) fn sphere_map(mesh: &TriangleMesh) -> Result<Vec<DVec2>, Error> {
     Ok(points.into_iter().map(sphere_uv).collect())
 }
 
-/// Reweighted embeddings at most, for each hole.
-const REWEIGHTS: usize = 40;
-
-/// The smallest step (power of the stretch) of the reweighting tried before it stops.
-const MIN_STEP: f64 = 0.05;
-
-/// The reweighting stops once a round lowers the energy by less than this fraction.
-const MIN_GAIN: f64 = 0.002;
-
-/// The starts, one for each of a few holes: the mesh without one triangle, embedded in that triangle (Tutte, with
-/// the weights of [`TriangleMesh::edge_weights`]) and lifted to the unit sphere, then embedded
-/// again with the weights of edges at squeezed vertices lowered, as Yoshizawa, Belyaev and
-/// Seidel's stretch minimization does ("A fast and simple stretch-minimizing mesh
-/// parameterization", 2004): each embedding is a Tutte embedding with positive symmetric
-/// weights, so none folds, and each spreads the squeezed parts further.
+/// The starts, one for each of a few holes: the mesh without one triangle, embedded in that
+/// triangle (Tutte, with the weights of [`TriangleMesh::edge_weights`]), lifted to the unit
+/// sphere and reweighted ([`reweighted`]) until its areas are spread as evenly as the rounds
+/// reach. Each is a Tutte embedding with positive weights, so none folds.
 fn lifted_tutte(mesh: &TriangleMesh) -> Vec<Vec<DVec3>> {
     let areas = mesh.areas();
     let share = shares(&areas);
@@ -100,12 +90,9 @@ fn lifted_tutte(mesh: &TriangleMesh) -> Vec<Vec<DVec3>> {
         .collect()
 }
 
-/// [`lifted_tutte`] with the hole at triangle `hole`: the lowest energy of the reweighted
-/// embeddings that fold nothing. Each round reweights from the best embedding so far by a
-/// power of its stretch, the step: after a round that lowers the energy the step grows
-/// (up to Yoshizawa's full step), after one that does not it is halved, so the rounds go
-/// on lowering the energy where full steps would overshoot.
-fn embedded_from(mesh: &TriangleMesh, hole: usize, share: &[f64]) -> (Lift, Vec<DVec3>) {
+/// [`lifted_tutte`] with the hole at triangle `hole`: the most even of the reweighted
+/// embeddings.
+fn embedded_from(mesh: &TriangleMesh, hole: usize, share: &[f64]) -> (Spread, Vec<DVec3>) {
     let [a, b, c] = mesh.triangles[hole];
     // Without the hole, the boundary runs a -> c -> b: the other way round its triangle.
     let mut fixed = vec![None; mesh.positions.len()];
@@ -124,76 +111,23 @@ fn embedded_from(mesh: &TriangleMesh, hole: usize, share: &[f64]) -> (Lift, Vec<
             .collect(),
         mesh_vertex: Vec::new(),
     };
-    let base = punctured.edge_weights();
-    let mut weights = base.clone();
-    // The step, as the power of the stretch the weights follow: 1 is Yoshizawa's full step.
-    let mut gamma: f64 = 1.0;
-    let n = mesh.positions.len();
-    // The factors of this round's weights; those of the best embedding so far, and its
-    // stretch.
-    let mut factor = vec![1.0; n];
-    let (mut best_factor, mut best_stretch) = (vec![1.0; n], vec![1.0; n]);
-    let mut best: Option<(Lift, Vec<DVec3>)> = None;
     let mut pattern = None;
-    for _ in 0..REWEIGHTS {
-        let Ok(plane) = punctured.tutte::<2>(&weights, &fixed, &mut pattern) else {
-            break;
-        };
-        let (lift, points) = best_lift(mesh, &plane, share);
-        if best.as_ref().is_none_or(|(b, _)| lift.better_than(b)) {
-            best_stretch = vertex_stretch(mesh, &points, share);
-            best_factor = factor.clone();
-            let gain = best.as_ref().map_or(1.0, |(b, _)| 1.0 - lift.energy / b.energy);
-            best = Some((lift, points));
-            gamma = (1.5 * gamma).min(1.0);
-            if gain < MIN_GAIN {
-                break;
-            }
-        } else {
-            // Too far: back to the best factors, a shorter step.
-            gamma *= 0.5;
-            if gamma < MIN_STEP {
-                break;
-            }
-        }
-        for ((f, b), s) in factor.iter_mut().zip(&best_factor).zip(&best_stretch) {
-            *f = b * s.clamp(0.25, 4.0).powf(gamma);
-        }
-        for (w, b) in weights.iter_mut().zip(&base) {
-            w.2 = b.2 / (factor[b.0 as usize] * factor[b.1 as usize]);
-        }
-    }
-    best.unwrap_or((
-        Lift {
-            folds: usize::MAX,
-            energy: f64::INFINITY,
-        },
-        Vec::new(),
-    ))
+    let mapped = reweighted(mesh, &punctured.edge_weights(), share, |weights| {
+        let plane = punctured.tutte::<2>(weights, &fixed, &mut pattern).ok()?;
+        let (_, points) = best_lift(mesh, &plane, share);
+        let domain = volumes(mesh, &points);
+        Some((points, domain))
+    });
+    mapped.unwrap_or((Spread::WORST, Vec::new()))
 }
 
-/// How good a lift is: its folded triangles (in exact arithmetic a Tutte embedding has none,
-/// but a long protrusion squeezed exponentially can fall below float64's resolution), then
-/// [`energy`] over the others.
-#[derive(Clone, Copy, Debug)]
-struct Lift {
-    folds: usize,
-    energy: f64,
-}
-
-impl Lift {
-    fn better_than(&self, other: &Lift) -> bool {
-        (self.folds, self.energy) < (other.folds, other.energy)
-    }
-}
-
-/// The lift of `plane` to the sphere at the scale that makes the best [`Lift`].
-fn best_lift(mesh: &TriangleMesh, plane: &[[f64; 2]], share: &[f64]) -> (Lift, Vec<DVec3>) {
+/// The lift of `plane` to the sphere at the scale that makes the best [`Spread`].
+fn best_lift(mesh: &TriangleMesh, plane: &[[f64; 2]], share: &[f64]) -> (Spread, Vec<DVec3>) {
     // Scales from e^-6 to e^6 of the hole's triangle (circumradius 1), then finer around the
     // best: the energy, not a statistic of the points, decides.
     let at = |log_scale: f64| {
         let points = lift(plane, log_scale.exp());
-        (judge(mesh, &points, share), points)
+        (Spread::of(&volumes(mesh, &points), share), points)
     };
     let mut best = (at(0.0).0, 0.0);
     for k in -12..=12 {
@@ -213,21 +147,6 @@ fn best_lift(mesh: &TriangleMesh, plane: &[[f64; 2]], share: &[f64]) -> (Lift, V
     at(best.1)
 }
 
-/// The folds and the energy of the unfolded triangles.
-fn judge(mesh: &TriangleMesh, points: &[DVec3], share: &[f64]) -> Lift {
-    let volumes = volumes(mesh, points);
-    let total: f64 = volumes.iter().map(|v| v.max(0.0)).sum();
-    let (mut folds, mut energy) = (0, 0.0);
-    for (v, s) in volumes.iter().zip(share) {
-        if *v > 0.0 {
-            energy += s * s * total / v;
-        } else {
-            folds += 1;
-        }
-    }
-    Lift { folds, energy }
-}
-
 /// Inverse stereographic projection from the north pole of a plane scaled by `scale`, mirrored so that a triangle counter-clockwise in the plane
 /// is counter-clockwise seen from outside the sphere.
 fn lift(plane: &[[f64; 2]], scale: f64) -> Vec<DVec3> {
@@ -237,37 +156,6 @@ fn lift(plane: &[[f64; 2]], scale: f64) -> Vec<DVec3> {
             let p = DVec2::new(x, -y) * scale;
             let r2 = p.length_squared();
             DVec3::new(2.0 * p.x, 2.0 * p.y, r2 - 1.0) / (r2 + 1.0)
-        })
-        .collect()
-}
-
-/// Each triangle's share of the mesh's area.
-fn shares(areas: &[f64]) -> Vec<f64> {
-    let total: f64 = areas.iter().sum();
-    areas.iter().map(|a| a / total).collect()
-}
-
-/// How squeezed the map is at each vertex: the root mean square, over its triangles weighted
-/// by mesh area, of `sqrt(share of the mesh / share of the sphere)` (a length ratio; 1 where
-/// areas are kept).
-fn vertex_stretch(mesh: &TriangleMesh, points: &[DVec3], share: &[f64]) -> Vec<f64> {
-    let volumes = volumes(mesh, points);
-    let total: f64 = volumes.iter().map(|v| v.max(0.0)).sum();
-    let mut sums = vec![(0.0, 0.0); points.len()];
-    for ((t, v), s) in mesh.triangles.iter().zip(&volumes).zip(share) {
-        let ratio = s / (v.max(1e-300) / total);
-        for &k in t {
-            sums[k as usize].0 += s * ratio;
-            sums[k as usize].1 += s;
-        }
-    }
-    sums.iter()
-        .map(|&(x, w)| {
-            if w > 0.0 {
-                (x / w).sqrt().clamp(1e-3, 1e3)
-            } else {
-                1.0
-            }
         })
         .collect()
 }
@@ -371,7 +259,7 @@ fn relax(mesh: &TriangleMesh, mut points: Vec<DVec3>) -> Vec<DVec3> {
             }
         }
         // Stop once three sweeps in a row gain almost nothing.
-        let now = judge(mesh, &points, &share).energy;
+        let now = Spread::of(&volumes(mesh, &points), &share).energy;
         stalls = if now > previous * (1.0 - 1e-4) {
             stalls + 1
         } else {
