@@ -1,7 +1,7 @@
 // The parametrizations computed from the mesh, timed in wasm (Node, one thread): reads the
 // OBJ files `cargo bench --bench profile -- parametrize` writes to target/bench/ and times
 // `mesh.lines()` on each. `node benches/parametrize.mjs [relaxed|simd|baseline]`.
-import { readFileSync } from "node:fs";
+import { readdirSync, readFileSync } from "node:fs";
 import { join } from "node:path";
 import { fileURLToPath } from "node:url";
 import { initSync, InputMesh } from "../pkg/raglines_glue.js";
@@ -10,8 +10,9 @@ const top = join(fileURLToPath(import.meta.url), "..", "..");
 const build = process.argv[2] ?? "simd";
 const wasm = { simd: "raglines_simd_bg.wasm", relaxed: "raglines_relaxed_bg.wasm" }[build] ?? "raglines_bg.wasm";
 initSync({ module: readFileSync(join(top, "pkg", wasm)) });
-for (const name of ["dumbbell-30k", "concave-blob-30k", "cap-85k", "s-strip-85k"]) {
-  const mesh = InputMesh.read(readFileSync(join(top, "target", "bench", `${name}.obj`)), `${name}.obj`);
+const written = join(top, "target", "bench");
+for (const name of readdirSync(written).filter((f) => f.endsWith(".obj")).map((f) => f.slice(0, -4)).sort()) {
+  const mesh = InputMesh.read(readFileSync(join(written, `${name}.obj`)), `${name}.obj`);
   const start = performance.now();
   try {
     const lines = mesh.lines();

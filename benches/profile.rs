@@ -1,7 +1,9 @@
 //! One scenario, a fixed number of times, for instruction counts under callgrind:
 //! `cargo bench --bench profile --no-run`, then
 //! `valgrind --tool=callgrind target/release/deps/profile-* <name> <sigma index> <runs>`.
-//! Prints the (sample, line) pairs one evaluation sums and the time per grid.
+//! Prints the (sample, line) pairs one evaluation sums and the time per grid. Also
+//! `-- parametrize` (the maps on large meshes, timed) and `-- classes` (the test meshes'
+//! maps, quality and fit).
 
 mod scenarios;
 
@@ -24,6 +26,10 @@ fn main() {
     }
     if name == "parametrize" {
         parametrize();
+        return;
+    }
+    if name == "classes" {
+        classes();
         return;
     }
     if name == "hash" {
@@ -84,6 +90,8 @@ fn parametrize() {
         ("concave-blob-30k", shapes::concave_blob(30_000)),
         ("cap-85k", shapes::hemisphere_cap(85_000)),
         ("s-strip-85k", shapes::s_strip(85_000)),
+        ("bent-tube-30k", shapes::bent_tube(30_000)),
+        ("eared-body-30k", shapes::eared_body(30_000)),
     ] {
         let start = std::time::Instant::now();
         let fit = raglines::MeshLines::new(&mesh, raglines::EdgeSelection::All, None);
@@ -107,5 +115,68 @@ fn parametrize() {
             writeln!(obj, "f {} {} {}", face[0] + 1, face[1] + 1, face[2] + 1).unwrap();
         }
         std::fs::write(format!("target/bench/{name}.obj"), obj).unwrap();
+    }
+}
+
+/// For each of the test meshes (about 2,000 vertices, as `tests/embedding.rs` builds them):
+/// the parametrization auto picks, its folds and area ratios, the map's time, and the best
+/// relative RMS distance from the vertices to the surface over the tests' sigmas.
+fn classes() {
+    use raglines::{EdgeSelection, MeshLines, PolygonMesh};
+    use scenarios::common::shapes::*;
+    const N: usize = 2000;
+    let meshes: [(&str, PolygonMesh); 15] = [
+        ("eared body", eared_body(N)),
+        ("dumbbell", dumbbell(N)),
+        ("concave blob", concave_blob(N)),
+        ("noisy sphere", noisy_sphere(N, 5)),
+        ("hemisphere cap", hemisphere_cap(N)),
+        ("saddle", saddle(N)),
+        ("tilted relief", tilted_relief(N)),
+        ("s strip", s_strip(N)),
+        ("partial tube (200 degrees)", partial_tube(N)),
+        ("bent tube", bent_tube(N)),
+        ("flared tube", flared_tube(N)),
+        ("torus knot", torus_knot_tube(N)),
+        ("plate with a hole", plate_with_hole(N)),
+        ("atlas", with_atlas()),
+        ("two parts", two_parts()),
+    ];
+    println!("| mesh | vertices | map | map s | folded | area ratio | best RMS (sigma) |");
+    println!("|---|---:|---|---:|---:|---|---|");
+    for (name, mesh) in meshes {
+        let start = std::time::Instant::now();
+        let fit = MeshLines::new(&mesh, EdgeSelection::All, None);
+        let seconds = start.elapsed().as_secs_f64();
+        let fit = match fit {
+            Ok(fit) => fit,
+            Err(e) => {
+                println!("| {name} | {} | refused: {e} | {seconds:.2} | | | |", mesh.positions.len());
+                continue;
+            }
+        };
+        let mut best = (f64::INFINITY, 0.0);
+        for sigma in [0.0005, 0.001, 0.002] {
+            let surface = Surface::new(fit.lines.clone(), Smoothness::new(sigma).unwrap()).unwrap();
+            let rms = surface
+                .distance_to_points(&mesh.positions, &fit.vertex_uv)
+                .unwrap()
+                .relative_rms();
+            if rms < best.0 {
+                best = (rms, sigma);
+            }
+        }
+        let q = fit.quality;
+        println!(
+            "| {name} | {} | {} | {seconds:.2} | {} of {} | {:.2}-{:.2} | {:.1e} ({}) |",
+            mesh.positions.len(),
+            fit.parametrization.name(),
+            q.folded_faces,
+            q.faces,
+            q.area_ratio[0],
+            q.area_ratio[1],
+            best.0,
+            best.1
+        );
     }
 }

@@ -902,6 +902,49 @@ function sphericalCap({ degrees = 120, rings = 12, around = 32 } = {}) {
   return { positions, faces };
 }
 
+/**
+ * A round tube of radius 0.3 bent through `degrees` of a circle of radius 1 in the xy plane,
+ * open at both ends: an annulus that no axis sees round, which auto maps to the cylinder.
+ */
+function bentTube({ degrees = 200, rings = 40, around = 16 } = {}) {
+  const positions = [], faces = [];
+  for (let k = 0; k <= rings; k++) {
+    const phi = (k / rings) * (degrees * Math.PI) / 180;
+    for (let i = 0; i < around; i++) {
+      const a = (2 * Math.PI * i) / around, r = 1 + 0.3 * Math.cos(a);
+      positions.push(r * Math.cos(phi), r * Math.sin(phi), 0.3 * Math.sin(a));
+    }
+  }
+  const at = (k, i) => k * around + (i % around);
+  for (let k = 0; k < rings; k++) {
+    for (let i = 0; i < around; i++) {
+      faces.push([at(k, i), at(k + 1, i), at(k + 1, i + 1)], [at(k, i), at(k + 1, i + 1), at(k, i + 1)]);
+    }
+  }
+  return { positions, faces };
+}
+
+test("an annulus opens on the cylinder with its own map", async (t) => {
+  const tube = bentTube();
+  const { page, errors } = await openViewer("preset=table1&res=48");
+  try {
+    const v = await openFile(page, "tube.obj", toObj(tube));
+    assert.equal(v.error, null);
+    assert.equal(v.parametrization, "cylinder-map");
+    assert.equal(v.state.topology, "cylinder");
+    assert.equal(v.quality.foldedFaces, 0);
+    assert.equal(v.quality.faces, tube.faces.length);
+    const [p5, p95] = v.quality.areaRatio;
+    assert.ok(p5 > 0.5 && p95 < 2, `area ratio ${p5}-${p95}`);
+    assert.equal(await page.textContent("#r-map-row dd"), `cylinder-map · 0 folded · area ratio ${p5.toFixed(2)}-${p95.toFixed(2)}`);
+    assertSurface(await pixels(page), "tube.obj");
+    t.diagnostic(`tube.obj: "${await page.textContent("#r-map-row dd")}"`);
+    assert.deepEqual(errors, []);
+  } finally {
+    await page.close();
+  }
+});
+
 /** Clicks the "trim to data" checkbox; resolves once the frame after it is drawn. */
 async function toggleTrim(page) {
   await page.click("#trim");

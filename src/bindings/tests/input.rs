@@ -212,6 +212,24 @@ tests! {
         assert!(message(cap.coverage(lines, 1.0, 32.0)).contains("nu"));
     }
 
+    fn an_annulus_maps_to_the_cylinder() {
+        // A tube bent through 200 degrees: no axis sees it round, so auto takes the map from
+        // the mesh, and a grid wraps around it.
+        let tube = JsInputMesh::read(u8s(&obj(&shapes::bent_tube(400))), Some("tube.obj".into())).unwrap();
+        let part = js_sys::Array::from(&get(&tube.topology(), "components")).get(0);
+        assert_eq!((get(&part, "boundaries").as_f64(), get(&part, "genus").as_f64()), (Some(2.0), Some(0.0)));
+        assert_eq!(tube.auto_parametrization(), "cylinder-map");
+        let lines = tube.lines(None).unwrap();
+        assert_eq!(get(&lines, "parametrization").as_string().as_deref(), Some("cylinder-map"));
+        assert_eq!(get(&lines, "topology").as_string().as_deref(), Some("cylinder"));
+        assert_eq!(get(&get(&lines, "quality"), "foldedFaces").as_f64(), Some(0.0));
+        let uv = floats(&get(&lines, "vertexUv"));
+        assert!(uv.chunks(2).all(|p| (0.0..1.0).contains(&p[0]) && (0.0..=1.0).contains(&p[1])));
+        // The cylindrical projection, asked for, folds it; the quality says how much.
+        let projected = tube.lines(Some(object(&[("parametrization", "cylindrical".into())]))).unwrap();
+        assert!(get(&get(&projected, "quality"), "foldedFaces").as_f64().unwrap() > 0.0);
+    }
+
     fn one_part_is_taken_and_a_map_that_does_not_fit_is_refused() {
         let two = JsInputMesh::read(u8s(&obj(&shapes::two_parts())), Some("two.obj".into())).unwrap();
         let m = message(two.lines(Some(object(&[("parametrization", "sphere-map".into())]))));

@@ -365,7 +365,7 @@ mod tests {
     use crate::test_support::{grid_mesh, Faces};
     use glam::DVec3;
 
-    fn all_faces(mesh: &crate::PolygonMesh) -> TriangleMesh {
+    fn all_faces(mesh: &crate::input::polygon_mesh::PolygonMesh) -> TriangleMesh {
         let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
         TriangleMesh::new(mesh, &faces)
     }
