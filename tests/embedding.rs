@@ -247,6 +247,79 @@ tests! {
         assert!(m.contains("component") && m.contains("no part 2"), "{m}");
     }
 
+    fn an_atlas_is_parametrized_as_the_surface_its_charts_cut() {
+        // Three charts, three parts; welded at the seams, a closed cube: star-shaped about
+        // its centre, so the spherical projection, whatever the texture coordinates say.
+        let mesh = with_atlas();
+        let picked = Parametrization::auto(&mesh);
+        assert_eq!(picked, Parametrization::Spherical(None));
+        check_maps([("atlas", mesh.clone(), picked)], 3e-3);
+        // Copies of a vertex along the seams (at one position, to rounding: the charts compute
+        // them apart) get its parameters, as one vertex would.
+        let key = |p: &DVec3| (*p * 1e6).round().as_i64vec3().to_array();
+        let fit = auto(&mesh);
+        let mut by_position = std::collections::HashMap::new();
+        let mut copies = 0;
+        for (v, p) in mesh.positions.iter().enumerate() {
+            match by_position.get(&key(p)) {
+                Some(&first) => {
+                    copies += 1;
+                    assert_eq!(fit.vertex_uv[v], fit.vertex_uv[first], "vertex {v} at {p}");
+                }
+                None => {
+                    by_position.insert(key(p), v);
+                }
+            }
+        }
+        let k = ATLAS_CELLS;
+        assert_eq!(copies, mesh.positions.len() - (6 * k * k + 2));
+        // The maps computed from the mesh see the welded cube too: the sphere map takes it,
+        // fold-free, seam copies alike; the disk map refuses it as what it is once welded.
+        check_maps([("atlas", mesh.clone(), Parametrization::SphereMap)], 3e-3);
+        let map = MeshLines::new(&mesh, EdgeSelection::All, Some(Parametrization::SphereMap)).unwrap();
+        for (v, p) in mesh.positions.iter().enumerate() {
+            let first = by_position[&key(p)];
+            assert_eq!(map.vertex_uv[v], map.vertex_uv[first], "vertex {v} at {p}");
+        }
+        let m = MeshLines::new(&mesh, EdgeSelection::All, Some(Parametrization::Disk)).unwrap_err().to_string();
+        assert!(m.contains("closed surface of genus 0") && m.contains("welded"), "{m}");
+        // Asked for, the texture coordinates are still the file's.
+        let t = MeshLines::new(&mesh, EdgeSelection::All, Some(Parametrization::TexCoords)).unwrap();
+        assert_eq!(&t.vertex_uv, mesh.texcoords.as_ref().unwrap());
+    }
+
+    fn one_chart_that_folds_nothing_keeps_its_texture_coordinates() {
+        let mut mesh = saddle(N);
+        mesh.texcoords = Some(mesh.positions.iter().map(|p| p.truncate() * 0.4 + 0.5).collect());
+        assert_eq!(Parametrization::auto(&mesh), Parametrization::TexCoords);
+        let fit = auto(&mesh);
+        assert_eq!((fit.parametrization, fit.quality.folded_faces), (Parametrization::TexCoords, 0));
+        // Texture coordinates that fold (one triangle's corners swapped in texture space) are
+        // passed over for the shape: a height field, so planar.
+        let corners = mesh.face(0).to_vec();
+        let t = mesh.texcoords.as_mut().unwrap();
+        t.swap(corners[0] as usize, corners[1] as usize);
+        assert_eq!(Parametrization::auto(&mesh).name(), "planar");
+    }
+
+    fn a_closed_genus_1_surface_the_toroidal_projection_folds_is_refused_by_auto() {
+        let mesh = torus_knot_tube(N);
+        // auto names the projection of the class, but MeshLines does not take it silently.
+        assert_eq!(Parametrization::auto(&mesh), Parametrization::Toroidal);
+        let m = MeshLines::new(&mesh, EdgeSelection::All, None).unwrap_err().to_string();
+        for word in ["genus 1", "toroidal", "folds", "triangles"] {
+            assert!(m.contains(word), "{m}");
+        }
+        // Asked for, the folded projection is given, its folds reported.
+        let toroidal = MeshLines::new(&mesh, EdgeSelection::All, Some(Parametrization::Toroidal)).unwrap();
+        assert!(toroidal.quality.folded_faces > 0, "{:?}", toroidal.quality);
+        assert!(m.contains(&format!("({} of {} triangles)", toroidal.quality.folded_faces, toroidal.quality.faces)), "{m}");
+        // A ring the projection handles is taken as before.
+        let plate = plate_with_hole(N);
+        let fit = auto(&plate);
+        assert_eq!((fit.parametrization, fit.quality.folded_faces), (Parametrization::Toroidal, 0));
+    }
+
     fn coverage_marks_the_grid_samples_on_the_data() {
         // A strip laid flat along u covers a band of the square: its samples are covered,
         // the rest are not; a sphere covers everything.

@@ -204,11 +204,14 @@ impl JsInputMesh {
     }
 
     /// What "auto" picks for this mesh, and so what `lines()` does: "texcoords" if the file
-    /// has them; for one closed part of genus 0 "spherical" if it is star-shaped about its
-    /// centroid, else "sphere-map"; "toroidal" for a ring; "planar" for a height field over
-    /// xy, "best-fit" for one over a tilted plane, "disk" for another mesh with one boundary
-    /// loop; for an annulus (two boundary loops, genus 0) "cylindrical" if that projection
-    /// folds nothing, else "cylinder-map"; else "cylindrical".
+    /// has them and they are one chart that folds nothing; otherwise by the shape, vertices
+    /// at equal positions welded (an atlas's seams): for one closed part of genus 0
+    /// "spherical" if it is star-shaped about its centroid, else "sphere-map"; "toroidal" for
+    /// a closed part of genus 1 (`lines()` refuses it with a message when that projection
+    /// folds it); "planar" for a height field over xy, "best-fit" for one over a tilted
+    /// plane, "disk" for another mesh with one boundary loop; for an annulus (two boundary
+    /// loops, genus 0) "cylindrical" if that projection folds nothing, else "cylinder-map";
+    /// else "cylindrical".
     #[wasm_bindgen(getter, js_name = autoParametrization)]
     pub fn auto_parametrization(&self) -> String {
         Parametrization::auto(&self.mesh).name().to_string()
@@ -305,7 +308,7 @@ impl JsInputMesh {
         let (axis, center) = options.hints;
         let parametrization = match options.parametrization {
             Some(p) => p,
-            None => match Parametrization::auto(mesh) {
+            None => match Parametrization::auto_checked(mesh).map_err(js_error)? {
                 Parametrization::Cylindrical(None) => Parametrization::Cylindrical(axis),
                 Parametrization::Spherical(None) => Parametrization::Spherical(center),
                 other => other,

@@ -43,13 +43,19 @@ pub struct MeshLines {
 impl MeshLines {
     /// Takes the edges of `selection` and parametrizes the vertices by `parametrization`, or
     /// by [`Parametrization::auto`] when `None`. Fails when the mesh has no edges (or the
-    /// selection keeps none), or when the parametrization does not fit the data.
+    /// selection keeps none), when the parametrization does not fit the data, or when auto's
+    /// choice is measured to fold the mesh with no map from the mesh itself to offer instead
+    /// (a closed surface of genus 1 the toroidal projection folds: the message says so, and
+    /// asking for [`Parametrization::Toroidal`] takes the folded projection).
     pub fn new(
         mesh: &PolygonMesh,
         selection: EdgeSelection,
         parametrization: Option<Parametrization>,
     ) -> Result<Self, Error> {
-        let parametrization = parametrization.unwrap_or_else(|| Parametrization::auto(mesh));
+        let parametrization = match parametrization {
+            Some(p) => p,
+            None => Parametrization::auto_checked(mesh)?,
+        };
         let edges = mesh_edges(mesh, selection)?;
         if edges.is_empty() {
             return Err(Error::InvalidMesh(

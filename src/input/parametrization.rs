@@ -97,121 +97,91 @@ impl Parametrization {
     }
 
     /// The parametrization that fits a mesh, chosen by its topology first
-    /// ([`MeshTopology`]), in this order: the file's texture coordinates if it has them; for
-    /// one closed part of genus 0, spherical if it is star-shaped about its centroid (the
+    /// ([`MeshTopology`]), in this order: the file's texture coordinates if they are one chart
+    /// that folds nothing (the mesh one manifold, consistently oriented part, and no triangle
+    /// turned over or flat in texture space); otherwise the mesh's shape decides, with its
+    /// vertices at equal positions welded first (an atlas's copies along its seams, so that
+    /// its charts become the surface they cut; see [`Parametrization::apply`]): for one
+    /// closed part of genus 0, spherical if it is star-shaped about its centroid (the
     /// projection is then fold-free and fast), else [`Parametrization::SphereMap`]; toroidal
-    /// for a closed ring (Euler characteristic 0); planar (x, y) for a height field over the
-    /// xy plane (with the faces oriented alike, 99% of their shadow on the xy plane cast from
-    /// the same side, and that shadow at least 1% of their area); best-fit for one over a
-    /// tilted plane (the same along the best-fit plane's normal); [`Parametrization::Disk`]
-    /// for another mesh of one part with one boundary loop; for one part with two boundary
-    /// loops and genus 0 (an annulus), cylindrical if that projection is measured to fold
-    /// nothing, else [`Parametrization::CylinderMap`]; cylindrical otherwise. A mesh
-    /// without faces, or an invalid one (which [`Parametrization::apply`] refuses), gets
-    /// planar.
+    /// for a closed part of genus 1 (Euler characteristic 0), which [`MeshLines::new`] refuses
+    /// with a message when the projection is measured to fold it (no map from the mesh itself
+    /// covers genus 1 yet: a ring fits, a knotted tube does not); planar (x, y) for a height
+    /// field over the xy plane (with the faces oriented alike, 99% of their shadow on the xy
+    /// plane cast from the same side, and that shadow at least 1% of their area); best-fit
+    /// for one over a tilted plane (the same along the best-fit plane's normal);
+    /// [`Parametrization::Disk`] for another mesh of one part with one boundary loop; for one
+    /// part with two boundary loops and genus 0 (an annulus), cylindrical if that projection
+    /// is measured to fold nothing, else [`Parametrization::CylinderMap`]; cylindrical
+    /// otherwise. A mesh without faces gets its texture coordinates if it has them, else
+    /// planar; an invalid one (which [`Parametrization::apply`] refuses) gets planar.
+    ///
+    /// [`MeshLines::new`]: crate::MeshLines::new
     pub fn auto(mesh: &PolygonMesh) -> Parametrization {
-        // A mesh whose public fields were set to something invalid: whatever `apply` refuses.
-        if mesh.validate().is_err() {
-            return Parametrization::Planar(None);
-        }
-        if mesh.texcoords.is_some() {
-            return Parametrization::TexCoords;
-        }
-        if mesh.face_count() == 0 {
-            return Parametrization::Planar(None);
-        }
-        let topology = MeshTopology::of(mesh);
-        let simple = topology.is_simple();
-        let part = &topology.components[0];
-        if simple && part.boundaries == 0 && part.genus() == Some(0) {
-            // A centre every ray from which meets the surface once makes the projection exact
-            // enough and fast; other closed objects need a map of their own.
-            let center = principal_frame(&mesh.positions).centroid;
-            return if check_star_shaped(mesh, center).is_ok() {
-                Parametrization::Spherical(None)
-            } else {
-                Parametrization::SphereMap
-            };
-        }
-        if topology.components.len() > 1 && found_class(part).is_some() {
-            // Several parts: a projection that is measured to fold nothing over all of them
-            // (terrain with islands; tubes around one axis when the largest is an annulus),
-            // else the map of the largest part's kind, which refuses the mesh with what was
-            // found and how to take one part.
-            let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
-            let all = TriangleMesh::new(mesh, &faces);
-            let around = found_class(part) == Some(Parametrization::CylinderMap);
-            return [Parametrization::Planar(None), Parametrization::BestFitPlane]
-                .into_iter()
-                .chain(around.then_some(Parametrization::Cylindrical(None)))
-                .find(|&p| measured_folds(mesh, &all, p) == 0)
-                .or_else(|| found_class(part))
-                .unwrap_or(Parametrization::Disk);
-        }
-        if part.boundaries == 0 && mesh.is_closed() {
-            // Euler's characteristic V - E + F tells a ring (0) from a ball (2).
-            return if part.euler == 0 && simple {
-                Parametrization::Toroidal
-            } else {
-                Parametrization::Spherical(None)
-            };
-        }
-        let normals = oriented_face_normals(mesh);
-        // Single-valued along `direction`: nearly all the area faces one way.
-        // Single-valued along `direction`: the faces' shadows on the plane square to it barely
-        // overlap (what faces the other way is under 1% of the shadow), and the surface is not
-        // seen edge-on (the shadow is at least 1% of the area: an upright tube's is none, the
-        // spikiest terrain's a few percent).
-        let area: f64 = normals.iter().map(|n| n.length()).sum();
-        let single_valued = |direction: DVec3| {
-            let (mut up, mut down) = (0.0, 0.0);
-            for n in &normals {
-                let along = n.dot(direction);
-                if along > 0.0 {
-                    up += along;
-                } else {
-                    down -= along;
-                }
-            }
-            up.min(down) <= 0.01 * (up + down) && up + down >= 0.01 * area
-        };
-        if simple && part.boundaries == 1 && part.genus() == Some(0) {
-            // A disk: a projection where it is measured to fold nothing (exact and fast),
-            // else the disk's own map.
-            let triangles = TriangleMesh::new(mesh, &part.faces);
-            return [Parametrization::Planar(None), Parametrization::BestFitPlane]
-                .into_iter()
-                .find(|&p| measured_folds(mesh, &triangles, p) == 0)
-                .unwrap_or(Parametrization::Disk);
-        }
-        if simple && part.boundaries == 2 && part.genus() == Some(0) {
-            // An annulus: the projection around the found axis where it folds nothing, else
-            // the annulus's own map.
-            let triangles = TriangleMesh::new(mesh, &part.faces);
-            return if measured_folds(mesh, &triangles, Parametrization::Cylindrical(None)) == 0 {
-                Parametrization::Cylindrical(None)
-            } else {
-                Parametrization::CylinderMap
-            };
-        }
-        if single_valued(DVec3::Z) {
-            Parametrization::Planar(None)
-        } else if single_valued(principal_frame(&mesh.positions).axes.2) {
-            Parametrization::BestFitPlane
-        } else {
-            Parametrization::Cylindrical(None)
+        choose(mesh).parametrization()
+    }
+
+    /// [`Parametrization::auto`], refused where its choice is known to fold the mesh with
+    /// nothing better to offer (a closed surface of genus 1 the toroidal projection folds):
+    /// what "auto" means to [`MeshLines::new`](crate::MeshLines::new) and to JS `lines()`.
+    pub(crate) fn auto_checked(mesh: &PolygonMesh) -> Result<Parametrization, Error> {
+        match choose(mesh) {
+            Choice::Fits(p) => Ok(p),
+            Choice::Folds {
+                parametrization,
+                found,
+                folded,
+                triangles,
+            } => Err(Error::InvalidArgument {
+                argument: "parametrization",
+                message: format!(
+                    "\"auto\" found no map for this mesh: it is {found} that the {name} \
+                     projection folds ({folded} of {triangles} triangles), and no map from the \
+                     mesh itself covers genus 1 yet; ask for \"{name}\" to take the folded \
+                     projection (its quality reports the folds), or split the mesh into \
+                     disks or annuli",
+                    name = parametrization.name(),
+                ),
+            }),
         }
     }
 
     /// Parameters for every vertex of `mesh`. Fails when the data has no extent the method
     /// needs (all vertices on one point or line, a vertex at the sphere's centre or on the
     /// cylinder's axis), when `TexCoords` is asked of a mesh without them, or for a zero axis.
+    ///
+    /// But for `TexCoords`, vertices at equal positions (within [`PolygonMesh`]'s weld
+    /// tolerance, 1e-9 of the bounding box's diagonal) are one vertex: an atlas's copies along
+    /// its seams get equal parameters, its charts are parametrized as the surface they cut
+    /// (the maps computed from the mesh see the welded topology: an atlas of a cube is a
+    /// closed surface of genus 0), and the projections' centroids and axes count each
+    /// position once.
     pub fn apply(&self, mesh: &PolygonMesh) -> Result<VertexParameters, Error> {
         mesh.validate()?;
-        let points = &mesh.positions;
-        if points.is_empty() {
+        if mesh.positions.is_empty() {
             return Err(Error::InvalidMesh("no vertices to parametrize".into()));
         }
+        // The texture coordinates are per vertex: copies keep their own.
+        let welded = match self {
+            Parametrization::TexCoords => None,
+            _ => mesh.welded(),
+        };
+        match welded {
+            None => self.apply_welded(mesh, 0),
+            Some(welded) => {
+                let p = self.apply_welded(&welded.mesh, welded.merged())?;
+                Ok(VertexParameters {
+                    uv: welded.pull_back(&p.uv),
+                    topology: p.topology,
+                })
+            }
+        }
+    }
+
+    /// [`Parametrization::apply`] on a mesh without copies of a vertex (`merged` of them were
+    /// welded away, for messages).
+    fn apply_welded(&self, mesh: &PolygonMesh, merged: usize) -> Result<VertexParameters, Error> {
+        let points = &mesh.positions;
         let plane = |uv| {
             Ok(VertexParameters {
                 uv,
@@ -270,9 +240,9 @@ impl Parametrization {
                 Ok(VertexParameters { uv, topology: Topology::Sphere })
             }
             Parametrization::Toroidal => toroidal(mesh),
-            Parametrization::Disk => embedded(mesh, self, Topology::Plane),
-            Parametrization::SphereMap => embedded(mesh, self, Topology::Sphere),
-            Parametrization::CylinderMap => embedded(mesh, self, Topology::Cylinder),
+            Parametrization::Disk => embedded(mesh, self, Topology::Plane, merged),
+            Parametrization::SphereMap => embedded(mesh, self, Topology::Sphere, merged),
+            Parametrization::CylinderMap => embedded(mesh, self, Topology::Cylinder, merged),
             Parametrization::TexCoords => match &mesh.texcoords {
                 Some(t) => plane(t.clone()),
                 None => Err(Error::InvalidMesh(
@@ -281,6 +251,167 @@ impl Parametrization {
                 )),
             },
         }
+    }
+}
+
+/// What [`Parametrization::auto`] found.
+enum Choice {
+    /// A parametrization that fits the mesh.
+    Fits(Parametrization),
+    /// The parametrization of the mesh's class, measured to fold it, with no map from the
+    /// mesh itself to offer instead.
+    Folds {
+        parametrization: Parametrization,
+        /// What the mesh is, for the message.
+        found: String,
+        folded: usize,
+        triangles: usize,
+    },
+}
+
+impl Choice {
+    fn parametrization(&self) -> Parametrization {
+        match *self {
+            Choice::Fits(p) | Choice::Folds { parametrization: p, .. } => p,
+        }
+    }
+}
+
+/// [`Parametrization::auto`]'s choice: the texture coordinates when they are one chart that
+/// folds nothing, else by the shape of the mesh with its copies of a vertex welded.
+fn choose(mesh: &PolygonMesh) -> Choice {
+    // A mesh whose public fields were set to something invalid: whatever `apply` refuses.
+    if mesh.validate().is_err() {
+        return Choice::Fits(Parametrization::Planar(None));
+    }
+    if mesh.texcoords.is_some() && (mesh.face_count() == 0 || one_flat_chart(mesh)) {
+        return Choice::Fits(Parametrization::TexCoords);
+    }
+    let welded = mesh.welded();
+    let shape = welded.as_ref().map_or(mesh, |w| &w.mesh);
+    let chosen = by_shape(shape);
+    if chosen != Parametrization::Toroidal {
+        return Choice::Fits(chosen);
+    }
+    // Toroidal goes to any closed, simple part of genus 1; the projection fits a ring (the
+    // paper's Fig. 6) and folds a knotted tube, for which there is no map of its own yet.
+    let faces: Vec<u32> = (0..shape.face_count() as u32).collect();
+    let triangles = TriangleMesh::new(shape, &faces);
+    let folded = measured_folds(shape, &triangles, chosen);
+    if folded == 0 {
+        return Choice::Fits(chosen);
+    }
+    let merged = welded.as_ref().map_or(0, |w| w.merged());
+    Choice::Folds {
+        parametrization: chosen,
+        found: format!(
+            "{}{}",
+            MeshTopology::of(shape).describe(),
+            if merged > 0 {
+                format!(", with its {merged} copies of vertices at equal positions welded,")
+            } else {
+                String::new()
+            }
+        ),
+        folded: folded.min(triangles.triangles.len()),
+        triangles: triangles.triangles.len(),
+    }
+}
+
+/// Whether a mesh's texture coordinates are one chart that folds nothing: one manifold,
+/// consistently oriented part with no triangle flat or turned over in texture space. An
+/// atlas (several charts, so several parts once its seams are cut) or coordinates that wrap
+/// around a closed surface are not.
+fn one_flat_chart(mesh: &PolygonMesh) -> bool {
+    let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
+    MeshTopology::of(mesh).is_simple()
+        && measured_folds(mesh, &TriangleMesh::new(mesh, &faces), Parametrization::TexCoords) == 0
+}
+
+/// The choice by shape, for a mesh without copies of a vertex.
+fn by_shape(mesh: &PolygonMesh) -> Parametrization {
+    if mesh.face_count() == 0 {
+        return Parametrization::Planar(None);
+    }
+    let topology = MeshTopology::of(mesh);
+    let simple = topology.is_simple();
+    let part = &topology.components[0];
+    if simple && part.boundaries == 0 && part.genus() == Some(0) {
+        // A centre every ray from which meets the surface once makes the projection exact
+        // enough and fast; other closed objects need a map of their own.
+        let center = principal_frame(&mesh.positions).centroid;
+        return if check_star_shaped(mesh, center).is_ok() {
+            Parametrization::Spherical(None)
+        } else {
+            Parametrization::SphereMap
+        };
+    }
+    if topology.components.len() > 1 && found_class(part).is_some() {
+        // Several parts: a projection that is measured to fold nothing over all of them
+        // (terrain with islands; tubes around one axis when the largest is an annulus),
+        // else the map of the largest part's kind, which refuses the mesh with what was
+        // found and how to take one part.
+        let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
+        let all = TriangleMesh::new(mesh, &faces);
+        let around = found_class(part) == Some(Parametrization::CylinderMap);
+        return [Parametrization::Planar(None), Parametrization::BestFitPlane]
+            .into_iter()
+            .chain(around.then_some(Parametrization::Cylindrical(None)))
+            .find(|&p| measured_folds(mesh, &all, p) == 0)
+            .or_else(|| found_class(part))
+            .unwrap_or(Parametrization::Disk);
+    }
+    if part.boundaries == 0 && mesh.is_closed() {
+        // Euler's characteristic V - E + F tells a ring (0) from a ball (2).
+        return if part.euler == 0 && simple {
+            Parametrization::Toroidal
+        } else {
+            Parametrization::Spherical(None)
+        };
+    }
+    let normals = oriented_face_normals(mesh);
+    // Single-valued along `direction`: the faces' shadows on the plane square to it barely
+    // overlap (what faces the other way is under 1% of the shadow), and the surface is not
+    // seen edge-on (the shadow is at least 1% of the area: an upright tube's is none, the
+    // spikiest terrain's a few percent).
+    let area: f64 = normals.iter().map(|n| n.length()).sum();
+    let single_valued = |direction: DVec3| {
+        let (mut up, mut down) = (0.0, 0.0);
+        for n in &normals {
+            let along = n.dot(direction);
+            if along > 0.0 {
+                up += along;
+            } else {
+                down -= along;
+            }
+        }
+        up.min(down) <= 0.01 * (up + down) && up + down >= 0.01 * area
+    };
+    if simple && part.boundaries == 1 && part.genus() == Some(0) {
+        // A disk: a projection where it is measured to fold nothing (exact and fast),
+        // else the disk's own map.
+        let triangles = TriangleMesh::new(mesh, &part.faces);
+        return [Parametrization::Planar(None), Parametrization::BestFitPlane]
+            .into_iter()
+            .find(|&p| measured_folds(mesh, &triangles, p) == 0)
+            .unwrap_or(Parametrization::Disk);
+    }
+    if simple && part.boundaries == 2 && part.genus() == Some(0) {
+        // An annulus: the projection around the found axis where it folds nothing, else
+        // the annulus's own map.
+        let triangles = TriangleMesh::new(mesh, &part.faces);
+        return if measured_folds(mesh, &triangles, Parametrization::Cylindrical(None)) == 0 {
+            Parametrization::Cylindrical(None)
+        } else {
+            Parametrization::CylinderMap
+        };
+    }
+    if single_valued(DVec3::Z) {
+        Parametrization::Planar(None)
+    } else if single_valued(principal_frame(&mesh.positions).axes.2) {
+        Parametrization::BestFitPlane
+    } else {
+        Parametrization::Cylindrical(None)
     }
 }
 
@@ -360,11 +491,12 @@ fn found_class(part: &Component) -> Option<Parametrization> {
 
 /// The maps of [`crate::input::embedding`]: refused unless the mesh is one part of the
 /// topology the map needs (a disk, an annulus, or a closed genus-0 surface), with what was
-/// found.
+/// found (on `mesh`, from which `merged` copies of vertices were welded away).
 fn embedded(
     mesh: &PolygonMesh,
     method: &Parametrization,
     topology: Topology,
+    merged: usize,
 ) -> Result<VertexParameters, Error> {
     let found = MeshTopology::of(mesh);
     let part = found.components.first();
@@ -379,10 +511,15 @@ fn embedded(
         return Err(Error::InvalidArgument {
             argument: "parametrization",
             message: format!(
-                "{:?} needs {}; the mesh is {}{}",
+                "{:?} needs {}; the mesh is {}{}{}",
                 method.name(),
                 wanted.1,
                 found.describe(),
+                if merged > 0 {
+                    format!(" (with its {merged} copies of vertices at equal positions welded)")
+                } else {
+                    String::new()
+                },
                 if found.components.len() > 1 {
                     " (take one part: PolygonMesh::component, or component: \"largest\" or an index in JS)"
                 } else {

@@ -6,6 +6,33 @@ use crate::model::bounding_box::bounds3;
 use crate::model::lines::check_finite_at;
 use crate::model::Error;
 use glam::{DVec2, DVec3};
+use std::collections::HashMap;
+
+/// Vertices closer than this fraction of the bounding-box diagonal are one to
+/// [`PolygonMesh::welded`]: far below any mesh's detail, far above rounding.
+pub(crate) const WELD_TOLERANCE: f64 = 1e-9;
+
+/// A mesh with its vertices at one position made one ([`PolygonMesh::welded`]), and which
+/// vertex of it each vertex of the original became.
+pub(crate) struct Welded {
+    /// The welded mesh: the first of each group of vertices at one position, in their order,
+    /// the faces over them, no texture coordinates.
+    pub(crate) mesh: PolygonMesh,
+    /// The welded vertex of each original vertex.
+    pub(crate) vertex: Vec<u32>,
+}
+
+impl Welded {
+    /// Per original vertex, the value of its welded vertex: copies get equal values.
+    pub(crate) fn pull_back<T: Copy>(&self, values: &[T]) -> Vec<T> {
+        self.vertex.iter().map(|&v| values[v as usize]).collect()
+    }
+
+    /// How many vertices were merged into others.
+    pub(crate) fn merged(&self) -> usize {
+        self.vertex.len() - self.mesh.positions.len()
+    }
+}
 
 /// A polygon mesh: vertex positions, faces as vertex loops, and optional per-vertex texture
 /// coordinates.
@@ -162,6 +189,63 @@ impl PolygonMesh {
                 .as_ref()
                 .map(|t| kept.iter().map(|&v| t[v]).collect()),
         })
+    }
+
+    /// The mesh with vertices at equal positions (within [`WELD_TOLERANCE`] of the bounding
+    /// box's diagonal, Euclidean) made one: the copies a file makes along texture seams (or
+    /// for split normals) joined, so that its charts become the surface they cut. Each vertex
+    /// goes to the first earlier one within the tolerance (no chains). `None` when no two
+    /// vertices are that close. Faces may come out with a corner given twice (a sliver under
+    /// the tolerance); [`MeshTopology`] leaves those out.
+    pub(crate) fn welded(&self) -> Option<Welded> {
+        let (lo, hi) = self.bounding_box();
+        let tolerance = WELD_TOLERANCE * (hi - lo).length();
+        // A grid of cells as wide as the tolerance: a vertex within it of another is in one
+        // of the 27 cells around it. (All vertices on one point: one cell, and exact equality.)
+        let cell = if tolerance > 0.0 { tolerance } else { 1.0 };
+        let key = |p: DVec3| ((p - lo) / cell).floor().as_i64vec3().to_array();
+        let mut cells: HashMap<[i64; 3], Vec<u32>> = HashMap::with_capacity(self.positions.len());
+        let mut positions: Vec<DVec3> = Vec::new();
+        let mut vertex = Vec::with_capacity(self.positions.len());
+        for &p in &self.positions {
+            let [x, y, z] = key(p);
+            let mut found = None;
+            'search: for dx in -1..=1 {
+                for dy in -1..=1 {
+                    for dz in -1..=1 {
+                        let near = cells.get(&[x + dx, y + dy, z + dz]);
+                        let hit = near.into_iter().flatten().find(|&&w| {
+                            (positions[w as usize] - p).length() <= tolerance
+                        });
+                        if let Some(&w) = hit {
+                            found = Some(w);
+                            break 'search;
+                        }
+                    }
+                }
+            }
+            let w = found.unwrap_or_else(|| {
+                positions.push(p);
+                let w = positions.len() as u32 - 1;
+                cells.entry([x, y, z]).or_default().push(w);
+                w
+            });
+            vertex.push(w);
+        }
+        if positions.len() == self.positions.len() {
+            return None;
+        }
+        let mesh = PolygonMesh {
+            positions,
+            face_offsets: self.face_offsets.clone(),
+            face_vertices: self
+                .face_vertices
+                .iter()
+                .map(|&v| vertex[v as usize])
+                .collect(),
+            texcoords: None,
+        };
+        Some(Welded { mesh, vertex })
     }
 
     /// The number of faces.
