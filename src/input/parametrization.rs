@@ -39,7 +39,9 @@ pub enum Parametrization {
     /// 2 pi; on the torus. Assumes each half-plane from the axis cuts the surface in one loop
     /// around the core circle, as the paper's Fig. 6 does.
     Toroidal,
-    /// The mesh's texture coordinates as they are; on the plane.
+    /// The mesh's texture coordinates as they are; on the plane. The only parametrization
+    /// that keeps a file's copies of a vertex along its texture seams apart (the others weld
+    /// them: [`Parametrization::apply`]); auto takes it only for one chart that folds nothing.
     TexCoords,
     /// For a mesh with one boundary loop (a disk: a scan, a cap, a strip), whatever its
     /// shape: a map computed from the mesh itself (Tutte's embedding with the boundary on the
@@ -178,8 +180,8 @@ impl Parametrization {
         }
     }
 
-    /// [`Parametrization::apply`] on a mesh without copies of a vertex (`merged` of them were
-    /// welded away, for messages).
+    /// [`Parametrization::apply`] on a valid mesh with vertices, without copies of a vertex
+    /// but for `TexCoords` (`merged` of them were welded away, for messages).
     fn apply_welded(&self, mesh: &PolygonMesh, merged: usize) -> Result<VertexParameters, Error> {
         let points = &mesh.positions;
         let plane = |uv| {
@@ -272,7 +274,10 @@ enum Choice {
 impl Choice {
     fn parametrization(&self) -> Parametrization {
         match *self {
-            Choice::Fits(p) | Choice::Folds { parametrization: p, .. } => p,
+            Choice::Fits(p)
+            | Choice::Folds {
+                parametrization: p, ..
+            } => p,
         }
     }
 }
@@ -325,7 +330,11 @@ fn choose(mesh: &PolygonMesh) -> Choice {
 fn one_flat_chart(mesh: &PolygonMesh) -> bool {
     let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
     MeshTopology::of(mesh).is_simple()
-        && measured_folds(mesh, &TriangleMesh::new(mesh, &faces), Parametrization::TexCoords) == 0
+        && measured_folds(
+            mesh,
+            &TriangleMesh::new(mesh, &faces),
+            Parametrization::TexCoords,
+        ) == 0
 }
 
 /// The choice by shape, for a mesh without copies of a vertex.
@@ -467,8 +476,9 @@ pub fn cylinder_axis(mesh: &PolygonMesh) -> Axis {
 
 /// The triangles of `triangles` (faces of `mesh`) that `p` folds; all of them where `p` does
 /// not apply.
+/// `mesh` is valid and, but for `TexCoords`, already welded.
 fn measured_folds(mesh: &PolygonMesh, triangles: &TriangleMesh, p: Parametrization) -> usize {
-    p.apply(mesh).map_or(usize::MAX, |params| {
+    p.apply_welded(mesh, 0).map_or(usize::MAX, |params| {
         let local: Vec<DVec2> = triangles
             .mesh_vertex
             .iter()

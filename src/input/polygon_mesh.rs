@@ -7,10 +7,44 @@ use crate::model::lines::check_finite_at;
 use crate::model::Error;
 use glam::{DVec2, DVec3};
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 /// Vertices closer than this fraction of the bounding-box diagonal are one to
 /// [`PolygonMesh::welded`]: far below any mesh's detail, far above rounding.
 pub(crate) const WELD_TOLERANCE: f64 = 1e-9;
+
+/// A fast hash of the weld's cell indices (multiply and rotate, as FxHash does, high bits folded down): they are
+/// small integers from the mesh's own coordinates, with no adversary to guard against.
+#[derive(Default)]
+struct CellHasher(u64);
+
+impl Hasher for CellHasher {
+    fn finish(&self) -> u64 {
+        // The table takes the low bits, which a product leaves to the low bits of the input:
+        // fold the high ones down.
+        let h = self.0;
+        (h ^ (h >> 32)).wrapping_mul(0xff51_afd7_ed55_8ccd) ^ (h >> 29)
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        // Integer arrays arrive as their bytes: eight at a time.
+        let mut words = bytes.chunks_exact(8);
+        for word in &mut words {
+            self.write_u64(u64::from_le_bytes(word.try_into().unwrap_or_default()));
+        }
+        for &b in words.remainder() {
+            self.write_u64(u64::from(b));
+        }
+    }
+
+    fn write_i64(&mut self, i: i64) {
+        self.write_u64(i as u64);
+    }
+
+    fn write_u64(&mut self, i: u64) {
+        self.0 = (self.0.rotate_left(5) ^ i).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+}
 
 /// A mesh with its vertices at one position made one ([`PolygonMesh::welded`]), and which
 /// vertex of it each vertex of the original became.
@@ -200,34 +234,57 @@ impl PolygonMesh {
     pub(crate) fn welded(&self) -> Option<Welded> {
         let (lo, hi) = self.bounding_box();
         let tolerance = WELD_TOLERANCE * (hi - lo).length();
-        // A grid of cells as wide as the tolerance: a vertex within it of another is in one
-        // of the 27 cells around it. (All vertices on one point: one cell, and exact equality.)
-        let cell = if tolerance > 0.0 { tolerance } else { 1.0 };
-        let key = |p: DVec3| ((p - lo) / cell).floor().as_i64vec3().to_array();
-        let mut cells: HashMap<[i64; 3], Vec<u32>> = HashMap::with_capacity(self.positions.len());
+        // Cells 1024 tolerances wide: a vertex is compared with those in its own cell, and in
+        // the next one along an axis only where it is within the tolerance of that side. (All
+        // vertices on one point: one cell, and exact equality.)
+        let cell = if tolerance > 0.0 {
+            1024.0 * tolerance
+        } else {
+            1.0
+        };
+        // The last welded vertex of each cell, and before each welded vertex the cell's one
+        // before it.
+        let mut last: HashMap<u64, u32, BuildHasherDefault<CellHasher>> =
+            HashMap::with_capacity_and_hasher(self.positions.len(), Default::default());
+        let mut before: Vec<u32> = Vec::new();
         let mut positions: Vec<DVec3> = Vec::new();
         let mut vertex = Vec::with_capacity(self.positions.len());
         for &p in &self.positions {
-            let [x, y, z] = key(p);
+            let scaled = (p - lo) / cell;
+            let corner = scaled.floor();
+            let (near_low, near_high) = ((scaled - corner) * cell, (corner + 1.0 - scaled) * cell);
+            let span = |d: usize| {
+                let from = if near_low[d] <= tolerance { -1 } else { 0 };
+                let to = if near_high[d] <= tolerance { 1 } else { 0 };
+                from..=to
+            };
+            // A cell's three indices, each under 2^20 (the box is one diagonal wide, a cell
+            // 1024e-9 of it) but for one below 0 or above, in 21 bits each.
+            let home = corner.as_i64vec3().to_array();
+            let cell_key = |[x, y, z]: [i64; 3]| {
+                let bits = |i: i64| (i + 1) as u64 & 0x1f_ffff;
+                bits(x) | bits(y) << 21 | bits(z) << 42
+            };
             let mut found = None;
-            'search: for dx in -1..=1 {
-                for dy in -1..=1 {
-                    for dz in -1..=1 {
-                        let near = cells.get(&[x + dx, y + dy, z + dz]);
-                        let hit = near.into_iter().flatten().find(|&&w| {
-                            (positions[w as usize] - p).length() <= tolerance
-                        });
-                        if let Some(&w) = hit {
-                            found = Some(w);
-                            break 'search;
+            'search: for dx in span(0) {
+                for dy in span(1) {
+                    for dz in span(2) {
+                        let key = cell_key([home[0] + dx, home[1] + dy, home[2] + dz]);
+                        let mut w = last.get(&key).copied().unwrap_or(u32::MAX);
+                        while w != u32::MAX {
+                            if (positions[w as usize] - p).length() <= tolerance {
+                                found = Some(w);
+                                break 'search;
+                            }
+                            w = before[w as usize];
                         }
                     }
                 }
             }
             let w = found.unwrap_or_else(|| {
+                let w = positions.len() as u32;
                 positions.push(p);
-                let w = positions.len() as u32 - 1;
-                cells.entry([x, y, z]).or_default().push(w);
+                before.push(last.insert(cell_key(home), w).unwrap_or(u32::MAX));
                 w
             });
             vertex.push(w);
@@ -270,5 +327,45 @@ impl PolygonMesh {
     /// Corners of the axis-aligned bounding box of the vertices.
     pub fn bounding_box(&self) -> (DVec3, DVec3) {
         bounds3(self.positions.iter().copied())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn triangles(positions: Vec<DVec3>) -> PolygonMesh {
+        let n = positions.len() as u32 / 3;
+        let offsets = (0..=n).map(|f| 3 * f).collect();
+        PolygonMesh::new(positions, offsets, (0..3 * n).collect(), None).unwrap()
+    }
+
+    tests! {
+        fn vertices_within_the_tolerance_weld_to_the_first_and_others_stay() {
+            // The box's diagonal is 3 (a 2 x 2 x 1 box), so the tolerance is 3e-9. A cell is 1024
+            // of those: 3.072e-6 wide, so x = 3.072e-6 is a cell's edge, straddled below.
+            let edge = 1024.0 * 3e-9;
+            let p = |x: f64, y: f64, z: f64| DVec3::new(x, y, z);
+            let mesh = triangles(vec![
+                p(edge - 1e-9, 0.0, 0.0),
+                p(2.0, 0.0, 0.0),
+                p(0.0, 2.0, 1.0),
+                p(edge + 1e-9, 0.0, 0.0), // 2e-9 from the first, across the cell's edge: welded
+                p(2.0, 0.0, 0.0),         // equal: welded
+                p(0.0, 2.0, 1.0 - 1e-8),  // 1e-8 from the third: kept
+            ]);
+            let welded = mesh.welded().unwrap();
+            assert_eq!(welded.vertex, [0, 1, 2, 0, 1, 3]);
+            assert_eq!(welded.merged(), 2);
+            assert_eq!(welded.mesh.face_vertices, [0, 1, 2, 0, 1, 3]);
+            assert_eq!(welded.pull_back(&[10, 11, 12, 13]), [10, 11, 12, 10, 11, 13]);
+            assert!(welded.mesh.welded().is_none(), "welding twice changes nothing");
+            // Nothing within the tolerance: no welded mesh.
+            let apart = triangles(vec![p(0.0, 0.0, 0.0), p(1.0, 0.0, 0.0), p(0.0, 1.0, 0.0)]);
+            assert!(apart.welded().is_none());
+            // All vertices on one point: one vertex.
+            let point = triangles(vec![p(1.0, 1.0, 1.0); 3]);
+            assert_eq!(point.welded().unwrap().vertex, [0, 0, 0]);
+        }
     }
 }
