@@ -302,6 +302,17 @@ tests! {
         assert_eq!(Parametrization::auto(&mesh).name(), "planar");
     }
 
+    fn a_closed_genus_2_surface_is_refused_by_auto_with_what_was_found() {
+        let mesh = two_hole_slab(4);
+        let found = mesh.topology();
+        assert!(found.is_simple(), "{}", found.describe());
+        assert_eq!((found.components[0].boundaries, found.components[0].genus()), (0, Some(2)));
+        let m = MeshLines::new(&mesh, EdgeSelection::All, None).unwrap_err().to_string();
+        for word in ["genus 2", "spherical", "genus 1 or more"] {
+            assert!(m.contains(word), "{m}");
+        }
+    }
+
     fn a_closed_genus_1_surface_the_toroidal_projection_folds_is_refused_by_auto() {
         let mesh = torus_knot_tube(N);
         // auto names the projection of the class, but MeshLines does not take it silently.

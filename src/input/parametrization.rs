@@ -124,7 +124,8 @@ impl Parametrization {
     }
 
     /// [`Parametrization::auto`], refused where its choice is known to fold the mesh with
-    /// nothing better to offer (a closed surface of genus 1 the toroidal projection folds):
+    /// nothing better to offer (a closed surface of genus 1 or more the toroidal or spherical
+    /// projection folds):
     /// what "auto" means to [`MeshLines::new`](crate::MeshLines::new) and to JS `lines()`.
     pub(crate) fn auto_checked(mesh: &PolygonMesh) -> Result<Parametrization, Error> {
         match choose(mesh) {
@@ -134,17 +135,30 @@ impl Parametrization {
                 found,
                 folded,
                 triangles,
-            } => Err(Error::InvalidArgument {
-                argument: "parametrization",
-                message: format!(
-                    "\"auto\" found no map for this mesh: it is {found} that the {name} \
-                     projection folds ({folded} of {triangles} triangles), and no map from the \
-                     mesh itself covers genus 1 yet; ask for \"{name}\" to take the folded \
-                     projection (its quality reports the folds), or split the mesh into \
-                     disks or annuli",
-                    name = parametrization.name(),
-                ),
-            }),
+            } => {
+                let name = parametrization.name();
+                // A projection `apply` refuses (a surface not star-shaped) folds everything.
+                let (folds, take) = if folded < triangles {
+                    (
+                        format!("folds ({folded} of {triangles} triangles)"),
+                        format!(
+                            "ask for \"{name}\" to take the folded projection (its quality \
+                             reports the folds), or "
+                        ),
+                    )
+                } else {
+                    ("does not fit".to_string(), String::new())
+                };
+                Err(Error::InvalidArgument {
+                    argument: "parametrization",
+                    message: format!(
+                        "\"auto\" found no map for this mesh: it is {found} that the {name} \
+                         projection {folds}, and no map from the mesh itself covers closed \
+                         surfaces of genus 1 or more yet; {take}split the mesh into disks or \
+                         annuli"
+                    ),
+                })
+            }
         }
     }
 
@@ -295,11 +309,21 @@ fn choose(mesh: &PolygonMesh) -> Choice {
     let welded = mesh.welded();
     let shape = welded.as_ref().map_or(mesh, |w| &w.mesh);
     let chosen = by_shape(shape);
-    if chosen != Parametrization::Toroidal {
+    // Closed surfaces of genus 1 and more have no map from the mesh itself yet: toroidal goes
+    // to a simple part of genus 1 (it fits a ring, the paper's Fig. 6, and folds a knotted
+    // tube), spherical to the others (it fits none: no ray from a centre meets a handle
+    // once). Where the projection folds the mesh, auto says so instead of tearing it.
+    let closed = MeshTopology::of(shape)
+        .components
+        .first()
+        .is_some_and(|part| part.boundaries == 0 && part.genus() != Some(0));
+    let projected = matches!(
+        chosen,
+        Parametrization::Toroidal | Parametrization::Spherical(None)
+    );
+    if !(closed && projected) {
         return Choice::Fits(chosen);
     }
-    // Toroidal goes to any closed, simple part of genus 1; the projection fits a ring (the
-    // paper's Fig. 6) and folds a knotted tube, for which there is no map of its own yet.
     let faces: Vec<u32> = (0..shape.face_count() as u32).collect();
     let triangles = TriangleMesh::new(shape, &faces);
     let folded = measured_folds(shape, &triangles, chosen);

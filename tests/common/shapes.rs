@@ -713,3 +713,60 @@ pub fn with_atlas() -> PolygonMesh {
     }
     tris.into_mesh(Some(texcoords))
 }
+
+/// Closed genus 2: a slab of 5 x 3 x 1 unit cubes with two square holes through it (the
+/// cubes at (1, 1) and (3, 1) left out), its boundary faces each cut into `k x k` squares,
+/// outward. No centre sees every face once, and no ring runs through both holes.
+pub fn two_hole_slab(k: usize) -> PolygonMesh {
+    let filled = |x: i32, y: i32, z: i32| {
+        (0..5).contains(&x) && (0..3).contains(&y) && z == 0 && !(y == 1 && (x == 1 || x == 3))
+    };
+    let mut index: HashMap<[i64; 3], u32> = HashMap::new();
+    let (mut positions, mut offsets, mut vertices) = (Vec::new(), vec![0u32], Vec::new());
+    let mut vertex = |p: DVec3| {
+        let key = (p * k as f64).round().as_i64vec3().to_array();
+        *index.entry(key).or_insert_with(|| {
+            positions.push(p);
+            positions.len() as u32 - 1
+        })
+    };
+    let axes = [DVec3::X, DVec3::Y, DVec3::Z];
+    for x in -1..6 {
+        for y in -1..4 {
+            for z in -1..2 {
+                if !filled(x, y, z) {
+                    continue;
+                }
+                let cell = DVec3::new(x as f64, y as f64, z as f64);
+                for (a, &normal) in axes.iter().enumerate() {
+                    for sign in [-1i32, 1] {
+                        let step = normal.as_ivec3() * sign;
+                        if filled(x + step.x, y + step.y, z + step.z) {
+                            continue;
+                        }
+                        // The face square to `normal` on the `sign` side, spanned by two
+                        // axes in the order that makes it counter-clockwise seen from outside.
+                        let (mut s, mut t) = (axes[(a + 1) % 3], axes[(a + 2) % 3]);
+                        if sign < 0 {
+                            std::mem::swap(&mut s, &mut t);
+                        }
+                        let base = cell + normal * f64::from(sign.max(0));
+                        for i in 0..k {
+                            for j in 0..k {
+                                let at = |di: usize, dj: usize| {
+                                    base + s * ((i + di) as f64 / k as f64) + t * ((j + dj) as f64 / k as f64)
+                                };
+                                for p in [at(0, 0), at(1, 0), at(1, 1), at(0, 1)] {
+                                    let v = vertex(p);
+                                    vertices.push(v);
+                                }
+                                offsets.push(vertices.len() as u32);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    PolygonMesh::new(positions, offsets, vertices, None).unwrap()
+}
