@@ -304,15 +304,10 @@ impl JsInputMesh {
             }
             None => &self.mesh,
         };
-        // "auto" with an axis or a centre: the hint goes to the projection auto picks.
         let (axis, center) = options.hints;
         let parametrization = match options.parametrization {
             Some(p) => p,
-            None => match Parametrization::auto_checked(mesh).map_err(js_error)? {
-                Parametrization::Cylindrical(None) => Parametrization::Cylindrical(axis),
-                Parametrization::Spherical(None) => Parametrization::Spherical(center),
-                other => other,
-            },
+            None => Parametrization::auto_hinted(mesh, axis, center).map_err(js_error)?,
         };
         let names = [
             ("degrees", "options.edges.minDihedral"),

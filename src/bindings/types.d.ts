@@ -72,9 +72,13 @@ export interface MeshLineOptions {
   edges?: "all" | { minDihedral: number } | { fraction: number; seed?: number };
   /** Default "auto": see InputMesh.autoParametrization. */
   parametrization?: "auto" | "planar" | "best-fit" | "cylindrical" | "spherical" | "toroidal" | "texcoords" | "disk" | "sphere-map" | "cylinder-map";
-  /** cylindrical (also when "auto" picks it): the axis (default: found from the face normals). */
+  /** cylindrical: the axis (default: found from the face normals). With "auto": the axis of
+   * the cylindrical projection when auto picks it, and taken instead of "disk" or
+   * "cylinder-map" when the projection about it folds nothing. */
   axis?: { origin: [number, number, number]; direction: [number, number, number] };
-  /** spherical (also when "auto" picks it): the centre (default: the vertices' centroid). */
+  /** spherical: the centre (default: the vertices' centroid). With "auto": the centre of the
+   * spherical projection when auto picks it, and taken instead of "sphere-map" when the
+   * projection from it folds nothing. */
   center?: [number, number, number];
   /** One part of a mesh of several: "largest" or an index into InputMesh.topology.components
    * (0 is the largest); vertexPositions and vertexUv are then that part's. */

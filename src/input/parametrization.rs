@@ -162,6 +162,32 @@ impl Parametrization {
         }
     }
 
+    /// [`Parametrization::auto_checked`] with the hints a caller gave: the axis goes to the
+    /// cylindrical projection and the centre to the spherical one when auto picks them; where
+    /// auto picks a map computed from the mesh, the projection about the given axis (for a
+    /// disk or an annulus) or centre (for a closed surface) is taken instead when it is
+    /// measured to fold nothing, being exact and fast there.
+    pub(crate) fn auto_hinted(
+        mesh: &PolygonMesh,
+        axis: Option<Axis>,
+        center: Option<DVec3>,
+    ) -> Result<Parametrization, Error> {
+        let chosen = Self::auto_checked(mesh)?;
+        let hinted = match chosen {
+            Parametrization::Cylindrical(None) => return Ok(Parametrization::Cylindrical(axis)),
+            Parametrization::Spherical(None) => return Ok(Parametrization::Spherical(center)),
+            Parametrization::Disk | Parametrization::CylinderMap => {
+                axis.map(|a| Parametrization::Cylindrical(Some(a)))
+            }
+            Parametrization::SphereMap => center.map(|c| Parametrization::Spherical(Some(c))),
+            _ => None,
+        };
+        let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
+        Ok(hinted
+            .filter(|&p| measured_folds(mesh, &TriangleMesh::new(mesh, &faces), p) == 0)
+            .unwrap_or(chosen))
+    }
+
     /// Parameters for every vertex of `mesh`. Fails when the data has no extent the method
     /// needs (all vertices on one point or line, a vertex at the sphere's centre or on the
     /// cylinder's axis), when `TexCoords` is asked of a mesh without them, or for a zero axis.
@@ -777,4 +803,34 @@ pub(crate) fn symmetric_eigen(m: DMat3) -> ([f64; 3], [DVec3; 3]) {
         [pairs[0].0, pairs[1].0, pairs[2].0],
         [pairs[0].1, pairs[1].1, pairs[2].1],
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Axis, Parametrization};
+    use crate::test_support::shapes::dumbbell;
+    use crate::test_support::{grid_mesh, Faces};
+    use glam::DVec3;
+
+    tests! {
+        fn auto_takes_the_projection_about_a_given_axis_where_it_folds_nothing() {
+            // 250 degrees of a tube around z: a disk no plane projection fits.
+            let tube = grid_mesh(40, 31, false, Faces::Triangles, |i, j| {
+                let angle = 250f64.to_radians() * i as f64 / 39.0;
+                DVec3::new(angle.cos(), angle.sin(), 0.1 * j as f64)
+            });
+            assert_eq!(Parametrization::auto(&tube), Parametrization::Disk);
+            let axis = Axis { origin: DVec3::ZERO, direction: DVec3::Z };
+            let hinted = Parametrization::auto_hinted(&tube, Some(axis), None).unwrap();
+            assert_eq!(hinted, Parametrization::Cylindrical(Some(axis)));
+            // An axis across the tube folds it: the disk's own map stays.
+            let across = Axis { origin: DVec3::ZERO, direction: DVec3::X };
+            let kept = Parametrization::auto_hinted(&tube, Some(across), None).unwrap();
+            assert_eq!(kept, Parametrization::Disk);
+            // No centre sees a bent dumbbell's every face once: its own map stays.
+            let mesh = dumbbell(800);
+            let kept = Parametrization::auto_hinted(&mesh, None, Some(DVec3::ZERO)).unwrap();
+            assert_eq!(kept, Parametrization::SphereMap);
+        }
+    }
 }
