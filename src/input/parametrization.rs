@@ -166,7 +166,9 @@ impl Parametrization {
     /// cylindrical projection and the centre to the spherical one when auto picks them; where
     /// auto picks a map computed from the mesh, the projection about the given axis (for a
     /// disk or an annulus) or centre (for a closed surface) is taken instead when it is
-    /// measured to fold nothing, being exact and fast there.
+    /// measured to fold nothing, being exact and fast there. The JS options' `axis` and
+    /// `center` come here; the Rust API takes a projection's hint by naming it.
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
     pub(crate) fn auto_hinted(
         mesh: &PolygonMesh,
         axis: Option<Axis>,
