@@ -39,7 +39,9 @@ pub enum Parametrization {
     /// 2 pi; on the torus. Assumes each half-plane from the axis cuts the surface in one loop
     /// around the core circle, as the paper's Fig. 6 does.
     Toroidal,
-    /// The mesh's texture coordinates as they are; on the plane.
+    /// The mesh's texture coordinates as they are; on the plane. The only parametrization
+    /// that keeps a file's copies of a vertex along its texture seams apart (the others weld
+    /// them: [`Parametrization::apply`]); auto takes it only for one chart that folds nothing.
     TexCoords,
     /// For a mesh with one boundary loop (a disk: a scan, a cap, a strip), whatever its
     /// shape: a map computed from the mesh itself (Tutte's embedding with the boundary on the
@@ -97,121 +99,133 @@ impl Parametrization {
     }
 
     /// The parametrization that fits a mesh, chosen by its topology first
-    /// ([`MeshTopology`]), in this order: the file's texture coordinates if it has them; for
-    /// one closed part of genus 0, spherical if it is star-shaped about its centroid (the
+    /// ([`MeshTopology`]), in this order: the file's texture coordinates if they are one chart
+    /// that folds nothing (the mesh one manifold, consistently oriented part, and no triangle
+    /// turned over or flat in texture space); otherwise the mesh's shape decides, with its
+    /// vertices at equal positions welded first (an atlas's copies along its seams, so that
+    /// its charts become the surface they cut; see [`Parametrization::apply`]): for one
+    /// closed part of genus 0, spherical if it is star-shaped about its centroid (the
     /// projection is then fold-free and fast), else [`Parametrization::SphereMap`]; toroidal
-    /// for a closed ring (Euler characteristic 0); planar (x, y) for a height field over the
-    /// xy plane (with the faces oriented alike, 99% of their shadow on the xy plane cast from
-    /// the same side, and that shadow at least 1% of their area); best-fit for one over a
-    /// tilted plane (the same along the best-fit plane's normal); [`Parametrization::Disk`]
-    /// for another mesh of one part with one boundary loop; for one part with two boundary
-    /// loops and genus 0 (an annulus), cylindrical if that projection is measured to fold
-    /// nothing, else [`Parametrization::CylinderMap`]; cylindrical otherwise. A mesh
-    /// without faces, or an invalid one (which [`Parametrization::apply`] refuses), gets
-    /// planar.
+    /// for a closed part of genus 1 (Euler characteristic 0), which [`MeshLines::new`] refuses
+    /// with a message when the projection is measured to fold it (no map from the mesh itself
+    /// covers genus 1 yet: a ring fits, a knotted tube does not); planar (x, y) for a height
+    /// field over the xy plane (with the faces oriented alike, 99% of their shadow on the xy
+    /// plane cast from the same side, and that shadow at least 1% of their area); best-fit
+    /// for one over a tilted plane (the same along the best-fit plane's normal);
+    /// [`Parametrization::Disk`] for another mesh of one part with one boundary loop; for one
+    /// part with two boundary loops and genus 0 (an annulus), cylindrical if that projection
+    /// is measured to fold nothing, else [`Parametrization::CylinderMap`]; cylindrical
+    /// otherwise. A mesh without faces gets its texture coordinates if it has them, else
+    /// planar; an invalid one (which [`Parametrization::apply`] refuses) gets planar.
+    ///
+    /// [`MeshLines::new`]: crate::MeshLines::new
     pub fn auto(mesh: &PolygonMesh) -> Parametrization {
-        // A mesh whose public fields were set to something invalid: whatever `apply` refuses.
-        if mesh.validate().is_err() {
-            return Parametrization::Planar(None);
-        }
-        if mesh.texcoords.is_some() {
-            return Parametrization::TexCoords;
-        }
-        if mesh.face_count() == 0 {
-            return Parametrization::Planar(None);
-        }
-        let topology = MeshTopology::of(mesh);
-        let simple = topology.is_simple();
-        let part = &topology.components[0];
-        if simple && part.boundaries == 0 && part.genus() == Some(0) {
-            // A centre every ray from which meets the surface once makes the projection exact
-            // enough and fast; other closed objects need a map of their own.
-            let center = principal_frame(&mesh.positions).centroid;
-            return if check_star_shaped(mesh, center).is_ok() {
-                Parametrization::Spherical(None)
-            } else {
-                Parametrization::SphereMap
-            };
-        }
-        if topology.components.len() > 1 && found_class(part).is_some() {
-            // Several parts: a projection that is measured to fold nothing over all of them
-            // (terrain with islands; tubes around one axis when the largest is an annulus),
-            // else the map of the largest part's kind, which refuses the mesh with what was
-            // found and how to take one part.
-            let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
-            let all = TriangleMesh::new(mesh, &faces);
-            let around = found_class(part) == Some(Parametrization::CylinderMap);
-            return [Parametrization::Planar(None), Parametrization::BestFitPlane]
-                .into_iter()
-                .chain(around.then_some(Parametrization::Cylindrical(None)))
-                .find(|&p| measured_folds(mesh, &all, p) == 0)
-                .or_else(|| found_class(part))
-                .unwrap_or(Parametrization::Disk);
-        }
-        if part.boundaries == 0 && mesh.is_closed() {
-            // Euler's characteristic V - E + F tells a ring (0) from a ball (2).
-            return if part.euler == 0 && simple {
-                Parametrization::Toroidal
-            } else {
-                Parametrization::Spherical(None)
-            };
-        }
-        let normals = oriented_face_normals(mesh);
-        // Single-valued along `direction`: nearly all the area faces one way.
-        // Single-valued along `direction`: the faces' shadows on the plane square to it barely
-        // overlap (what faces the other way is under 1% of the shadow), and the surface is not
-        // seen edge-on (the shadow is at least 1% of the area: an upright tube's is none, the
-        // spikiest terrain's a few percent).
-        let area: f64 = normals.iter().map(|n| n.length()).sum();
-        let single_valued = |direction: DVec3| {
-            let (mut up, mut down) = (0.0, 0.0);
-            for n in &normals {
-                let along = n.dot(direction);
-                if along > 0.0 {
-                    up += along;
+        choose(mesh).parametrization()
+    }
+
+    /// [`Parametrization::auto`], refused where its choice is known to fold the mesh with
+    /// nothing better to offer (a closed surface of genus 1 or more the toroidal or spherical
+    /// projection folds):
+    /// what "auto" means to [`MeshLines::new`](crate::MeshLines::new) and to JS `lines()`.
+    pub(crate) fn auto_checked(mesh: &PolygonMesh) -> Result<Parametrization, Error> {
+        match choose(mesh) {
+            Choice::Fits(p) => Ok(p),
+            Choice::Folds {
+                parametrization,
+                found,
+                folded,
+                triangles,
+            } => {
+                let name = parametrization.name();
+                // A projection `apply` refuses (a surface not star-shaped) folds everything.
+                let (folds, take) = if folded < triangles {
+                    (
+                        format!("folds ({folded} of {triangles} triangles)"),
+                        format!(
+                            "ask for \"{name}\" to take the folded projection (its quality \
+                             reports the folds), or "
+                        ),
+                    )
                 } else {
-                    down -= along;
-                }
+                    ("does not fit".to_string(), String::new())
+                };
+                Err(Error::InvalidArgument {
+                    argument: "parametrization",
+                    message: format!(
+                        "\"auto\" found no map for this mesh: it is {found} that the {name} \
+                         projection {folds}, and no map from the mesh itself covers closed \
+                         surfaces of genus 1 or more yet; {take}split the mesh into disks or \
+                         annuli"
+                    ),
+                })
             }
-            up.min(down) <= 0.01 * (up + down) && up + down >= 0.01 * area
+        }
+    }
+
+    /// [`Parametrization::auto_checked`] with the hints a caller gave: the axis goes to the
+    /// cylindrical projection and the centre to the spherical one when auto picks them; where
+    /// auto picks a map computed from the mesh, the projection about the given axis (for a
+    /// disk or an annulus) or centre (for a closed surface) is taken instead when it is
+    /// measured to fold nothing, being exact and fast there. The JS options' `axis` and
+    /// `center` come here; the Rust API takes a projection's hint by naming it.
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    pub(crate) fn auto_hinted(
+        mesh: &PolygonMesh,
+        axis: Option<Axis>,
+        center: Option<DVec3>,
+    ) -> Result<Parametrization, Error> {
+        let chosen = Self::auto_checked(mesh)?;
+        let hinted = match chosen {
+            Parametrization::Cylindrical(None) => return Ok(Parametrization::Cylindrical(axis)),
+            Parametrization::Spherical(None) => return Ok(Parametrization::Spherical(center)),
+            Parametrization::Disk | Parametrization::CylinderMap => {
+                axis.map(|a| Parametrization::Cylindrical(Some(a)))
+            }
+            Parametrization::SphereMap => center.map(|c| Parametrization::Spherical(Some(c))),
+            _ => None,
         };
-        if simple && part.boundaries == 1 && part.genus() == Some(0) {
-            // A disk: a projection where it is measured to fold nothing (exact and fast),
-            // else the disk's own map.
-            let triangles = TriangleMesh::new(mesh, &part.faces);
-            return [Parametrization::Planar(None), Parametrization::BestFitPlane]
-                .into_iter()
-                .find(|&p| measured_folds(mesh, &triangles, p) == 0)
-                .unwrap_or(Parametrization::Disk);
-        }
-        if simple && part.boundaries == 2 && part.genus() == Some(0) {
-            // An annulus: the projection around the found axis where it folds nothing, else
-            // the annulus's own map.
-            let triangles = TriangleMesh::new(mesh, &part.faces);
-            return if measured_folds(mesh, &triangles, Parametrization::Cylindrical(None)) == 0 {
-                Parametrization::Cylindrical(None)
-            } else {
-                Parametrization::CylinderMap
-            };
-        }
-        if single_valued(DVec3::Z) {
-            Parametrization::Planar(None)
-        } else if single_valued(principal_frame(&mesh.positions).axes.2) {
-            Parametrization::BestFitPlane
-        } else {
-            Parametrization::Cylindrical(None)
-        }
+        let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
+        Ok(hinted
+            .filter(|&p| measured_folds(mesh, &TriangleMesh::new(mesh, &faces), p) == 0)
+            .unwrap_or(chosen))
     }
 
     /// Parameters for every vertex of `mesh`. Fails when the data has no extent the method
     /// needs (all vertices on one point or line, a vertex at the sphere's centre or on the
     /// cylinder's axis), when `TexCoords` is asked of a mesh without them, or for a zero axis.
+    ///
+    /// But for `TexCoords`, vertices at equal positions (within [`PolygonMesh`]'s weld
+    /// tolerance, 1e-9 of the bounding box's diagonal) are one vertex: an atlas's copies along
+    /// its seams get equal parameters, its charts are parametrized as the surface they cut
+    /// (the maps computed from the mesh see the welded topology: an atlas of a cube is a
+    /// closed surface of genus 0), and the projections' centroids and axes count each
+    /// position once.
     pub fn apply(&self, mesh: &PolygonMesh) -> Result<VertexParameters, Error> {
         mesh.validate()?;
-        let points = &mesh.positions;
-        if points.is_empty() {
+        if mesh.positions.is_empty() {
             return Err(Error::InvalidMesh("no vertices to parametrize".into()));
         }
+        // The texture coordinates are per vertex: copies keep their own.
+        let welded = match self {
+            Parametrization::TexCoords => None,
+            _ => mesh.welded(),
+        };
+        match welded {
+            None => self.apply_welded(mesh, 0),
+            Some(welded) => {
+                let p = self.apply_welded(&welded.mesh, welded.merged())?;
+                Ok(VertexParameters {
+                    uv: welded.pull_back(&p.uv),
+                    topology: p.topology,
+                })
+            }
+        }
+    }
+
+    /// [`Parametrization::apply`] on a valid mesh with vertices, without copies of a vertex
+    /// but for `TexCoords` (`merged` of them were welded away, for messages).
+    fn apply_welded(&self, mesh: &PolygonMesh, merged: usize) -> Result<VertexParameters, Error> {
+        let points = &mesh.positions;
         let plane = |uv| {
             Ok(VertexParameters {
                 uv,
@@ -270,9 +284,9 @@ impl Parametrization {
                 Ok(VertexParameters { uv, topology: Topology::Sphere })
             }
             Parametrization::Toroidal => toroidal(mesh),
-            Parametrization::Disk => embedded(mesh, self, Topology::Plane),
-            Parametrization::SphereMap => embedded(mesh, self, Topology::Sphere),
-            Parametrization::CylinderMap => embedded(mesh, self, Topology::Cylinder),
+            Parametrization::Disk => embedded(mesh, self, Topology::Plane, merged),
+            Parametrization::SphereMap => embedded(mesh, self, Topology::Sphere, merged),
+            Parametrization::CylinderMap => embedded(mesh, self, Topology::Cylinder, merged),
             Parametrization::TexCoords => match &mesh.texcoords {
                 Some(t) => plane(t.clone()),
                 None => Err(Error::InvalidMesh(
@@ -281,6 +295,184 @@ impl Parametrization {
                 )),
             },
         }
+    }
+}
+
+/// What [`Parametrization::auto`] found.
+enum Choice {
+    /// A parametrization that fits the mesh.
+    Fits(Parametrization),
+    /// The parametrization of the mesh's class, measured to fold it, with no map from the
+    /// mesh itself to offer instead.
+    Folds {
+        parametrization: Parametrization,
+        /// What the mesh is, for the message.
+        found: String,
+        folded: usize,
+        triangles: usize,
+    },
+}
+
+impl Choice {
+    fn parametrization(&self) -> Parametrization {
+        match *self {
+            Choice::Fits(p)
+            | Choice::Folds {
+                parametrization: p, ..
+            } => p,
+        }
+    }
+}
+
+/// [`Parametrization::auto`]'s choice: the texture coordinates when they are one chart that
+/// folds nothing, else by the shape of the mesh with its copies of a vertex welded.
+fn choose(mesh: &PolygonMesh) -> Choice {
+    // A mesh whose public fields were set to something invalid: whatever `apply` refuses.
+    if mesh.validate().is_err() {
+        return Choice::Fits(Parametrization::Planar(None));
+    }
+    if mesh.texcoords.is_some() && (mesh.face_count() == 0 || one_flat_chart(mesh)) {
+        return Choice::Fits(Parametrization::TexCoords);
+    }
+    let welded = mesh.welded();
+    let shape = welded.as_ref().map_or(mesh, |w| &w.mesh);
+    let chosen = by_shape(shape);
+    // Closed surfaces of genus 1 and more have no map from the mesh itself yet: toroidal goes
+    // to a simple part of genus 1 (it fits a ring, the paper's Fig. 6, and folds a knotted
+    // tube), spherical to the others (it fits none: no ray from a centre meets a handle
+    // once). Where the projection folds the mesh, auto says so instead of tearing it.
+    let closed = MeshTopology::of(shape)
+        .components
+        .first()
+        .is_some_and(|part| part.boundaries == 0 && part.genus() != Some(0));
+    let projected = matches!(
+        chosen,
+        Parametrization::Toroidal | Parametrization::Spherical(None)
+    );
+    if !(closed && projected) {
+        return Choice::Fits(chosen);
+    }
+    let faces: Vec<u32> = (0..shape.face_count() as u32).collect();
+    let triangles = TriangleMesh::new(shape, &faces);
+    let folded = measured_folds(shape, &triangles, chosen);
+    if folded == 0 {
+        return Choice::Fits(chosen);
+    }
+    let merged = welded.as_ref().map_or(0, |w| w.merged());
+    Choice::Folds {
+        parametrization: chosen,
+        found: format!(
+            "{}{}",
+            MeshTopology::of(shape).describe(),
+            if merged > 0 {
+                format!(", with its {merged} copies of vertices at equal positions welded,")
+            } else {
+                String::new()
+            }
+        ),
+        folded: folded.min(triangles.triangles.len()),
+        triangles: triangles.triangles.len(),
+    }
+}
+
+/// Whether a mesh's texture coordinates are one chart that folds nothing: one manifold,
+/// consistently oriented part with no triangle flat or turned over in texture space. An
+/// atlas (several charts, so several parts once its seams are cut) or coordinates that wrap
+/// around a closed surface are not.
+fn one_flat_chart(mesh: &PolygonMesh) -> bool {
+    let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
+    MeshTopology::of(mesh).is_simple()
+        && measured_folds(
+            mesh,
+            &TriangleMesh::new(mesh, &faces),
+            Parametrization::TexCoords,
+        ) == 0
+}
+
+/// The choice by shape, for a mesh without copies of a vertex.
+fn by_shape(mesh: &PolygonMesh) -> Parametrization {
+    if mesh.face_count() == 0 {
+        return Parametrization::Planar(None);
+    }
+    let topology = MeshTopology::of(mesh);
+    let simple = topology.is_simple();
+    let part = &topology.components[0];
+    if simple && part.boundaries == 0 && part.genus() == Some(0) {
+        // A centre every ray from which meets the surface once makes the projection exact
+        // enough and fast; other closed objects need a map of their own.
+        let center = principal_frame(&mesh.positions).centroid;
+        return if check_star_shaped(mesh, center).is_ok() {
+            Parametrization::Spherical(None)
+        } else {
+            Parametrization::SphereMap
+        };
+    }
+    if topology.components.len() > 1 && found_class(part).is_some() {
+        // Several parts: a projection that is measured to fold nothing over all of them
+        // (terrain with islands; tubes around one axis when the largest is an annulus),
+        // else the map of the largest part's kind, which refuses the mesh with what was
+        // found and how to take one part.
+        let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
+        let all = TriangleMesh::new(mesh, &faces);
+        let around = found_class(part) == Some(Parametrization::CylinderMap);
+        return [Parametrization::Planar(None), Parametrization::BestFitPlane]
+            .into_iter()
+            .chain(around.then_some(Parametrization::Cylindrical(None)))
+            .find(|&p| measured_folds(mesh, &all, p) == 0)
+            .or_else(|| found_class(part))
+            .unwrap_or(Parametrization::Disk);
+    }
+    if part.boundaries == 0 && mesh.is_closed() {
+        // Euler's characteristic V - E + F tells a ring (0) from a ball (2).
+        return if part.euler == 0 && simple {
+            Parametrization::Toroidal
+        } else {
+            Parametrization::Spherical(None)
+        };
+    }
+    let normals = oriented_face_normals(mesh);
+    // Single-valued along `direction`: the faces' shadows on the plane square to it barely
+    // overlap (what faces the other way is under 1% of the shadow), and the surface is not
+    // seen edge-on (the shadow is at least 1% of the area: an upright tube's is none, the
+    // spikiest terrain's a few percent).
+    let area: f64 = normals.iter().map(|n| n.length()).sum();
+    let single_valued = |direction: DVec3| {
+        let (mut up, mut down) = (0.0, 0.0);
+        for n in &normals {
+            let along = n.dot(direction);
+            if along > 0.0 {
+                up += along;
+            } else {
+                down -= along;
+            }
+        }
+        up.min(down) <= 0.01 * (up + down) && up + down >= 0.01 * area
+    };
+    if simple && part.boundaries == 1 && part.genus() == Some(0) {
+        // A disk: a projection where it is measured to fold nothing (exact and fast),
+        // else the disk's own map.
+        let triangles = TriangleMesh::new(mesh, &part.faces);
+        return [Parametrization::Planar(None), Parametrization::BestFitPlane]
+            .into_iter()
+            .find(|&p| measured_folds(mesh, &triangles, p) == 0)
+            .unwrap_or(Parametrization::Disk);
+    }
+    if simple && part.boundaries == 2 && part.genus() == Some(0) {
+        // An annulus: the projection around the found axis where it folds nothing, else
+        // the annulus's own map.
+        let triangles = TriangleMesh::new(mesh, &part.faces);
+        return if measured_folds(mesh, &triangles, Parametrization::Cylindrical(None)) == 0 {
+            Parametrization::Cylindrical(None)
+        } else {
+            Parametrization::CylinderMap
+        };
+    }
+    if single_valued(DVec3::Z) {
+        Parametrization::Planar(None)
+    } else if single_valued(principal_frame(&mesh.positions).axes.2) {
+        Parametrization::BestFitPlane
+    } else {
+        Parametrization::Cylindrical(None)
     }
 }
 
@@ -336,8 +528,9 @@ pub fn cylinder_axis(mesh: &PolygonMesh) -> Axis {
 
 /// The triangles of `triangles` (faces of `mesh`) that `p` folds; all of them where `p` does
 /// not apply.
+/// `mesh` is valid and, but for `TexCoords`, already welded.
 fn measured_folds(mesh: &PolygonMesh, triangles: &TriangleMesh, p: Parametrization) -> usize {
-    p.apply(mesh).map_or(usize::MAX, |params| {
+    p.apply_welded(mesh, 0).map_or(usize::MAX, |params| {
         let local: Vec<DVec2> = triangles
             .mesh_vertex
             .iter()
@@ -360,11 +553,12 @@ fn found_class(part: &Component) -> Option<Parametrization> {
 
 /// The maps of [`crate::input::embedding`]: refused unless the mesh is one part of the
 /// topology the map needs (a disk, an annulus, or a closed genus-0 surface), with what was
-/// found.
+/// found (on `mesh`, from which `merged` copies of vertices were welded away).
 fn embedded(
     mesh: &PolygonMesh,
     method: &Parametrization,
     topology: Topology,
+    merged: usize,
 ) -> Result<VertexParameters, Error> {
     let found = MeshTopology::of(mesh);
     let part = found.components.first();
@@ -379,10 +573,15 @@ fn embedded(
         return Err(Error::InvalidArgument {
             argument: "parametrization",
             message: format!(
-                "{:?} needs {}; the mesh is {}{}",
+                "{:?} needs {}; the mesh is {}{}{}",
                 method.name(),
                 wanted.1,
                 found.describe(),
+                if merged > 0 {
+                    format!(" (with its {merged} copies of vertices at equal positions welded)")
+                } else {
+                    String::new()
+                },
                 if found.components.len() > 1 {
                     " (take one part: PolygonMesh::component, or component: \"largest\" or an index in JS)"
                 } else {
@@ -606,4 +805,34 @@ pub(crate) fn symmetric_eigen(m: DMat3) -> ([f64; 3], [DVec3; 3]) {
         [pairs[0].0, pairs[1].0, pairs[2].0],
         [pairs[0].1, pairs[1].1, pairs[2].1],
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Axis, Parametrization};
+    use crate::test_support::shapes::dumbbell;
+    use crate::test_support::{grid_mesh, Faces};
+    use glam::DVec3;
+
+    tests! {
+        fn auto_takes_the_projection_about_a_given_axis_where_it_folds_nothing() {
+            // 250 degrees of a tube around z: a disk no plane projection fits.
+            let tube = grid_mesh(40, 31, false, Faces::Triangles, |i, j| {
+                let angle = 250f64.to_radians() * i as f64 / 39.0;
+                DVec3::new(angle.cos(), angle.sin(), 0.1 * j as f64)
+            });
+            assert_eq!(Parametrization::auto(&tube), Parametrization::Disk);
+            let axis = Axis { origin: DVec3::ZERO, direction: DVec3::Z };
+            let hinted = Parametrization::auto_hinted(&tube, Some(axis), None).unwrap();
+            assert_eq!(hinted, Parametrization::Cylindrical(Some(axis)));
+            // An axis across the tube folds it: the disk's own map stays.
+            let across = Axis { origin: DVec3::ZERO, direction: DVec3::X };
+            let kept = Parametrization::auto_hinted(&tube, Some(across), None).unwrap();
+            assert_eq!(kept, Parametrization::Disk);
+            // No centre sees a bent dumbbell's every face once: its own map stays.
+            let mesh = dumbbell(800);
+            let kept = Parametrization::auto_hinted(&mesh, None, Some(DVec3::ZERO)).unwrap();
+            assert_eq!(kept, Parametrization::SphereMap);
+        }
+    }
 }
