@@ -81,6 +81,7 @@ tests! {
 
     fn closed_meshes_map_to_the_sphere_with_no_fold_areas_kept_and_a_close_fit() {
         check_maps([
+            ("eared body", eared_body(N), Parametrization::SphereMap),
             ("dumbbell", dumbbell(N), Parametrization::SphereMap),
             ("concave blob", concave_blob(N), Parametrization::SphereMap),
             ("noisy sphere", noisy_sphere(N, 5), Parametrization::SphereMap),
@@ -225,8 +226,11 @@ tests! {
         assert_eq!((found.components.len(), found.degenerate_faces), (1, 1), "{}", found.describe());
         let fit = MeshLines::new(&welded, EdgeSelection::All, Some(Parametrization::Disk)).unwrap();
         assert_eq!(fit.quality.folded_faces, 0);
-        // Ears many times longer than wide: refused with a message, never a torn surface.
-        match MeshLines::new(&eared_body(N), EdgeSelection::All, Some(Parametrization::SphereMap)) {
+        // Ears many times longer than wide, finely meshed (the map's start squeezes them below
+        // what float64 resolves): refused with a message, never a torn surface. Natively
+        // only: 30,000 vertices.
+        #[cfg(not(target_arch = "wasm32"))]
+        match MeshLines::new(&eared_body(30_000), EdgeSelection::All, Some(Parametrization::SphereMap)) {
             Ok(fit) => assert_eq!(fit.quality.folded_faces, 0),
             Err(e) => assert!(e.to_string().contains("folded"), "{e}"),
         }

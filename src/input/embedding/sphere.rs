@@ -6,9 +6,14 @@ use super::TriangleMesh;
 use crate::model::{sphere_uv, Error};
 use glam::{DVec2, DVec3};
 
-/// Sweeps of the area relaxation at most: its moves are local, so it polishes what the
-/// reweighted embeddings (global moves) leave, at about 11 ms a sweep for 30,000 vertices.
-const MAX_SWEEPS: usize = 200;
+/// Vertex moves the area relaxation makes at most, over all its sweeps: its moves are local,
+/// so it polishes what the reweighted embeddings (global moves) leave, and needs more sweeps
+/// the finer the mesh is; this bounds its time (about 11 ms a sweep for 30,000 vertices
+/// natively, 200 sweeps).
+const MOVES: usize = 6_000_000;
+
+/// Sweeps at least and at most, whatever the mesh's size.
+const SWEEPS: (usize, usize) = (200, 2000);
 
 /// Parameters on the sphere (longitude, latitude as [`sphere_uv`] gives them) for every
 /// vertex of `mesh`, a closed surface of genus 0. No triangle is folded: the start is a Tutte
@@ -213,7 +218,7 @@ fn relax(mesh: &TriangleMesh, mut points: Vec<DVec3>) -> Vec<DVec3> {
     };
     let mut previous = f64::INFINITY;
     let mut stalls = 0;
-    for _ in 0..MAX_SWEEPS {
+    for _ in 0..(MOVES / points.len().max(1)).clamp(SWEEPS.0, SWEEPS.1) {
         let total: f64 = volumes(mesh, &points).iter().sum();
         let term = |vol: f64, s: f64| -> (f64, f64) {
             if vol > 0.0 {
