@@ -204,67 +204,75 @@ fn relax(mesh: &TriangleMesh, mut points: Vec<DVec3>) -> Vec<DVec3> {
     let areas = mesh.areas();
     let total_area: f64 = areas.iter().sum();
     let share: Vec<f64> = areas.iter().map(|a| a / total_area).collect();
-    let mut around: Vec<Vec<u32>> = vec![Vec::new(); points.len()];
-    for (t, tri) in mesh.triangles.iter().enumerate() {
+    // Each vertex's triangles as the other two corners, in order, and the triangle's share:
+    // vertex v's are `ring[starts[v]..starts[v + 1]]`.
+    let mut starts = vec![0usize; points.len() + 1];
+    for tri in &mesh.triangles {
         for &v in tri {
-            around[v as usize].push(t as u32);
+            starts[v as usize + 1] += 1;
         }
     }
-    // Each triangle seen from vertex v: the other two corners, in order.
-    let others = |t: u32, v: u32| {
-        let tri = mesh.triangles[t as usize];
-        let k = tri.iter().position(|&x| x == v).unwrap_or(0);
-        (tri[(k + 1) % 3], tri[(k + 2) % 3])
+    for v in 0..points.len() {
+        starts[v + 1] += starts[v];
+    }
+    let mut ring = vec![(0u32, 0u32, 0.0); starts[points.len()]];
+    let mut filled = starts.clone();
+    for (tri, &s) in mesh.triangles.iter().zip(&share) {
+        for k in 0..3 {
+            let v = tri[k] as usize;
+            ring[filled[v]] = (tri[(k + 1) % 3], tri[(k + 2) % 3], s);
+            filled[v] += 1;
+        }
+    }
+    let term = |vol: f64, s: f64| -> (f64, f64) {
+        if vol > 0.0 {
+            (s * s / vol, -s * s / (vol * vol))
+        } else {
+            (f64::INFINITY, 0.0)
+        }
     };
     let mut previous = f64::INFINITY;
     let mut stalls = 0;
+    let mut total: f64 = volumes(mesh, &points).iter().sum();
     for _ in 0..(MOVES / points.len().max(1)).clamp(SWEEPS.0, SWEEPS.1) {
-        let total: f64 = volumes(mesh, &points).iter().sum();
-        let term = |vol: f64, s: f64| -> (f64, f64) {
-            if vol > 0.0 {
-                (s * s / vol, -s * s / (vol * vol))
-            } else {
-                (f64::INFINITY, 0.0)
-            }
-        };
-        for v in 0..points.len() as u32 {
+        for v in 0..points.len() {
+            let around = &ring[starts[v]..starts[v + 1]];
             let local = |x: DVec3, points: &[DVec3]| {
                 let mut e = 0.0;
-                for &t in &around[v as usize] {
-                    let (j, k) = others(t, v);
+                for &(j, k, s) in around {
                     let vol = volume(x, points[j as usize], points[k as usize]) / total;
-                    e += term(vol, share[t as usize]).0;
+                    e += term(vol, s).0;
                 }
                 e
             };
-            let x = points[v as usize];
-            let mut gradient = DVec3::ZERO;
+            let x = points[v];
+            let (mut gradient, mut here) = (DVec3::ZERO, 0.0);
             let mut reach = f64::INFINITY;
-            for &t in &around[v as usize] {
-                let (j, k) = others(t, v);
+            for &(j, k, s) in around {
                 let (pj, pk) = (points[j as usize], points[k as usize]);
-                let vol = volume(x, pj, pk) / total;
-                gradient += term(vol, share[t as usize]).1 * pj.cross(pk) / total;
+                let (e, de) = term(volume(x, pj, pk) / total, s);
+                here += e;
+                gradient += de * pj.cross(pk) / total;
                 reach = reach.min((pj - x).length()).min((pk - x).length());
             }
             let tangent = gradient - gradient.dot(x) * x;
             let length = tangent.length();
-            let here = local(x, &points);
             if length > 0.0 && here.is_finite() {
                 let mut step = 0.25 * reach / length;
                 for _ in 0..6 {
                     let moved = (x - step * tangent).normalize();
-                    let there = local(moved, &points);
-                    if there < here {
-                        points[v as usize] = moved;
+                    if local(moved, &points) < here {
+                        points[v] = moved;
                         break;
                     }
                     step *= 0.5;
                 }
             }
         }
+        let swept = volumes(mesh, &points);
+        total = swept.iter().sum();
         // Stop once three sweeps in a row gain almost nothing.
-        let now = Spread::of(&volumes(mesh, &points), &share).energy;
+        let now = Spread::of(&swept, &share).energy;
         stalls = if now > previous * (1.0 - 1e-4) {
             stalls + 1
         } else {
