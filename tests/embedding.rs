@@ -226,6 +226,16 @@ tests! {
         assert_eq!((found.components.len(), found.degenerate_faces), (1, 1), "{}", found.describe());
         let fit = MeshLines::new(&welded, EdgeSelection::All, Some(Parametrization::Disk)).unwrap();
         assert_eq!(fit.quality.folded_faces, 0);
+        // A "closed" mesh with a crack (one face missing) is a disk: the sphere map is refused
+        // with what was found, and auto maps it as the disk it is, fold-free.
+        let mut cracked = noisy_sphere(N, 5);
+        cracked.face_offsets.pop();
+        let keep = *cracked.face_offsets.last().unwrap() as usize;
+        cracked.face_vertices.truncate(keep);
+        let m = message(&cracked, Parametrization::SphereMap);
+        assert!(m.contains("a disk (one boundary loop)"), "{m}");
+        let fit = auto(&cracked);
+        assert_eq!(fit.quality.folded_faces, 0, "{}: {:?}", fit.parametrization.name(), fit.quality);
         // Ears many times longer than wide, finely meshed (the map's start squeezes them below
         // what float64 resolves): refused with a message, never a torn surface. Natively
         // only: 30,000 vertices.
