@@ -142,6 +142,7 @@ fn classes() {
         ("atlas", with_atlas()),
         ("two parts", two_parts()),
     ];
+    let mut refused = Vec::new();
     println!("| mesh | vertices | map | map s | folded | area ratio | best RMS (sigma) |");
     println!("|---|---:|---|---:|---:|---|---|");
     for (name, mesh) in meshes {
@@ -151,7 +152,8 @@ fn classes() {
         let fit = match fit {
             Ok(fit) => fit,
             Err(e) => {
-                println!("| {name} | {} | refused: {e} | {seconds:.2} | | | |", mesh.positions.len());
+                println!("| {name} | {} | refused (below) | {seconds:.2} | | | |", mesh.positions.len());
+                refused.push(format!("{name}: {e}"));
                 continue;
             }
         };
@@ -178,5 +180,9 @@ fn classes() {
             best.0,
             best.1
         );
+    }
+    println!();
+    for message in refused {
+        println!("- {message}");
     }
 }
