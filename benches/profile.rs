@@ -152,7 +152,10 @@ fn classes() {
         let fit = match fit {
             Ok(fit) => fit,
             Err(e) => {
-                println!("| {name} | {} | refused (below) | {seconds:.2} | | | |", mesh.positions.len());
+                println!(
+                    "| {name} | {} | refused (below) | {seconds:.2} | | | |",
+                    mesh.positions.len()
+                );
                 refused.push(format!("{name}: {e}"));
                 continue;
             }

@@ -236,13 +236,15 @@ tests! {
         assert!(m.contains("a disk (one boundary loop)"), "{m}");
         let fit = auto(&cracked);
         assert_eq!(fit.quality.folded_faces, 0, "{}: {:?}", fit.parametrization.name(), fit.quality);
-        // Ears many times longer than wide, finely meshed (the map's start squeezes them below
-        // what float64 resolves): refused with a message, never a torn surface. Natively
-        // only: 30,000 vertices.
+        // Ears many times longer than wide, finely meshed: the start squeezes them by orders
+        // of magnitude, which the map does not undo. It folds nothing, and its quality says
+        // how squeezed it is, so that nobody takes one sigma for enough. Natively only:
+        // 30,000 vertices.
         #[cfg(not(target_arch = "wasm32"))]
-        match MeshLines::new(&eared_body(30_000), EdgeSelection::All, Some(Parametrization::SphereMap)) {
-            Ok(fit) => assert_eq!(fit.quality.folded_faces, 0),
-            Err(e) => assert!(e.to_string().contains("folded"), "{e}"),
+        {
+            let fit = MeshLines::new(&eared_body(30_000), EdgeSelection::All, Some(Parametrization::SphereMap)).unwrap();
+            assert_eq!(fit.quality.folded_faces, 0);
+            assert!(fit.quality.area_ratio[0] < 0.1, "{:?}", fit.quality);
         }
     }
 

@@ -45,8 +45,8 @@ impl MeshLines {
     /// by [`Parametrization::auto`] when `None`. Fails when the mesh has no edges (or the
     /// selection keeps none), when the parametrization does not fit the data, or when auto's
     /// choice is measured to fold the mesh with no map from the mesh itself to offer instead
-    /// (a closed surface of genus 1 the toroidal projection folds: the message says so, and
-    /// asking for [`Parametrization::Toroidal`] takes the folded projection).
+    /// (a closed surface of genus 1 or more that its projection folds: the message says so,
+    /// and asking for [`Parametrization::Toroidal`] takes the folded projection).
     pub fn new(
         mesh: &PolygonMesh,
         selection: EdgeSelection,

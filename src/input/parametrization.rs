@@ -106,9 +106,10 @@ impl Parametrization {
     /// its charts become the surface they cut; see [`Parametrization::apply`]): for one
     /// closed part of genus 0, spherical if it is star-shaped about its centroid (the
     /// projection is then fold-free and fast), else [`Parametrization::SphereMap`]; toroidal
-    /// for a closed part of genus 1 (Euler characteristic 0), which [`MeshLines::new`] refuses
-    /// with a message when the projection is measured to fold it (no map from the mesh itself
-    /// covers genus 1 yet: a ring fits, a knotted tube does not); planar (x, y) for a height
+    /// for a closed part of genus 1 (Euler characteristic 0) and spherical for one of higher
+    /// genus, which [`MeshLines::new`] refuses with a message when the projection is measured
+    /// to fold it or does not fit (no map from the mesh itself covers genus 1 or more yet: a
+    /// ring fits, a knotted tube does not); planar (x, y) for a height
     /// field over the xy plane (with the faces oriented alike, 99% of their shadow on the xy
     /// plane cast from the same side, and that shadow at least 1% of their area); best-fit
     /// for one over a tilted plane (the same along the best-fit plane's normal);
@@ -184,9 +185,12 @@ impl Parametrization {
             Parametrization::SphereMap => center.map(|c| Parametrization::Spherical(Some(c))),
             _ => None,
         };
-        let faces: Vec<u32> = (0..mesh.face_count() as u32).collect();
+        // Measured on the welded shape, as `apply` parametrizes it.
+        let welded = mesh.welded();
+        let shape = welded.as_ref().map_or(mesh, |w| &w.mesh);
+        let faces: Vec<u32> = (0..shape.face_count() as u32).collect();
         Ok(hinted
-            .filter(|&p| measured_folds(mesh, &TriangleMesh::new(mesh, &faces), p) == 0)
+            .filter(|&p| measured_folds(shape, &TriangleMesh::new(shape, &faces), p) == 0)
             .unwrap_or(chosen))
     }
 

@@ -13,8 +13,9 @@ use std::hash::{BuildHasherDefault, Hasher};
 /// [`PolygonMesh::welded`]: far below any mesh's detail, far above rounding.
 pub(crate) const WELD_TOLERANCE: f64 = 1e-9;
 
-/// A fast hash of the weld's cell indices (multiply and rotate, as FxHash does, high bits folded down): they are
-/// small integers from the mesh's own coordinates, with no adversary to guard against.
+/// A fast hash of the weld's cell indices (multiply and rotate, as FxHash does, high bits
+/// folded down): they are small integers from the mesh's own coordinates, with no adversary
+/// to guard against.
 #[derive(Default)]
 struct CellHasher(u64);
 
@@ -35,10 +36,6 @@ impl Hasher for CellHasher {
         for &b in words.remainder() {
             self.write_u64(u64::from(b));
         }
-    }
-
-    fn write_i64(&mut self, i: i64) {
-        self.write_u64(i as u64);
     }
 
     fn write_u64(&mut self, i: u64) {
@@ -226,14 +223,32 @@ impl PolygonMesh {
     }
 
     /// The mesh with vertices at equal positions (within [`WELD_TOLERANCE`] of the bounding
-    /// box's diagonal, Euclidean) made one: the copies a file makes along texture seams (or
-    /// for split normals) joined, so that its charts become the surface they cut. Each vertex
-    /// goes to the first earlier one within the tolerance (no chains). `None` when no two
+    /// box's diagonal, Euclidean, the box of the vertices faces use) made one: the copies a
+    /// file makes along texture seams (or for split normals) joined, so that its charts
+    /// become the surface they cut. Each vertex goes to an earlier kept one within the
+    /// tolerance (no chains). `None` when no two
     /// vertices are that close. Faces may come out with a corner given twice (a sliver under
     /// the tolerance); [`MeshTopology`] leaves those out.
     pub(crate) fn welded(&self) -> Option<Welded> {
-        let (lo, hi) = self.bounding_box();
-        let tolerance = WELD_TOLERANCE * (hi - lo).length();
+        // The box of the vertices faces use: a stray vertex far off must not widen the
+        // tolerance until it merges real ones.
+        let (lo, hi) = bounds3(
+            self.face_vertices
+                .iter()
+                .map(|&v| self.positions[v as usize]),
+        );
+        let extent = hi - lo;
+        let largest = extent.max_element();
+        if !largest.is_finite() {
+            return None;
+        }
+        // The diagonal without overflow for coordinates near f64::MAX.
+        let diagonal = if largest > 0.0 {
+            largest * (extent / largest).length()
+        } else {
+            0.0
+        };
+        let tolerance = WELD_TOLERANCE * diagonal;
         // Cells 1024 tolerances wide: a vertex is compared with those in its own cell, and in
         // the next one along an axis only where it is within the tolerance of that side. (All
         // vertices on one point: one cell, and exact equality.)

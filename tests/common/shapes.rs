@@ -754,7 +754,8 @@ pub fn two_hole_slab(k: usize) -> PolygonMesh {
                         for i in 0..k {
                             for j in 0..k {
                                 let at = |di: usize, dj: usize| {
-                                    base + s * ((i + di) as f64 / k as f64) + t * ((j + dj) as f64 / k as f64)
+                                    base + s * ((i + di) as f64 / k as f64)
+                                        + t * ((j + dj) as f64 / k as f64)
                                 };
                                 for p in [at(0, 0), at(1, 0), at(1, 1), at(0, 1)] {
                                     let v = vertex(p);

@@ -17,7 +17,8 @@ use core::cmp::Ordering;
 use glam::DVec2;
 use std::collections::BinaryHeap;
 
-/// Parameters on the cylinder (u in [0, 1), periodic; v in [0, 1]) for every vertex of
+/// Parameters on the cylinder (u in [0, 1), periodic; v in [0, 1], but for the tip of an
+/// ear, a triangle with two edges on a boundary loop, just outside) for every vertex of
 /// `mesh`, an annulus. The boundary loop holding the lowest-numbered boundary vertex goes to
 /// v = 0 (a rule of the numbering, not of the geometry: the map of a renumbered mesh may be
 /// the same one turned upside down), the other to v = 1, each spaced by its 3-D arc length
@@ -338,6 +339,30 @@ fn boundary_positions(
     };
     place(&mut fixed, bottom, cut[0], 0.0, 1.0);
     place(&mut fixed, top, cut[cut.len() - 1], 1.0, -1.0);
+    // An ear, a triangle with two edges on one loop, would lie flat on the loop's line: its
+    // tip goes outside the strip by half the ear's width, which keeps the boundary convex
+    // (so the embedding stays one-to-one) and the ear positive.
+    let mut triangles_at = vec![0u32; mesh.positions.len()];
+    for t in &mesh.triangles {
+        t.iter().for_each(|&v| triangles_at[v as usize] += 1);
+    }
+    for (ring, outward) in [(bottom, -1.0), (top, 1.0)] {
+        let at = |k: usize| ring[k % ring.len()];
+        // A loop vertex in one triangle is the tip of an ear between its loop neighbours.
+        let tips: Vec<(u32, u32, u32)> = (0..ring.len())
+            .filter(|&k| ring.len() > 3 && triangles_at[at(k + 1) as usize] == 1)
+            .map(|k| (at(k), at(k + 1), at(k + 2)))
+            .collect();
+        for (a, m, b) in tips {
+            let (Some([ua, _]), Some([ub, _]), Some([um, v])) =
+                (fixed[a as usize], fixed[b as usize], fixed[m as usize])
+            else {
+                continue;
+            };
+            let width = (ub - ua - (ub - ua).round()).abs();
+            fixed[m as usize] = Some([um, v + outward * 0.5 * width]);
+        }
+    }
     fixed
 }
 
@@ -371,6 +396,34 @@ mod tests {
     }
 
     tests! {
+        fn ears_on_both_loops_map_without_a_flat_triangle() {
+            // A tube with an ear (a triangle with two boundary edges) added on each open end.
+            let tube = grid_mesh(6, 12, true, Faces::Triangles, |i, j| {
+                let angle = core::f64::consts::TAU * i as f64 / 12.0;
+                DVec3::new(angle.cos(), angle.sin(), 0.3 * j as f64)
+            });
+            let mut mesh = all_faces(&tube);
+            for (ring, z) in [(0u32, -0.15), (5 * 12, 1.65)] {
+                let (r0, r1) = (ring, ring + 1);
+                let tip = mesh.positions.len() as u32;
+                let (a, b) = (mesh.positions[r0 as usize], mesh.positions[r1 as usize]);
+                mesh.positions.push(DVec3::new(0.5 * (a.x + b.x), 0.5 * (a.y + b.y), z));
+                mesh.mesh_vertex.push(tip);
+                // The ear uses the edge the other way round from the triangle already on it.
+                let forward = mesh.triangles.iter().any(|t| {
+                    (0..3).any(|k| (t[k], t[(k + 1) % 3]) == (r0, r1))
+                });
+                mesh.triangles.push(if forward { [r1, r0, tip] } else { [r0, r1, tip] });
+            }
+            assert_eq!(mesh.boundary_loops().len(), 2);
+            let uv = cylinder_map(&mesh).unwrap();
+            let areas = domain_areas(&mesh, &uv);
+            let flat = areas.iter().filter(|a| folded(**a)).count();
+            assert_eq!(flat, 0, "{flat} triangles flat or folded");
+            let n = mesh.positions.len();
+            assert!(uv[n - 2].y < 0.0 && uv[n - 1].y > 1.0, "the tips: {} and {}", uv[n - 2], uv[n - 1]);
+        }
+
         fn the_two_triangles_on_an_edge_agree_on_its_jump_and_only_the_cut_jumps() {
             let tube = grid_mesh(12, 20, true, Faces::Triangles, |i, j| {
                 let angle = core::f64::consts::TAU * i as f64 / 20.0;
@@ -391,8 +444,14 @@ mod tests {
                     }
                 }
                 // Around each cut vertex, the edges to the left side jump; the whole cut
-                // is crossed by at least one edge per vertex of it.
+                // is crossed by at least one edge per edge of it, and only edges from the
+                // cut jump.
                 assert!(crossing >= cut.len() - 1, "{name}: {crossing} edges cross the cut");
+                for e in &seen {
+                    if e.2 != 0 {
+                        assert!(cut.contains(&e.0) != cut.contains(&e.1), "{name}: {e:?} jumps");
+                    }
+                }
                 // Going once round any ring of triangles adds a period: the boundary's own
                 // jumps sum to one.
                 let ring = &loops[0];

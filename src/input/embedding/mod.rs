@@ -214,6 +214,10 @@ impl TriangleMesh {
                 }
             }
         }
+        if free == 0 {
+            // Every vertex on the boundary (a band one triangle wide): nothing to solve.
+            return Ok((0..n).map(|v| fixed[v].unwrap_or([0.0; D])).collect());
+        }
         let matrix = sparse::Cholesky::factor(free as usize, &entries, Some(pattern))?;
         let mut solution = vec![[0.0; D]; free as usize];
         for d in 0..D {

@@ -85,9 +85,15 @@ pub(crate) fn reweighted<T>(
         if best.as_ref().is_none_or(|(b, _)| spread.better_than(b)) {
             best_stretch = vertex_stretch(mesh, &domain, share);
             best_factor.clone_from(&factor);
-            let gain = best
-                .as_ref()
-                .map_or(1.0, |(b, _)| 1.0 - spread.energy / b.energy);
+            // Energies compare maps with the same folds (theirs sums the unfolded
+            // triangles): a round that unfolds some has gained, whatever its energy.
+            let gain = best.as_ref().map_or(1.0, |(b, _)| {
+                if spread.folds < b.folds {
+                    1.0
+                } else {
+                    1.0 - spread.energy / b.energy
+                }
+            });
             best = Some((spread, map));
             step = (1.5 * step).min(1.0);
             if gain < MIN_GAIN {

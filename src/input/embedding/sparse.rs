@@ -1,5 +1,5 @@
 //! Symmetric positive definite sparse systems, solved by a sparse Cholesky factorization
-//! (faer's supernodal `LL^T` with a fill-reducing ordering).
+//! (faer's `LL^T`, simplicial or supernodal as it judges, with a fill-reducing ordering).
 //!
 //! The systems here are graph Laplacians with fixed (Dirichlet) vertices: symmetric, positive
 //! definite, a few nonzeros per row. The maps solve many of them with one sparsity pattern
@@ -12,6 +12,7 @@
 use crate::model::Error;
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::linalg::LltError;
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{MatMut, Side};
 
@@ -42,7 +43,7 @@ impl Cholesky {
         };
         let mut lower = Vec::new();
         lower
-            .try_reserve_exact(entries.len() / 2 + n)
+            .try_reserve_exact(entries.iter().filter(|e| e.0 >= e.1).count())
             .map_err(|_| fail("stored (out of memory)"))?;
         lower.extend(
             entries
@@ -60,8 +61,12 @@ impl Cholesky {
         if let Some(p) = pattern {
             p.get_or_insert_with(|| Pattern(symbolic.clone()));
         }
-        let factor = Llt::try_new_with_symbolic(symbolic, matrix.as_ref(), Side::Lower)
-            .map_err(|_| fail("factored (it is not positive definite)"))?;
+        let factor = Llt::try_new_with_symbolic(symbolic, matrix.as_ref(), Side::Lower).map_err(
+            |e| match e {
+                LltError::Numeric(_) => fail("factored (it is not positive definite)"),
+                LltError::Generic(_) => fail("factored (out of memory)"),
+            },
+        )?;
         Ok(Cholesky { factor, n })
     }
 

@@ -8,7 +8,7 @@ use glam::{DVec2, DVec3};
 
 /// Vertex moves the area relaxation makes at most, over all its sweeps: its moves are local,
 /// so it polishes what the reweighted embeddings (global moves) leave, and needs more sweeps
-/// the finer the mesh is; this bounds its time (about 11 ms a sweep for 30,000 vertices
+/// the finer the mesh is; this bounds its time (about 9 ms a sweep for 30,000 vertices
 /// natively, 200 sweeps).
 const MOVES: usize = 6_000_000;
 
