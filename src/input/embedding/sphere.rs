@@ -22,7 +22,7 @@ const SWEEPS: (usize, usize) = (200, 2000);
 pub(crate) fn sphere_map(mesh: &TriangleMesh) -> Result<Vec<DVec2>, Error> {
     let share = shares(&mesh.areas());
     // The start nearest equal areas is relaxed; the others are squeezed where it is not.
-    let best = lifted_tutte(mesh)
+    let best = lifted_tutte(mesh, &share)
         .into_iter()
         .map(|points| (Spread::of(&volumes(mesh, &points), &share), points))
         .min_by(|a, b| {
@@ -30,7 +30,7 @@ pub(crate) fn sphere_map(mesh: &TriangleMesh) -> Result<Vec<DVec2>, Error> {
                 .partial_cmp(&(b.0.folds, b.0.energy))
                 .unwrap_or(core::cmp::Ordering::Equal)
         });
-    let points = best.map_or_else(Vec::new, |(_, points)| relax(mesh, points));
+    let points = best.map_or_else(Vec::new, |(_, points)| relax(mesh, &share, points));
     let folded = if points.is_empty() {
         mesh.triangles.len()
     } else {
@@ -55,9 +55,8 @@ pub(crate) fn sphere_map(mesh: &TriangleMesh) -> Result<Vec<DVec2>, Error> {
 /// triangle (Tutte, with the weights of [`TriangleMesh::edge_weights`]), lifted to the unit
 /// sphere and reweighted ([`reweighted`]) until its areas are spread as evenly as the rounds
 /// reach. Each is a Tutte embedding with positive weights, so none folds.
-fn lifted_tutte(mesh: &TriangleMesh) -> Vec<Vec<DVec3>> {
+fn lifted_tutte(mesh: &TriangleMesh, share: &[f64]) -> Vec<Vec<DVec3>> {
     let areas = mesh.areas();
-    let share = shares(&areas);
     // The largest triangle, with areas equal to rounding taken as equal (the first of them),
     // so that a rigid motion of the mesh does not change which; then the triangles farthest
     // from it and from both: a protrusion far from the hole is squeezed most, and which part
@@ -89,7 +88,7 @@ fn lifted_tutte(mesh: &TriangleMesh) -> Vec<Vec<DVec3>> {
     holes.dedup();
     holes
         .into_iter()
-        .map(|hole| embedded_from(mesh, hole, &share))
+        .map(|hole| embedded_from(mesh, hole, share))
         .filter(|(lift, _)| lift.folds == 0)
         .map(|(_, points)| points)
         .collect()
@@ -200,10 +199,7 @@ fn volume(a: DVec3, b: DVec3, c: DVec3) -> f64 {
 /// every triangle's share of the sphere equal to its share of the mesh's area, and which is
 /// infinite for a flat or reversed triangle: a move is kept only if it lowers the energy of
 /// the vertex's triangles, so none ever folds.
-fn relax(mesh: &TriangleMesh, mut points: Vec<DVec3>) -> Vec<DVec3> {
-    let areas = mesh.areas();
-    let total_area: f64 = areas.iter().sum();
-    let share: Vec<f64> = areas.iter().map(|a| a / total_area).collect();
+fn relax(mesh: &TriangleMesh, share: &[f64], mut points: Vec<DVec3>) -> Vec<DVec3> {
     // Each vertex's triangles as the other two corners, in order, and the triangle's share:
     // vertex v's are `ring[starts[v]..starts[v + 1]]`.
     let mut starts = vec![0usize; points.len() + 1];
@@ -217,7 +213,7 @@ fn relax(mesh: &TriangleMesh, mut points: Vec<DVec3>) -> Vec<DVec3> {
     }
     let mut ring = vec![(0u32, 0u32, 0.0); starts[points.len()]];
     let mut filled = starts.clone();
-    for (tri, &s) in mesh.triangles.iter().zip(&share) {
+    for (tri, &s) in mesh.triangles.iter().zip(share) {
         for k in 0..3 {
             let v = tri[k] as usize;
             ring[filled[v]] = (tri[(k + 1) % 3], tri[(k + 2) % 3], s);
@@ -272,7 +268,7 @@ fn relax(mesh: &TriangleMesh, mut points: Vec<DVec3>) -> Vec<DVec3> {
         let swept = volumes(mesh, &points);
         total = swept.iter().sum();
         // Stop once three sweeps in a row gain almost nothing.
-        let now = Spread::of(&swept, &share).energy;
+        let now = Spread::of(&swept, share).energy;
         stalls = if now > previous * (1.0 - 1e-4) {
             stalls + 1
         } else {
