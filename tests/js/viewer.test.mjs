@@ -938,6 +938,7 @@ test("an annulus opens on the cylinder with its own map", async (t) => {
     assert.ok(p5 > 0.5 && p95 < 2, `area ratio ${p5}-${p95}`);
     assert.equal(await page.textContent("#r-map-row dd"), `cylinder-map · 0 folded · area ratio ${p5.toFixed(2)}-${p95.toFixed(2)}`);
     assertSurface(await pixels(page), "tube.obj");
+    await page.screenshot({ path: join(top, "target", "viewer-annulus.png") });
     t.diagnostic(`tube.obj: "${await page.textContent("#r-map-row dd")}"`);
     assert.deepEqual(errors, []);
   } finally {
