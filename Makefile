@@ -60,6 +60,8 @@ wasm-test: tools browser
 	$(SIMD) cargo test --target $(TARGET) --target-dir target/simd
 	$(RELAXED) cargo test --target $(TARGET) --target-dir target/relaxed
 
+# wasm-bindgen's web target, with a function that replaces a stopped instance (guard.js).
+BINDGEN_FLAGS := --target web --experimental-reset-state-function
 # The npm package: wasm-bindgen's web target, package.json from pkg.json + Cargo.toml's version.
 MAKE_PACKAGE_JSON := const fs = require("fs"); \
   const version = /^version = "(.*)"/m.exec(fs.readFileSync("Cargo.toml", "utf8"))[1]; \
@@ -70,18 +72,18 @@ pkg: tools
 	$(SIMD) cargo build --release --target $(TARGET) --lib --target-dir target/simd
 	$(RELAXED) cargo build --release --target $(TARGET) --lib --target-dir target/relaxed
 	rm -rf pkg target/simd/bindgen target/relaxed/bindgen
-	wasm-bindgen --target web --out-dir pkg --out-name raglines_glue target/$(TARGET)/release/raglines.wasm
+	wasm-bindgen $(BINDGEN_FLAGS) --out-dir pkg --out-name raglines_glue target/$(TARGET)/release/raglines.wasm
 	mv pkg/raglines_glue_bg.wasm pkg/raglines_bg.wasm
 	@# The builds come from the same source, so they share one glue file.
 	for build in simd relaxed; do \
-	  wasm-bindgen --target web --out-dir target/$$build/bindgen --out-name raglines_glue \
+	  wasm-bindgen $(BINDGEN_FLAGS) --out-dir target/$$build/bindgen --out-name raglines_glue \
 	    target/$$build/$(TARGET)/release/raglines.wasm && \
 	  cmp pkg/raglines_glue.js target/$$build/bindgen/raglines_glue.js && \
 	  cp target/$$build/bindgen/raglines_glue_bg.wasm pkg/raglines_$${build}_bg.wasm || exit 1; \
 	done
 	rm -f pkg/raglines_glue_bg.wasm.d.ts
 	node -e '$(MAKE_PACKAGE_JSON)'
-	cp src/js/raglines.js src/js/raglines.d.ts src/js/workers.js src/js/workers.d.ts src/js/worker.js src/js/messages.js README.md pkg/
+	cp src/js/raglines.js src/js/raglines.d.ts src/js/guard.js src/js/workers.js src/js/workers.d.ts src/js/worker.js src/js/messages.js README.md pkg/
 
 js-test: pkg js-deps browser
 	node --test tests/js/

@@ -64,7 +64,8 @@ pub use input::polygon_mesh::PolygonMesh;
 pub use input::readers::{read_mesh, read_obj, read_off, read_ply, read_stl, MeshFormat};
 pub use model::{
     sphere_point, sphere_tangents, sphere_uv, Error, Line, LineArrays, LineGeometry, LineSet,
-    PlanarDomain, Sample, Smoothness, Topology, DEFAULT_STRETCH, SPHERE_RADIUS,
+    PlanarDomain, Sample, Smoothness, Topology, DEFAULT_STRETCH, MAX_COORDINATE, MAX_LINES,
+    MAX_PERIODIC_SIGMA, SPHERE_RADIUS,
 };
 
 /// Where the samples of a grid sit and how they are joined: the layout every grid of

@@ -70,10 +70,22 @@ struct Buffers {
 /// what SPEC.md's 1e-5 position tolerance can see.
 pub const DEFAULT_TOLERANCE: f64 = 1e-9;
 
+/// `smoothness` if it suits `lines`: see `Smoothness::checked_for`.
+fn checked(lines: &LineSet, smoothness: Smoothness) -> Result<Smoothness, Error> {
+    let (lo, hi) = bounds2(lines.lines().iter().flat_map(|l| [l.uv0, l.uv1]));
+    let topology = lines.topology();
+    // The sphere sums no images: only the cylinder and the torus have a bound.
+    let periodic = matches!(topology, Topology::Cylinder | Topology::Torus);
+    smoothness.checked_for((hi - lo).max_element(), periodic)
+}
+
 impl Surface {
-    /// Prepares the surface; fails only if `smoothness` is invalid.
+    /// Prepares the surface; fails only if `smoothness` is invalid or out of the range that
+    /// suits these lines: sigma from 1e-6 to 1e6 times the larger side of their parameters'
+    /// box (and at least 1e-15), at most [`MAX_PERIODIC_SIGMA`](crate::MAX_PERIODIC_SIGMA)
+    /// on a cylinder or torus, which also bounds stretch there.
     pub fn new(lines: LineSet, smoothness: Smoothness) -> Result<Self, Error> {
-        let smoothness = smoothness.validated()?;
+        let smoothness = checked(&lines, smoothness)?;
         let prepared = Evaluator::new(&lines, smoothness);
         Ok(Surface {
             lines,
@@ -125,7 +137,7 @@ impl Surface {
     /// Changes sigma and stretch. O(N); the lines are neither copied nor re-validated.
     /// On error nothing changes.
     pub fn set_smoothness(&mut self, smoothness: Smoothness) -> Result<(), Error> {
-        self.smoothness = smoothness.validated()?;
+        self.smoothness = checked(&self.lines, smoothness)?;
         self.prepared = Evaluator::new(&self.lines, self.smoothness);
         Ok(())
     }

@@ -6,7 +6,7 @@ use crate::input::depth_lines::{detect_depth_lines, DepthLineOptions, DepthMap};
 use crate::input::edges::{mesh_edges, EdgeSelection};
 use crate::input::embedding::mesh_coverage;
 use crate::input::gray_image::GrayImage;
-use crate::input::height_grid::HeightGrid;
+use crate::input::height_grid::{HeightGrid, MAX_GRID_VERTICES};
 use crate::input::mesh_lines::MeshLines;
 use crate::input::parametrization::{Axis, Parametrization};
 use crate::input::polygon_mesh::PolygonMesh;
@@ -154,7 +154,8 @@ impl JsInputMesh {
         #[wasm_bindgen(unchecked_param_type = "HeightGridOptions")] options: Option<JsValue>,
     ) -> Result<JsInputMesh, JsError> {
         let (dx, dy, z_scale) = grid_options(&options.unwrap_or_default(), true)?;
-        let image = GrayImage::from_png(&byte_array("png", &png)?).map_err(js_error)?;
+        let image = GrayImage::from_png_at_most(&byte_array("png", &png)?, MAX_GRID_VERTICES)
+            .map_err(js_error)?;
         let grid = HeightGrid::from_image(&image, dx, dy, z_scale)
             .map_err(|e| js_error_named(e, GRID_NAMES))?;
         Ok(JsInputMesh::new(grid.to_mesh(), "heights"))

@@ -122,6 +122,15 @@ pub fn relaxed_simd_build() -> bool {
     RELAXED_SIMD
 }
 
+/// The address of a local of this call: the same on every call while the shadow stack is
+/// intact. The package's guard compares it with the first one to tell an instance that a trap
+/// or an exception unwound (leaving the stack pointer moved) from a working one.
+#[wasm_bindgen(js_name = stackMark, skip_typescript)]
+pub fn stack_mark() -> u32 {
+    let mark = 0u8;
+    core::hint::black_box(&mark) as *const u8 as u32
+}
+
 /// Rows per culling tile. Grids split by rows at multiples of this give exactly the values of
 /// the whole grid (the tiles, and so the lines each one sums, are the same).
 #[wasm_bindgen(js_name = gridTileRows)]

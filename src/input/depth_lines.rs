@@ -56,7 +56,7 @@
 //! rather than the default 0.5 keeps each line's reach past its ends short (tests/depth.rs
 //! uses both).
 
-use crate::input::gray_image::GrayImage;
+use crate::input::gray_image::{GrayImage, MAX_PIXELS};
 use crate::model::error::check_positive;
 use crate::model::{Error, Line};
 use glam::{DVec2, DVec3};
@@ -98,6 +98,15 @@ impl DepthMap {
             argument: "width",
             message: format!("{width} x {height} pixels overflow the address space"),
         })?;
+        if expected > MAX_PIXELS {
+            return Err(Error::InvalidArgument {
+                argument: "width",
+                message: format!(
+                    "{width} x {height} pixels; depth maps of at most {MAX_PIXELS} pixels \
+                     (2048 x 2048) are read, so that their lines and surface fit in memory"
+                ),
+            });
+        }
         if depth.len() != expected {
             return Err(Error::InvalidArgument {
                 argument: "depth",

@@ -3,8 +3,10 @@
 use crate::model::Error;
 use std::io::Cursor;
 
-/// The most pixels [`GrayImage::from_png`] accepts: 2^26 (8192 x 8192), 512 MiB of samples.
-pub const MAX_PIXELS: usize = 1 << 26;
+/// The most pixels [`GrayImage::from_png`] accepts: 2^22 (2048 x 2048), 32 MiB of samples.
+/// It is also the largest depth map: the lines found in one and the surface over them must
+/// fit wasm32's 4 GiB beside it.
+pub const MAX_PIXELS: usize = 1 << 22;
 
 /// How many bytes of image data one byte of a PNG can hold at most: deflate's largest
 /// expansion is 1032:1 (258-byte copies in a few bits each). A header that declares more data
@@ -43,8 +45,14 @@ impl GrayImage {
     /// stopped), and headers that declare more pixels than [`MAX_PIXELS`] or more data than the
     /// file's size can hold. Never panics, and allocates no more than the file can justify.
     pub fn from_png(bytes: &[u8]) -> Result<GrayImage, Error> {
+        GrayImage::from_png_at_most(bytes, MAX_PIXELS)
+    }
+
+    /// [`GrayImage::from_png`] refusing, from the header and before decoding anything, images
+    /// of more than `max_pixels` (at most [`MAX_PIXELS`]): for a caller with a smaller limit.
+    pub fn from_png_at_most(bytes: &[u8], max_pixels: usize) -> Result<GrayImage, Error> {
         let mut cursor = Cursor::new(bytes);
-        let result = decode(&mut cursor, bytes.len());
+        let result = decode(&mut cursor, bytes.len(), max_pixels.min(MAX_PIXELS));
         result.map_err(|failure| {
             let at = cursor.position();
             match failure {
@@ -80,7 +88,11 @@ fn parse_error(position: String, message: String) -> Error {
     }
 }
 
-fn decode(cursor: &mut Cursor<&[u8]>, file_len: usize) -> Result<GrayImage, Failure> {
+fn decode(
+    cursor: &mut Cursor<&[u8]>,
+    file_len: usize,
+    max_pixels: usize,
+) -> Result<GrayImage, Failure> {
     // The declared size is checked from the header's bytes before the decoder sees it: on a
     // 32-bit target (wasm) the decoder's own buffer arithmetic would refuse a huge image first,
     // with a less telling message.
@@ -89,7 +101,7 @@ fn decode(cursor: &mut Cursor<&[u8]>, file_len: usize) -> Result<GrayImage, Fail
         let word = |at: usize| {
             u32::from_be_bytes([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]])
         };
-        check_pixels(word(16) as usize, word(20) as usize)?;
+        check_pixels(word(16) as usize, word(20) as usize, max_pixels)?;
     }
     let mut reader = png::Decoder::new(cursor).read_info()?;
     let info = reader.info();
@@ -108,7 +120,7 @@ fn decode(cursor: &mut Cursor<&[u8]>, file_len: usize) -> Result<GrayImage, Fail
             ))
         }
     };
-    check_pixels(width, height)?;
+    check_pixels(width, height, max_pixels)?;
     let pixels = width * height;
     let channels = if has_alpha { 2 } else { 1 };
     let row_bytes = (width * channels * bit_depth as usize).div_ceil(8);
@@ -156,11 +168,11 @@ fn decode(cursor: &mut Cursor<&[u8]>, file_len: usize) -> Result<GrayImage, Fail
 
 /// Where the header's fields sit in a PNG file: after the 8-byte signature and the IHDR
 /// chunk's length and type come width (byte 16), height, bit depth and colour type (byte 25).
-fn check_pixels(width: usize, height: usize) -> Result<(), Failure> {
-    if width.saturating_mul(height) > MAX_PIXELS {
+fn check_pixels(width: usize, height: usize, max_pixels: usize) -> Result<(), Failure> {
+    if width.saturating_mul(height) > max_pixels {
         return Err(Failure::Refused(
             SIZE_AT.into(),
-            format!("{width} x {height} pixels is more than the {MAX_PIXELS} this reader accepts"),
+            format!("{width} x {height} pixels is more than the {max_pixels} accepted here"),
         ));
     }
     Ok(())

@@ -1,9 +1,33 @@
-// The package's entry point: everything of the wasm-bindgen glue, plus an init() that picks
-// the fastest of the three builds the engine runs: relaxed SIMD (wasm simd128 with fused
-// multiply-adds), SIMD, or the baseline.
-import initGlue, { initSync as initSyncGlue, relaxedSimdBuild, simdBuild } from "./raglines_glue.js";
+// The package's entry point: the wasm-bindgen glue behind the checks of guard.js, plus an
+// init() that picks the fastest of the three builds the engine runs: relaxed SIMD (wasm
+// simd128 with fused multiply-adds), SIMD, or the baseline.
+import initGlue, * as glue from "./raglines_glue.js";
+import { boundary } from "./guard.js";
 
-export * from "./raglines_glue.js";
+let initialized = false;
+/** Where the shadow stack stands between calls in a working instance (see `stackMark`). */
+let stackMark;
+const guard = boundary({
+  ready: () => initialized,
+  restart: () => glue.__wbg_reset_state(),
+  alive: () => {
+    try {
+      return glue.stackMark() === stackMark;
+    } catch {
+      return false;
+    }
+  },
+});
+
+export const Surface = guard.guardClass(glue.Surface);
+export const HeightField = guard.guardClass(glue.HeightField);
+export const InputMesh = guard.guardClass(glue.InputMesh);
+export const depthLines = guard.guardFunction(glue.depthLines, "depthLines");
+export const gridIndices = guard.guardFunction(glue.gridIndices, "gridIndices");
+export const readDepthImage = guard.guardFunction(glue.readDepthImage, "readDepthImage");
+export const gridTileRows = guard.guardFunction(glue.gridTileRows, "gridTileRows");
+export const simdBuild = guard.guardFunction(glue.simdBuild, "simdBuild");
+export const relaxedSimdBuild = guard.guardFunction(glue.relaxedSimdBuild, "relaxedSimdBuild");
 
 // The smallest modules that use a v128 instruction (i8x16.popcnt), or a relaxed-SIMD one
 // (f32x4.relaxed_madd): each validates only where the engine runs it.
@@ -36,22 +60,50 @@ export let simd = false;
 export let relaxedSimd = false;
 
 function loaded(exports) {
-  simd = simdBuild();
-  relaxedSimd = relaxedSimdBuild();
+  initialized = true;
+  stackMark = glue.stackMark();
+  simd = glue.simdBuild();
+  relaxedSimd = glue.relaxedSimdBuild();
   return exports;
 }
 
 /**
  * Loads the wasm module. Without arguments it fetches `wasmUrl`; like wasm-bindgen's init it
  * also takes `{ module_or_path }` (a URL, a Response, bytes or a compiled WebAssembly.Module).
+ * Once loaded, a second call loads nothing; if the instance had stopped, it starts a fresh one.
  */
 export default async function init(options) {
+  if (initialized) return healthy();
   return loaded(await initGlue(options ?? { module_or_path: wasmUrl }));
 }
 
 /** Loads the wasm module synchronously from `{ module }` (bytes or a WebAssembly.Module). */
 export function initSync(options) {
-  return loaded(initSyncGlue(options));
+  if (initialized) return healthy();
+  return loaded(glue.initSync(options));
+}
+
+function healthy() {
+  if (!guard.alive()) guard.replace("init: the instance had stopped");
+  return glue.initSync(); // the running instance's exports; nothing is loaded again
+}
+
+/**
+ * Replaces the wasm instance with a fresh one, with its initial memory: wasm memory never
+ * shrinks, so this is how the memory of a large grid is given back. Every Surface,
+ * HeightField and InputMesh made before is released and refuses further calls.
+ */
+export function restartModule() {
+  if (!initialized) throw new Error("restartModule: call init() first");
+  guard.replace("restartModule()");
+}
+
+/**
+ * The health of the wasm instance: how many times it was replaced (after an internal error
+ * stopped it, or by restartModule) and why the last time.
+ */
+export function moduleStatus() {
+  return { restarts: guard.state.restarts, lastRestart: guard.state.lastFailure };
 }
 
 /**

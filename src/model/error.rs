@@ -34,7 +34,8 @@ pub enum Error {
     },
     /// No lines at all (N = 0).
     NoLines,
-    /// A coordinate that is NaN or infinite.
+    /// A coordinate that is NaN, infinite, or larger in magnitude than
+    /// [`MAX_COORDINATE`](crate::MAX_COORDINATE).
     NotFinite {
         /// The argument, for example `"uv1"`.
         argument: &'static str,
@@ -126,11 +127,17 @@ impl fmt::Display for Error {
                 "{missing}: missing while {present} is given (give both parameter arrays, or neither for the planar parametrization)"
             ),
             Error::NoLines => write!(f, "p0: no lines given (N = 0); at least one line is needed"),
+            Error::NotFinite { argument, index, value } if value.is_finite() => write!(
+                f,
+                "{argument}[{index}]: coordinate is {}, beyond the +-1e30 this engine takes \
+                 (its output is float32); scale the data down",
+                Number(*value)
+            ),
             Error::NotFinite { argument, index, value } => {
                 write!(f, "{argument}[{index}]: coordinate is {value}, must be a finite number")
             }
             Error::InvalidParameter { name, value, requirement } => {
-                write!(f, "{name}: must be {requirement}, got {value}")
+                write!(f, "{name}: must be {requirement}, got {}", Number(*value))
             }
             Error::UnknownTopology(name) => write!(
                 f,
@@ -173,6 +180,21 @@ pub(crate) fn check_positive(name: &'static str, value: f64) -> Result<f64, Erro
             value,
             requirement: "a finite number > 0",
         })
+    }
+}
+
+/// A number as a message shows it: in exponent form when very small or large (Rust's plain
+/// form writes 1e-160 with 160 digits).
+pub(crate) struct Number(pub(crate) f64);
+
+impl fmt::Display for Number {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        if x != 0.0 && x.is_finite() && !(1e-4..1e9).contains(&x.abs()) {
+            write!(f, "{x:e}")
+        } else {
+            write!(f, "{x}")
+        }
     }
 }
 

@@ -104,6 +104,7 @@ impl LineArrays<'_> {
     /// x and y through `domain`, or through the lines' bounding box when `domain` is `None`
     /// (SPEC.md's eqs. 20-25).
     pub fn to_lines(&self, domain: Option<PlanarDomain>) -> Result<Vec<Line>, Error> {
+        check_line_count(self.p0.len() / 3)?;
         let p0 = points3("p0", self.p0, None)?;
         let p1 = points3("p1", self.p1, Some(("p0", p0.len())))?;
         if p0.is_empty() {
@@ -145,14 +146,35 @@ impl LineArrays<'_> {
     }
 }
 
-/// Checks that every value is finite; `offset` is the index of `values[0]` in the flat array
-/// the error names.
+/// The most lines a surface takes: 2^22 (4,194,304). A surface keeps about 400 bytes a line
+/// (the lines, their per-line quantities and what the evaluators prepare), so this many take
+/// 1.7 GB of wasm32's 4 GiB and leave room for the arrays they came in and the grids.
+pub const MAX_LINES: usize = 1 << 22;
+
+fn check_line_count(n: usize) -> Result<(), Error> {
+    if n > MAX_LINES {
+        return Err(Error::InvalidArgument {
+            argument: "p0",
+            message: format!(
+                "{n} lines; at most {MAX_LINES} are taken (about 400 bytes each in memory)"
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// The largest coordinate magnitude (1e30) lines and meshes may have: the output is float32
+/// (largest 3.4e38), and the sums and derivatives behind it need the headroom.
+pub const MAX_COORDINATE: f64 = 1e30;
+
+/// Checks that every value is finite and within [`MAX_COORDINATE`]; `offset` is the index of
+/// `values[0]` in the flat array the error names.
 pub(crate) fn check_finite_at(
     argument: &'static str,
     values: &[f64],
     offset: usize,
 ) -> Result<(), Error> {
-    match values.iter().position(|v| !v.is_finite()) {
+    match values.iter().position(|v| !(v.abs() <= MAX_COORDINATE)) {
         Some(i) => Err(Error::NotFinite {
             argument,
             index: offset + i,
@@ -239,6 +261,7 @@ impl LineSet {
         if lines.is_empty() {
             return Err(Error::NoLines);
         }
+        check_line_count(lines.len())?;
         for (i, line) in lines.iter().enumerate() {
             check_finite_at("p0", &line.p0.to_array(), 3 * i)?;
             check_finite_at("p1", &line.p1.to_array(), 3 * i)?;

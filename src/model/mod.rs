@@ -13,9 +13,9 @@ pub(crate) mod sphere_chart;
 pub(crate) mod topology;
 
 pub use error::Error;
-pub use lines::{Line, LineArrays, LineGeometry, LineSet};
+pub use lines::{Line, LineArrays, LineGeometry, LineSet, MAX_COORDINATE, MAX_LINES};
 pub use planar_domain::PlanarDomain;
 pub use sample::Sample;
-pub use smoothness::{Smoothness, DEFAULT_STRETCH};
+pub use smoothness::{Smoothness, DEFAULT_STRETCH, MAX_PERIODIC_SIGMA};
 pub use sphere_chart::{sphere_point, sphere_tangents, sphere_uv, SPHERE_RADIUS};
 pub use topology::Topology;

@@ -37,7 +37,17 @@ impl PlanarDomain {
     /// y (for example lines that all lie in one vertical plane): give the domain then.
     pub fn bounding<'a>(points: impl IntoIterator<Item = &'a DVec3>) -> Result<Self, Error> {
         let (lo, hi) = bounds2(points.into_iter().map(|p| p.truncate()));
-        PlanarDomain::new(lo.x, hi.x, lo.y, hi.y)
+        // Named after the points, not `bounds`: the caller gave no bounds.
+        PlanarDomain::new(lo.x, hi.x, lo.y, hi.y).map_err(|error| match error {
+            Error::DegenerateDomain { axis, min, max } => Error::InvalidArgument {
+                argument: "p0, p1",
+                message: format!(
+                    "the points have no extent in {axis} (from {min} to {max}), so they span no \
+                     domain to map; give uv0 and uv1, or options.bounds"
+                ),
+            },
+            other => other,
+        })
     }
 
     /// Parameter coordinates of one point: `u = (x - x_min) / (x_max - x_min)`, likewise v.

@@ -1,16 +1,22 @@
 //! The two parameters of the surface: sigma (smoothness) and stretch (Gaussian elongation).
 
-use crate::model::error::{check_non_negative, check_positive, Error};
+use crate::model::error::{check_non_negative, check_positive, Error, Number};
 
 /// The stretch used when none is given: `sigma_along = sigma + 0.5 * L`.
 pub const DEFAULT_STRETCH: f64 = 0.5;
+
+/// The largest sigma and stretch on a periodic topology (cylinder, torus): a line counts once
+/// per image within reach of its Gaussian, so the work grows with sigma, and beyond one period
+/// the surface is already the mean around that axis.
+pub const MAX_PERIODIC_SIGMA: f64 = 10.0;
 
 /// How smooth the surface is.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Smoothness {
     /// Standard deviation of every Gaussian across its line, in parameter units (data units for
     /// a height field). Small follows the lines and keeps sharp edges; large gives a smooth
-    /// global shape. No default: it depends on the data. Must be finite and > 0.
+    /// global shape. No default: it depends on the data. Must be finite and > 0, and a surface
+    /// takes it within the range `Smoothness::checked_for` states.
     pub sigma: f64,
     /// How much each Gaussian is stretched along its line: `sigma_along = sigma + stretch * L`,
     /// with `L` the line's parameter length. Default [`DEFAULT_STRETCH`] (0.5). Must be finite
@@ -44,6 +50,48 @@ impl Smoothness {
         check_positive("sigma", self.sigma)?;
         check_non_negative("stretch", self.stretch)?;
         Ok(self)
+    }
+
+    /// Returns `self` if it also suits lines whose parameters span `extent` (the larger side of
+    /// their box) on a topology `periodic` or not: sigma from 1e-6 of the extent (and at least
+    /// 1e-15: the float32 kernel's exponents leave its range below, and the surface comes out
+    /// NaN) to 1e6 times it, or [`MAX_PERIODIC_SIGMA`] on a periodic axis, which also bounds
+    /// stretch there. SPEC.md's accuracy holds from 1e-4 to 10 times the domain.
+    pub(crate) fn checked_for(self, extent: f64, periodic: bool) -> Result<Self, Error> {
+        let smoothness = self.validated()?;
+        let extent = if extent > 0.0 { extent } else { 1.0 };
+        let low = (1e-6 * extent).max(1e-15);
+        let high = if periodic {
+            MAX_PERIODIC_SIGMA
+        } else {
+            1e6 * extent
+        };
+        if !(low..=high).contains(&smoothness.sigma) {
+            return Err(Error::InvalidArgument {
+                argument: "sigma",
+                message: format!(
+                    "{} is outside the range these lines take, {} to {}{}",
+                    Number(smoothness.sigma),
+                    Number(low),
+                    Number(high),
+                    if periodic {
+                        " (a periodic topology takes at most 10)"
+                    } else {
+                        " (1e-6 to 1e6 times the extent of their parameters)"
+                    }
+                ),
+            });
+        }
+        if periodic && smoothness.stretch > MAX_PERIODIC_SIGMA {
+            return Err(Error::InvalidArgument {
+                argument: "stretch",
+                message: format!(
+                    "{} is more than the {MAX_PERIODIC_SIGMA} a periodic topology takes",
+                    Number(smoothness.stretch)
+                ),
+            });
+        }
+        Ok(smoothness)
     }
 }
 
