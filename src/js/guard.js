@@ -186,7 +186,9 @@ const string = (optional) => (value, name) => {
 const coordinates = (name) => [name, plain];
 const numbers = (...names) => names.map((n) => [n, number]);
 const options = (name = "options") => [name, plain];
-const lines = [ "lines", fields(["p0", "p1", "uv0", "uv1"], "")];
+/** The lines of a Surface or HeightField, read once: `{ p0, p1, uv0, uv1 }`. */
+export const readLines = fields(["p0", "p1", "uv0", "uv1"], "");
+const lines = ["lines", readLines];
 const reused = ["reuse", reuse];
 const smoothness = ["smoothness", plain];
 

@@ -11,9 +11,19 @@ export class Requests {
   send(worker, message, transfer = []) {
     const id = this.#nextId++;
     return new Promise((resolve, reject) => {
-      this.#pending.set(id, { resolve, reject });
+      this.#pending.set(id, { resolve, reject, worker });
       worker.postMessage({ ...message, id }, transfer);
     });
+  }
+
+  /** Rejects the requests pending on one worker with `error`. */
+  failWorker(worker, error) {
+    for (const [id, pending] of this.#pending) {
+      if (pending.worker === worker) {
+        this.#pending.delete(id);
+        pending.reject(error);
+      }
+    }
   }
 
   /** Settles the request that a worker's reply `{ id, result, error }` answers. */

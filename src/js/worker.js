@@ -17,9 +17,9 @@ const handlers = {
     model = next;
     return { lineCount: model.lineCount };
   },
-  smoothness({ sigma, stretch }) {
+  smoothness({ smoothness }) {
     // One rebuild, and a refused pair leaves the model as it was.
-    model.setSmoothness({ sigma, stretch });
+    model.setSmoothness(smoothness);
     return {};
   },
   rows({ grid, start, end, reuse }) {

@@ -13,6 +13,7 @@
 // The buffers go back to their worker with its next rows request, to be filled again.
 // Every method returns a promise; one that fails rejects with an Error naming the problem and
 // leaves the pool working, with the last good state.
+import { plain, readLines } from "./guard.js";
 import { Requests } from "./messages.js";
 import { wasmUrl } from "./raglines.js";
 
@@ -20,6 +21,18 @@ import { wasmUrl } from "./raglines.js";
 function defaultWorkers() {
   const cores = globalThis.navigator?.hardwareConcurrency ?? 2;
   return Math.max(1, Math.min(8, cores));
+}
+
+/** Replies that mean a worker can no longer serve: its instance stopped, or it died. */
+const STOPPED = /the wasm instance stopped|made by a wasm instance that has since been replaced|stopped: /;
+
+/** Checks that each named value is a number: the workers would read a string as no rows. */
+function numbers(values) {
+  for (const [name, value] of Object.entries(values)) {
+    if (typeof value !== "number") {
+      throw new Error(`${name}: ${value === undefined ? "missing" : `a ${typeof value}`}; expected a number`);
+    }
+  }
 }
 
 export class SurfaceWorkers {
@@ -30,6 +43,9 @@ export class SurfaceWorkers {
   /** Per worker, the buffers of its last rows, to send back with its next request. */
   #bandBuffers = [];
   #tileRows = 8;
+  #module = null;
+  /** What every worker holds, to give a replaced worker: the lines message and smoothness. */
+  #held = { lines: null, smoothness: null };
   #simd = false;
   #relaxedSimd = false;
 
@@ -43,20 +59,27 @@ export class SurfaceWorkers {
     if (!Number.isInteger(workers) || workers < 1 || workers > 64) {
       throw new Error(`workers: must be an integer from 1 to 64, got ${workers}`);
     }
-    const module = wasm instanceof WebAssembly.Module
-      ? wasm
-      : await WebAssembly.compileStreaming(fetch(wasm ?? wasmUrl));
-    const pool = new SurfaceWorkers();
-    for (let k = 0; k < workers; k++) {
-      const worker = new Worker(new URL("./worker.js", import.meta.url), { type: "module" });
-      worker.onmessage = ({ data }) => pool.#requests.settle(data);
-      worker.onerror = (event) => pool.#requests.fail(new Error(`worker ${k}: ${event.message ?? "failed to start"}`));
-      pool.#workers.push(worker);
+    const url = wasm instanceof WebAssembly.Module ? null : String(wasm ?? wasmUrl);
+    let module = wasm;
+    if (url !== null) {
+      try {
+        module = await WebAssembly.compileStreaming(fetch(url));
+      } catch (error) {
+        throw new Error(`SurfaceWorkers.create: could not load the wasm from ${url}: ${error?.message ?? error}`, { cause: error });
+      }
     }
-    const [ready] = await pool.#all(() => ({ type: "init", module }));
-    pool.#tileRows = ready.tileRows;
-    pool.#simd = ready.simd;
-    pool.#relaxedSimd = ready.relaxedSimd;
+    const pool = new SurfaceWorkers();
+    pool.#module = module;
+    try {
+      for (let k = 0; k < workers; k++) pool.#workers.push(pool.#start(k));
+      const [ready] = await pool.#all(() => ({ type: "init", module }));
+      pool.#tileRows = ready.tileRows;
+      pool.#simd = ready.simd;
+      pool.#relaxedSimd = ready.relaxedSimd;
+    } catch (error) {
+      pool.terminate(); // nothing keeps running after a failed start
+      throw error;
+    }
     return pool;
   }
 
@@ -76,22 +99,23 @@ export class SurfaceWorkers {
   }
 
   /** Sends the lines of a parametric Surface (same arguments as `new Surface`) to every worker. */
-  async setSurface(lines, options) {
-    const [first] = await this.#all(() => ({ type: "lines", kind: "surface", lines, options }));
-    this.#topology = options?.topology ?? "plane";
-    return first.lineCount;
+  setSurface(lines, options) {
+    return this.#setLines("surface", lines, options);
   }
 
   /** Sends the lines of a HeightField (same arguments as `new HeightField`) to every worker. */
-  async setHeightField(lines, options) {
-    const [first] = await this.#all(() => ({ type: "lines", kind: "heightField", lines, options }));
-    this.#topology = "plane";
-    return first.lineCount;
+  setHeightField(lines, options) {
+    return this.#setLines("heightField", lines, options);
   }
 
   /** Changes sigma and/or stretch in every worker; cheap, the lines stay where they are. */
-  async setSmoothness({ sigma, stretch } = {}) {
-    await this.#all(() => ({ type: "smoothness", sigma, stretch }));
+  async setSmoothness(smoothness = {}) {
+    if (smoothness === null || typeof smoothness !== "object") {
+      throw new Error("smoothness: expected an object { sigma?, stretch? }");
+    }
+    const change = plain(smoothness, "smoothness");
+    await this.#all(() => ({ type: "smoothness", smoothness: change }));
+    this.#held.smoothness = { ...this.#held.smoothness, ...change };
   }
 
   /**
@@ -100,20 +124,22 @@ export class SurfaceWorkers {
    * failed call leaves them as they were).
    */
   evaluateGrid(nu, nv, reuse) {
-    return this.#grid({ nu, nv }, reuse);
+    return this.#grid("surface", "evaluateGrid", { nu, nv }, reuse);
   }
 
   /** The HeightField's mesh, as `HeightField.evaluateMesh(...)` returns it; `reuse` as above. */
   evaluateMesh(xmin, xmax, ymin, ymax, nx, ny, reuse) {
-    return this.#grid({ nu: nx, nv: ny, bounds: [xmin, xmax, ymin, ymax] }, reuse);
+    numbers({ xmin, xmax, ymin, ymax });
+    return this.#grid("heightField", "evaluateMesh", { nu: nx, nv: ny, bounds: [xmin, xmax, ymin, ymax] }, reuse);
   }
 
   /**
    * How far the surface is from data points (a mesh's vertexPositions and vertexUv), as
    * `Surface.distanceToPoints` reports it; one worker computes it, on the surface it holds.
    */
-  distanceToPoints(positions, uv) {
-    return this.#call(0, { type: "distance", positions, uv });
+  async distanceToPoints(positions, uv) {
+    this.#holds("surface", "distanceToPoints");
+    return this.#call(0, { type: "distance", positions: plain(positions, "positions"), uv: plain(uv, "uv") });
   }
 
   /** Stops the workers; pending promises reject. */
@@ -123,7 +149,26 @@ export class SurfaceWorkers {
     this.#requests.fail(new Error("SurfaceWorkers: terminated"));
   }
 
-  async #grid(grid, reuse) {
+  async #setLines(kind, lines, options) {
+    // One copy, read once and sent to every worker: they all get the same lines.
+    const message = { type: "lines", kind, lines: readLines(lines, "lines"), options: plain(options, "options") };
+    const [first] = await this.#all(() => message);
+    this.#held = { lines: message, smoothness: null };
+    this.#topology = kind === "surface" ? (message.options?.topology ?? "plane") : "plane";
+    return first.lineCount;
+  }
+
+  #holds(kind, method) {
+    const held = this.#held.lines?.kind;
+    if (held === undefined) throw new Error(`${method}: no lines yet; call setSurface or setHeightField first`);
+    if (held !== kind) {
+      throw new Error(`${method}: the workers hold a ${held === "surface" ? "Surface" : "HeightField"}; use ${held === "surface" ? "evaluateGrid" : "evaluateMesh"}`);
+    }
+  }
+
+  async #grid(kind, method, grid, reuse) {
+    this.#holds(kind, method);
+    numbers(kind === "surface" ? { nu: grid.nu, nv: grid.nv } : { nx: grid.nu, ny: grid.nv });
     const { nu, nv } = grid;
     for (const key of reuse == null ? [] : ["positions", "normals"]) {
       if (!(reuse[key] instanceof Float32Array)) {
@@ -166,7 +211,37 @@ export class SurfaceWorkers {
 
   #call(k, message, transfer = []) {
     if (!this.#workers[k]) return Promise.reject(new Error("SurfaceWorkers: terminated"));
-    return this.#requests.send(this.#workers[k], message, transfer);
+    return this.#requests.send(this.#workers[k], message, transfer).catch((error) => {
+      if (!STOPPED.test(error.message)) throw error;
+      // Its wasm instance stopped, or the worker died: a new one gets what the others hold.
+      this.#replace(k);
+      throw new Error(`worker ${k}: ${error.message}; the worker was replaced, call again`, { cause: error });
+    });
+  }
+
+  #start(k) {
+    const url = new URL("./worker.js", import.meta.url);
+    const worker = new Worker(url, { type: "module" });
+    worker.onmessage = ({ data }) => this.#requests.settle(data);
+    worker.onerror = (event) => {
+      event.preventDefault?.();
+      this.#requests.failWorker(worker, new Error(`worker ${k} (${url}): stopped: ${event.message ?? "failed to start"}`));
+    };
+    return worker;
+  }
+
+  #replace(k) {
+    if (!this.#workers[k]) return;
+    this.#workers[k].terminate();
+    this.#requests.failWorker(this.#workers[k], new Error(`worker ${k}: replaced`));
+    const worker = this.#start(k);
+    this.#workers[k] = worker;
+    this.#bandBuffers[k] = undefined;
+    const { lines, smoothness } = this.#held;
+    const quiet = () => {};
+    this.#requests.send(worker, { type: "init", module: this.#module }).catch(quiet);
+    if (lines) this.#requests.send(worker, lines).catch(quiet);
+    if (smoothness) this.#requests.send(worker, { type: "smoothness", smoothness }).catch(quiet);
   }
 
   #all(message) {
