@@ -47,18 +47,21 @@ tests/js/node_modules/.installed: tests/js/package.json tests/js/package-lock.js
 lint: tools
 	cargo fmt --check
 	cargo clippy --all-targets -- -D warnings
-	cargo clippy --target $(TARGET) --lib --tests -- -D warnings
-	$(SIMD) cargo clippy --target $(TARGET) --lib --tests --target-dir target/simd -- -D warnings
+	@# The relaxed build compiles every cfg the other two do (the lanes' simd128 paths
+	@# included); the scalar paths are the native build's.
 	$(RELAXED) cargo clippy --target $(TARGET) --lib --tests --target-dir target/relaxed -- -D warnings
 
 native-test:
 	cargo test
 
-# The math tests in the browser, on the three builds the package ships.
+# The math tests in the browser, on the three builds the package ships: every test on the
+# relaxed build (what Chromium, Firefox and Node load), and the crate's own tests (the
+# kernels, culling, bindings) with the accuracy sweeps on the other two, whose code differs
+# only in the kernels' lanes.
 wasm-test: tools browser
-	cargo test --target $(TARGET)
-	$(SIMD) cargo test --target $(TARGET) --target-dir target/simd
 	$(RELAXED) cargo test --target $(TARGET) --target-dir target/relaxed
+	$(SIMD) cargo test --target $(TARGET) --target-dir target/simd --lib --test accuracy
+	cargo test --target $(TARGET) --lib --test accuracy
 
 # wasm-bindgen's web target, with a function that replaces a stopped instance (guard.js).
 BINDGEN_FLAGS := --target web --experimental-reset-state-function
