@@ -328,8 +328,8 @@ tests! {
         let small = encode_png(2, 2, png::ColorType::Grayscale, png::BitDepth::Eight, None, &[1, 2, 3, 4]);
         let (position, message) = png_error(GrayImage::from_png(&with_declared_size(&small, 60_000, 60_000)));
         assert_eq!(position, "byte 16 (IHDR width and height)");
-        assert!(message.contains("more than the 67108864"), "{message}");
-        let (_, message) = png_error(GrayImage::from_png(&with_declared_size(&small, 5_000, 5_000)));
+        assert!(message.contains(&format!("more than the {}", raglines::MAX_PIXELS)), "{message}");
+        let (_, message) = png_error(GrayImage::from_png(&with_declared_size(&small, 2_000, 2_000)));
         assert!(message.contains("cannot be stored in a file of"), "{message}");
     }
 

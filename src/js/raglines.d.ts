@@ -26,3 +26,14 @@ export function initSync(options: { module: SyncInitInput }): InitOutput;
  * `InputMesh.coverage` gives it): the part of the surface with data under it.
  */
 export function coveredTriangles(indices: Uint32Array, coverage: Uint8Array): Uint32Array;
+/**
+ * Replaces the wasm instance with a fresh one, with its initial memory (wasm memory never
+ * shrinks). Every Surface, HeightField and InputMesh made before is released and refuses
+ * further calls.
+ */
+export function restartModule(): void;
+/**
+ * The health of the wasm instance: how many times it was replaced (after an internal error
+ * stopped it, or by restartModule) and why the last time.
+ */
+export function moduleStatus(): { restarts: number; lastRestart: string | null };

@@ -115,7 +115,8 @@ export class SurfaceWorkers {
     }
     const change = plain(smoothness, "smoothness");
     await this.#all(() => ({ type: "smoothness", smoothness: change }));
-    this.#held.smoothness = { ...this.#held.smoothness, ...change };
+    const given = Object.entries(change).filter(([, value]) => value !== undefined);
+    this.#held.smoothness = { ...this.#held.smoothness, ...Object.fromEntries(given) };
   }
 
   /**

@@ -174,7 +174,10 @@ pub(crate) fn check_finite_at(
     values: &[f64],
     offset: usize,
 ) -> Result<(), Error> {
-    match values.iter().position(|v| !v.is_finite() || v.abs() > MAX_COORDINATE) {
+    match values
+        .iter()
+        .position(|v| !v.is_finite() || v.abs() > MAX_COORDINATE)
+    {
         Some(i) => Err(Error::NotFinite {
             argument,
             index: offset + i,
