@@ -60,8 +60,8 @@ native-test:
 # only in the kernels' lanes.
 wasm-test: tools browser
 	$(RELAXED) cargo test --target $(TARGET) --target-dir target/relaxed
-	$(SIMD) cargo test --target $(TARGET) --target-dir target/simd --lib --test accuracy
-	cargo test --target $(TARGET) --lib --test accuracy
+	$(SIMD) cargo test --target $(TARGET) --target-dir target/simd --lib --test suite -- accuracy::
+	cargo test --target $(TARGET) --lib --test suite -- accuracy::
 
 # wasm-bindgen's web target, with a function that replaces a stopped instance (guard.js).
 BINDGEN_FLAGS := --target web --experimental-reset-state-function

@@ -118,7 +118,7 @@ fn parametrize() {
     }
 }
 
-/// For each of the test meshes (about 2,000 vertices, as `tests/embedding.rs` builds them):
+/// For each of the test meshes (about 2,000 vertices, as `tests/suite/embedding.rs` builds them):
 /// the parametrization auto picks, its folds and area ratios, the map's time, and the best
 /// relative RMS distance from the vertices to the surface over the tests' sigmas.
 fn classes() {

@@ -11,7 +11,9 @@ fuzz_target!(|data: &[u8]| {
     };
     assert_eq!(image.values.len(), image.width * image.height);
     if let Ok(grid) = HeightGrid::from_image(&image, 1.0, 1.0, 0.01) {
-        grid.to_mesh().validate().expect("a height grid's mesh is valid");
+        grid.to_mesh()
+            .validate()
+            .expect("a height grid's mesh is valid");
     }
     // Keep the detector to small images, so the fuzzer stays fast.
     if image.width * image.height <= 4096 {

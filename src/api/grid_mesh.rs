@@ -1,5 +1,6 @@
 //! The output of grid evaluation: triangulated grids of samples, in flat arrays.
 
+use crate::model::error::{grow, Error};
 use glam::DVec3;
 
 /// A triangulated grid of surface samples, in flat arrays.
@@ -41,10 +42,14 @@ pub struct GridRows {
 impl GridRows {
     /// Room for `vertices` vertices. What the buffers held stays (an evaluation writes every
     /// vertex), so a reused buffer of the same size is neither allocated nor cleared again.
-    pub(crate) fn resize(&mut self, vertices: usize) {
-        self.positions.resize(3 * vertices, 0.0);
-        self.normals.resize(3 * vertices, 0.0);
+    /// Makes room for `vertices` samples; an error, and nothing taken, if the memory is not
+    /// there.
+    pub(crate) fn resize(&mut self, vertices: usize) -> Result<(), Error> {
+        let n = vertices.saturating_mul(3);
+        grow(&mut self.positions, n, "the grid's positions")?;
+        grow(&mut self.normals, n, "the grid's normals")?;
         self.pairs = 0;
+        Ok(())
     }
 
     pub(crate) fn set(&mut self, vertex: usize, position: DVec3, normal: DVec3) {

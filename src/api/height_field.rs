@@ -118,7 +118,7 @@ impl HeightField {
         out: &mut GridRows,
     ) -> Result<(), Error> {
         let (domain, nx, ny) = validated(domain, nx, ny, &rows)?;
-        out.resize(nx * rows.len());
+        out.resize(nx * rows.len())?;
         out.pairs = self.for_each_sample(domain, nx, ny, rows, |k, x, y, s| {
             let normal = DVec3::new(-s.du.z, -s.dv.z, 1.0).normalize();
             out.set(k, DVec3::new(x, y, s.position.z), normal);

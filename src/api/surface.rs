@@ -9,6 +9,7 @@ use crate::eval::normal_writer::{FourSamples, GridVisit};
 use crate::eval::tiling::{Kernel, Stats};
 use crate::eval::{flat, sphere};
 use crate::model::bounding_box::{bounds2, bounds3};
+use crate::model::error::zeros;
 use crate::model::lines::check_finite_at;
 use crate::model::{grid_layout, Error, LineSet, Sample, Smoothness, Topology};
 use core::mem::take;
@@ -156,7 +157,7 @@ impl Surface {
     pub fn evaluate_at(&self, u: &[f64], v: &[f64]) -> Result<Vec<f32>, Error> {
         check_samples(u, v, ("u", "v"))?;
         let points: Vec<DVec2> = u.iter().zip(v).map(|(&u, &v)| DVec2::new(u, v)).collect();
-        let mut out = vec![0.0; 3 * u.len()];
+        let mut out = zeros(3 * u.len(), "the positions")?;
         self.for_each_point(&points, |k, sample| {
             out[3 * k..3 * k + 3].copy_from_slice(&sample.position.as_vec3().to_array())
         });
@@ -326,7 +327,7 @@ impl Surface {
         let nu = grid_layout::resolution("nu", nu as f64, topology.periodic_u())?;
         let nv = grid_layout::resolution("nv", nv as f64, topology.periodic_v())?;
         grid_layout::check_rows(&rows, nv)?;
-        out.resize(nu * rows.len());
+        out.resize(nu * rows.len())?;
         let us = grid_layout::axis(nu, topology.periodic_u());
         let vs = grid_layout::axis(nv, topology.periodic_v());
         let stats = self.for_each_grid_sample(us, vs, rows, RowsWriter { out, nu });

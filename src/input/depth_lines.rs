@@ -12,7 +12,7 @@
 //! 2. **Which side gives lines.** Both: the nearer pixel of a jump (the occluding edge) and the
 //!    farther one (where the hidden surface disappears), one pixel apart. The surface fitted to
 //!    the lines then jumps between them; with the near side alone, the far surface next to an
-//!    object would borrow the object's depth (`far_side: false` shows it: tests/depth.rs).
+//!    object would borrow the object's depth (`far_side: false` shows it: tests/suite/depth.rs).
 //!    A pixel with data next to one without data is an edge of its surface too.
 //! 3. **Creases.** Where no jump or missing data lies within `crease_radius` pixels, a plane is
 //!    fitted by least squares on each side of the pixel (left/right and above/below, windows of
@@ -53,7 +53,7 @@
 //! paper's Fig. 3. Fitting [`Surface`](crate::Surface) on [`Topology::Plane`](crate::Topology)
 //! to them and evaluating the grid `(width, height)` gives the surface at every pixel. Sigma
 //! about half a pixel (`0.5 / (width - 1)`) keeps the jumps sharp; a stretch of about 0.1
-//! rather than the default 0.5 keeps each line's reach past its ends short (tests/depth.rs
+//! rather than the default 0.5 keeps each line's reach past its ends short (tests/suite/depth.rs
 //! uses both).
 
 use crate::input::gray_image::{GrayImage, MAX_PIXELS};

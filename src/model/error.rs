@@ -109,6 +109,13 @@ pub enum Error {
         /// What is wrong with it.
         message: String,
     },
+    /// Memory for an input's size could not be had (wasm32 has at most 4 GiB).
+    OutOfMemory {
+        /// What the memory was for, for example `"the grid"`.
+        what: &'static str,
+        /// The bytes asked for.
+        bytes: usize,
+    },
 }
 
 impl fmt::Display for Error {
@@ -164,6 +171,11 @@ impl fmt::Display for Error {
             }
             Error::InvalidMesh(message) => write!(f, "mesh: {message}"),
             Error::InvalidArgument { argument, message } => write!(f, "{argument}: {message}"),
+            Error::OutOfMemory { what, bytes } => write!(
+                f,
+                "{what}: {bytes} bytes of memory could not be had (wasm32 has at most 4 GiB); \
+                 free what is not needed, or ask for less"
+            ),
         }
     }
 }
@@ -181,6 +193,36 @@ pub(crate) fn check_positive(name: &'static str, value: f64) -> Result<f64, Erro
             requirement: "a finite number > 0",
         })
     }
+}
+
+/// `n` zeros, or [`Error::OutOfMemory`] naming `what` when the memory cannot be had: for the
+/// buffers whose size an input sets, so that a size too large is an error and not an abort.
+pub(crate) fn zeros<T: Clone + Default>(n: usize, what: &'static str) -> Result<Vec<T>, Error> {
+    let mut v = Vec::new();
+    grow(&mut v, n, what)?;
+    Ok(v)
+}
+
+/// Resizes `v` to `n` elements (new ones default), checking the memory first as [`zeros`].
+pub(crate) fn grow<T: Clone + Default>(
+    v: &mut Vec<T>,
+    n: usize,
+    what: &'static str,
+) -> Result<(), Error> {
+    reserve(v, n.saturating_sub(v.len()), what)?;
+    v.resize(n, T::default());
+    Ok(())
+}
+
+/// Reserves room for `n` more elements of `v`, or [`Error::OutOfMemory`] naming `what`.
+pub(crate) fn reserve<T>(v: &mut Vec<T>, n: usize, what: &'static str) -> Result<(), Error> {
+    v.try_reserve_exact(n).map_err(|_| Error::OutOfMemory {
+        what,
+        bytes: v
+            .len()
+            .saturating_add(n)
+            .saturating_mul(core::mem::size_of::<T>()),
+    })
 }
 
 /// A number as a message shows it: in exponent form when very small or large (Rust's plain

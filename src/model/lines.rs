@@ -1,7 +1,7 @@
 //! Line segments with their parameter coordinates, validated once, and their per-line quantities.
 
 use crate::model::bounding_box::bounds3;
-use crate::model::error::Error;
+use crate::model::error::{reserve, Error};
 use crate::model::planar_domain::PlanarDomain;
 use crate::model::smoothness::Smoothness;
 use crate::model::topology::Topology;
@@ -135,14 +135,15 @@ impl LineArrays<'_> {
                 })
             }
         };
-        Ok((0..p0.len())
-            .map(|i| Line {
-                p0: p0[i],
-                p1: p1[i],
-                uv0: uv0[i],
-                uv1: uv1[i],
-            })
-            .collect())
+        let mut lines = Vec::new();
+        reserve(&mut lines, p0.len(), "p0")?;
+        lines.extend((0..p0.len()).map(|i| Line {
+            p0: p0[i],
+            p1: p1[i],
+            uv0: uv0[i],
+            uv1: uv1[i],
+        }));
+        Ok(lines)
     }
 }
 
@@ -221,10 +222,10 @@ pub(crate) fn points3(
     lines: Option<(&'static str, usize)>,
 ) -> Result<Vec<DVec3>, Error> {
     check_length(argument, values, 3, lines)?;
-    Ok(values
-        .chunks_exact(3)
-        .map(|c| DVec3::new(c[0], c[1], c[2]))
-        .collect())
+    let mut points = Vec::new();
+    reserve(&mut points, values.len() / 3, argument)?;
+    points.extend(values.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])));
+    Ok(points)
 }
 
 /// Flat `u, v` numbers as points, checked as [`points3`] checks.
@@ -234,10 +235,10 @@ pub(crate) fn points2(
     lines: Option<(&'static str, usize)>,
 ) -> Result<Vec<DVec2>, Error> {
     check_length(argument, values, 2, lines)?;
-    Ok(values
-        .chunks_exact(2)
-        .map(|c| DVec2::new(c[0], c[1]))
-        .collect())
+    let mut points = Vec::new();
+    reserve(&mut points, values.len() / 2, argument)?;
+    points.extend(values.chunks_exact(2).map(|c| DVec2::new(c[0], c[1])));
+    Ok(points)
 }
 
 /// A validated, non-empty set of lines on a topology, with their per-line quantities.
@@ -271,10 +272,9 @@ impl LineSet {
             check_finite_at("uv0", &line.uv0.to_array(), 2 * i)?;
             check_finite_at("uv1", &line.uv1.to_array(), 2 * i)?;
         }
-        let geometry = lines
-            .iter()
-            .map(|l| LineGeometry::new(l, topology))
-            .collect();
+        let mut geometry = Vec::new();
+        reserve(&mut geometry, lines.len(), "p0")?;
+        geometry.extend(lines.iter().map(|l| LineGeometry::new(l, topology)));
         Ok(LineSet {
             lines,
             geometry,

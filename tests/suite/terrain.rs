@@ -1,17 +1,12 @@
 //! Height grids: their meshes, their reading from grayscale PNG files, and surfaces fitted to
 //! the edges of a terrain's mesh (the paper's Fig. 4).
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use glam::{DVec2, DVec3};
 use raglines::{
     EdgeSelection, Error, GrayImage, HeightGrid, LineSet, MeshLines, Parametrization, PolygonMesh,
     Smoothness, Surface, Topology,
 };
-
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 /// Asserts a PNG parse error and returns its position and message.
 fn png_error(result: Result<GrayImage, Error>) -> (String, String) {

@@ -1,13 +1,8 @@
 //! Bad input gets a typed error whose message names the argument and the problem.
 
-mod common;
-
 use raglines::{
     Error, HeightField, LineArrays, LineSet, PlanarDomain, Smoothness, Surface, Topology,
 };
-
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 fn build(p0: &[f64], p1: &[f64], uv: Option<(&[f64], &[f64])>) -> Result<LineSet, Error> {
     let arrays = LineArrays {

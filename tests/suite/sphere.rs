@@ -1,15 +1,10 @@
 //! The sphere domain: the grid against the exact reference, closed with no seam and no pole,
 //! and blind to how the parameter sphere is turned.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use glam::{DMat3, DVec2, DVec3};
 use raglines::{grid, reference, LineSet, Parametrization, Smoothness, Surface, Topology};
 use raglines::{sphere_point, sphere_uv};
-
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 fn at(a: &[f32], vertex: usize) -> DVec3 {
     DVec3::new(

@@ -8,17 +8,12 @@ use raglines::{
 };
 use std::collections::BTreeSet;
 
-mod common;
-
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
-
 /// A fixture of tests/fixtures/meshes/, built in so that the tests run in the browser too.
 fn fixture(name: &str) -> Vec<u8> {
     macro_rules! files {
         ($($file:literal),*) => {
             match name {
-                $($file => include_bytes!(concat!("fixtures/meshes/", $file)).to_vec(),)*
+                $($file => include_bytes!(concat!("../fixtures/meshes/", $file)).to_vec(),)*
                 _ => panic!("no fixture {name}"),
             }
         };
@@ -742,7 +737,7 @@ tests! {
 
 tests! {
     fn a_binary_stl_whose_header_says_solid_reports_its_size_when_cut() {
-        let good = include_bytes!("fixtures/meshes/cube_binary.stl");
+        let good = include_bytes!("../fixtures/meshes/cube_binary.stl");
         assert!(good.starts_with(b"solid"));
         for bytes in [&good[..good.len() - 10], &[&good[..], &[0, 0]].concat()[..]] {
             let err = raglines::read_stl(bytes).unwrap_err().to_string();
@@ -753,7 +748,7 @@ tests! {
 
 tests! {
     fn a_misnamed_file_is_read_by_its_content() {
-        let obj = include_bytes!("fixtures/meshes/cube.obj");
+        let obj = include_bytes!("../fixtures/meshes/cube.obj");
         let (mesh, format) = raglines::read_mesh(obj, Some("cube.stl")).unwrap();
         assert_eq!((format, mesh.face_count()), (raglines::MeshFormat::Obj, 6));
         // Content that reads as nothing keeps the name's error.

@@ -1,14 +1,9 @@
 //! The package's evaluator against the exact float64 reference, over SPEC.md's sigma sweep.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use glam::{DVec2, DVec3};
 use raglines::reference;
 use raglines::{grid, HeightField, LineSet, PlanarDomain, Smoothness, Surface, Topology};
-
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 /// SPEC.md: positions within 1e-5 of the bounding-box diagonal.
 const POSITION_TOLERANCE: f64 = 1e-5;

@@ -1,15 +1,10 @@
 //! Meshes the tests make, through edges, parametrization and fit: the surface follows the
 //! data at small sigma and smooths the noise away at larger sigma.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use core::f64::consts::TAU;
 use glam::{DVec2, DVec3};
 use raglines::{EdgeSelection, MeshLines, Parametrization, PolygonMesh, Smoothness, Surface};
-
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 /// A knee-like tube: radius varying slowly with height and angle, and the same tube with
 /// seeded radial noise of RMS `noise`.

@@ -1,15 +1,10 @@
 //! Parametrizations recover the coordinates their shapes are built from.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use core::f64::consts::TAU;
 use glam::{DMat3, DVec2, DVec3};
 use raglines::sphere_point;
 use raglines::{cylinder_axis, Axis, Error, Parametrization, PolygonMesh, Topology};
-
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 fn points_only(positions: Vec<DVec3>) -> PolygonMesh {
     PolygonMesh::new(positions, vec![0], vec![], None).unwrap()

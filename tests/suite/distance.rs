@@ -1,13 +1,8 @@
 //! The distance report: exact on a surface known in closed form, and checked inputs.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use glam::{DVec2, DVec3};
 use raglines::{Line, LineSet, Smoothness, Surface, Topology};
-
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 tests! {
     fn distances_to_a_single_lines_extension_are_exact() {

@@ -1,14 +1,9 @@
 //! The paper's data sets (Tables 1-4): the transcription, and the symmetries of the data that
 //! the surfaces must keep.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use glam::{DVec2, DVec3};
 use raglines::{HeightField, Smoothness, Surface, Topology};
-
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 fn surfaces(f: &Fixture) -> Vec<Surface> {
     f.sigmas

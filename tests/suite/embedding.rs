@@ -2,15 +2,10 @@
 //! within stated bounds, and surfaces through the vertices; rigid motions and renumbering
 //! change nothing that matters; bad meshes are refused with what was found.
 
-mod common;
-
-use common::shapes::*;
-use common::*;
+use crate::common::shapes::*;
+use crate::common::*;
 use glam::{DMat3, DVec3};
 use raglines::{EdgeSelection, MeshLines, Parametrization, PolygonMesh, Smoothness, Surface};
-
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 /// Small enough for the browser's test page, large enough for the shapes' features.
 const N: usize = 2000;

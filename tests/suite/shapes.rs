@@ -1,18 +1,13 @@
-//! The test meshes of `common::shapes`: their topology (components, boundary loops, Euler
+//! The test meshes of `crate::common::shapes`: their topology (components, boundary loops, Euler
 //! characteristic), manifold and consistently oriented triangles, outward normals of the
 //! closed ones, no zero-area faces, folds or self-intersections, and the properties each is
 //! built for (not star-shaped, folded in every plane projection, atlas charts).
 
-mod common;
-
-use common::shapes::*;
-use common::*;
+use crate::common::shapes::*;
+use crate::common::*;
 use glam::DVec3;
 use raglines::PolygonMesh;
 use std::collections::HashMap;
-
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 /// The size the tests build, small enough for the browser.
 const N: usize = 1000;

@@ -1,14 +1,9 @@
 //! Properties the surface must have whatever the data: limits, symmetries, seams, derivatives.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use glam::{DMat3, DVec2, DVec3};
 use raglines::reference::{self, Images};
 use raglines::{grid, HeightField, Line, LineSet, Smoothness, Surface, Topology};
-
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 fn surface(lines: &LineSet, sigma: f64) -> Surface {
     Surface::new(lines.clone(), Smoothness::new(sigma).unwrap()).unwrap()

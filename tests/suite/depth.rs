@@ -1,17 +1,12 @@
 //! Lines from depth maps: on a rendered scene with known edges, the detected segments lie on
 //! the true edges and cover them, and the surface fitted to them recovers the scene.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use glam::{DVec2, DVec3};
 use raglines::{
     detect_depth_lines, DepthLineOptions, DepthMap, Error, GrayImage, Line, LineSet, Smoothness,
     Surface, Topology,
 };
-
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
 const WIDTH: usize = 160;
 const HEIGHT: usize = 120;

@@ -7,11 +7,6 @@ use raglines::{
 };
 use std::collections::HashMap;
 
-mod common;
-
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
-
 /// A mesh from polygons given as position lists, equal positions merged into one vertex.
 fn mesh_from_polygons(polygons: &[Vec<DVec3>]) -> PolygonMesh {
     let mut index: HashMap<[u64; 3], u32> = HashMap::new();
