@@ -864,7 +864,10 @@ test("a 50,000-edge mesh loads in stages with a progress indication while the pa
     assert.equal(v.state.wireframe, true, "the click took effect");
     assert.ok(load.parseMs > 0 && load.linesMs > 0 && load.firstSurfaceMs < load.fullMs, "a coarse grid first, then the full one");
     assert.ok(probe.frames >= 10, `${probe.frames} frames during the load`);
-    assert.ok(probe.stall < 300, `the main thread stalled for ${probe.stall.toFixed(0)} ms`);
+    // The load's work is in workers; on the main thread it would stall for seconds. The
+    // bound leaves room for a 2-core machine busy with another build, whose scheduler alone
+    // delays a timer by 300 ms at times.
+    assert.ok(probe.stall < 600, `the main thread stalled for ${probe.stall.toFixed(0)} ms`);
     // the surface follows the tube: the sampled vertices are within a few noise deviations
     assert.ok(v.distance.rms < 3 * noise, `vertex distance RMS ${v.distance.rms}`);
     // a large mesh's distance is measured on an even sample of its vertices, and says so

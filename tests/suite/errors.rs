@@ -1,5 +1,6 @@
 //! Bad input gets a typed error whose message names the argument and the problem.
 
+use crate::common::Rng;
 use raglines::{
     Error, HeightField, LineArrays, LineSet, PlanarDomain, Smoothness, Surface, Topology,
 };
@@ -69,9 +70,44 @@ tests! {
         // All lines in the plane x = 1: no extent in x for the planar parametrization.
         let p0 = [1.0, 0.0, 0.0];
         let p1 = [1.0, 2.0, 0.0];
-        assert_message(build(&p0, &p1, None), &["bounds", "in x", "from 1 to 1"]);
+        assert_message(build(&p0, &p1, None), &["p0, p1", "no extent in x", "from 1 to 1"]);
         assert_message(PlanarDomain::new(0.0, 1.0, 3.0, 2.0), &["in y", "from 3 to 2"]);
         let field = HeightField::from_arrays(&P0, &P1, Smoothness::new(1.0).unwrap()).unwrap();
         assert_message(field.evaluate_grid(PlanarDomain { x_min: 0.0, x_max: f64::NAN, y_min: 0.0, y_max: 1.0 }, 4, 4), &["bounds", "NaN"]);
+    }
+
+    fn hostile_numbers_give_an_error_or_a_finite_surface() {
+        // Values from every corner of float64, in random lines: each set of lines, sigma and
+        // stretch must be refused with an error or give a grid with no NaN or infinity.
+        const VALUES: [f64; 16] = [
+            0.0, -0.0, 1.0, -1.0, 0.5, 1e-300, -1e-300, 1e-30, 1e29, -1e29, 1e30, 1e31,
+            f64::MAX, f64::MIN_POSITIVE, f64::NAN, f64::INFINITY,
+        ];
+        let mut rng = Rng::new(13);
+        let mut pick = |rng: &mut Rng| {
+            if rng.unit() < 0.5 { rng.range(-2.0, 2.0) } else { VALUES[(rng.next_u64() % 16) as usize] }
+        };
+        let (mut surfaces, mut refused) = (0, 0);
+        for case in 0..600 {
+            let n = 1 + (rng.next_u64() % 4) as usize;
+            let p0: Vec<f64> = (0..3 * n).map(|_| pick(&mut rng)).collect();
+            let p1: Vec<f64> = (0..3 * n).map(|_| pick(&mut rng)).collect();
+            let uv0: Vec<f64> = (0..2 * n).map(|_| pick(&mut rng)).collect();
+            let uv1: Vec<f64> = (0..2 * n).map(|_| pick(&mut rng)).collect();
+            let topology = [Topology::Plane, Topology::Cylinder, Topology::Torus, Topology::Sphere][case % 4];
+            let with_uv = case % 3 != 0;
+            let arrays = LineArrays { p0: &p0, p1: &p1, uv0: with_uv.then_some(&uv0[..]), uv1: with_uv.then_some(&uv1[..]) };
+            let smoothness = Smoothness { sigma: pick(&mut rng).abs(), stretch: pick(&mut rng).abs() };
+            let result = LineSet::from_arrays(&arrays, topology, None).and_then(|lines| Surface::new(lines, smoothness));
+            let Ok(surface) = result else {
+                refused += 1;
+                continue;
+            };
+            let mesh = surface.evaluate_grid(5, 5).unwrap();
+            assert!(mesh.positions.iter().chain(&mesh.normals).all(|x| x.is_finite()), "case {case}: {p0:?} {p1:?} {smoothness:?}");
+            surfaces += 1;
+        }
+        // Both outcomes occur, so the test exercises both.
+        assert!(surfaces > 20 && refused > 20, "{surfaces} surfaces, {refused} refused");
     }
 }
