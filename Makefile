@@ -19,9 +19,24 @@ export WASM_BINDGEN_TEST_TIMEOUT ?= 600
 SIMD := RUSTFLAGS="-C target-feature=+simd128"
 RELAXED := RUSTFLAGS="-C target-feature=+simd128,+relaxed-simd"
 
-.PHONY: test demo bench pkg tools browser js-deps lint native-test wasm-test js-test clean
+.PHONY: test demo bench pkg tools browser js-deps lint native-test wasm-test js-test clean \
+  lint-native lint-wasm native-checks relaxed-checks release-baseline release-simd release-relaxed
 
-test: lint native-test wasm-test js-test
+# Two chains run side by side, one a target directory (cargo locks a directory while it
+# builds): the native clippy and tests, and the relaxed build's clippy, wasm tests and
+# release; the other two release builds fill in as a chain ends. The `+` lines hand cargo
+# make's job slots, so the whole run keeps to two jobs on two cores. The package tests come
+# last, alone, as the viewer's tests time the page.
+test: tools browser js-deps
+	cargo fmt --check
+	+$(MAKE) --no-print-directory -j2 --output-sync=target native-checks relaxed-checks \
+	  release-baseline release-simd
+	+$(MAKE) --no-print-directory js-test
+
+native-checks: native-test
+# The release build after the tests, not beside them: they share a target directory.
+relaxed-checks: wasm-test
+	+$(MAKE) --no-print-directory release-relaxed
 
 demo: pkg
 	node www/serve.mjs $(PORT)
@@ -46,22 +61,24 @@ tests/js/node_modules/.installed: tests/js/package.json tests/js/package-lock.js
 
 lint: tools
 	cargo fmt --check
-	cargo clippy --all-targets -- -D warnings
-	@# The relaxed build compiles every cfg the other two do (the lanes' simd128 paths
-	@# included); the scalar paths are the native build's.
-	$(RELAXED) cargo clippy --target $(TARGET) --lib --tests --target-dir target/relaxed -- -D warnings
+	+$(MAKE) --no-print-directory lint-native lint-wasm
 
-native-test:
-	cargo test
+lint-native: tools
+	+cargo clippy --all-targets -- -D warnings
 
-# The math tests in the browser, on the three builds the package ships: every test on the
-# relaxed build (what Chromium, Firefox and Node load), and the crate's own tests (the
-# kernels, culling, bindings) with the accuracy sweeps on the other two, whose code differs
-# only in the kernels' lanes.
-wasm-test: tools browser
-	$(RELAXED) cargo test --target $(TARGET) --target-dir target/relaxed
-	$(SIMD) cargo test --target $(TARGET) --target-dir target/simd --lib --test suite -- accuracy::
-	cargo test --target $(TARGET) --lib --test suite -- accuracy::
+# The relaxed build compiles every cfg the other two do (the lanes' simd128 paths included);
+# the scalar paths are the native build's.
+lint-wasm: tools
+	+$(RELAXED) cargo clippy --target $(TARGET) --lib --tests --target-dir target/relaxed -- -D warnings
+
+native-test: lint-native
+	+cargo test
+
+# The math tests in the browser, on the relaxed build (what Chromium, Firefox and Node 22
+# load): every test. The SIMD and baseline builds, whose code differs only in the kernels'
+# lanes, are held to the same accuracy by tests/js/builds.test.mjs, on the package itself.
+wasm-test: tools browser lint-wasm
+	+$(RELAXED) cargo test --target $(TARGET) --target-dir target/relaxed
 
 # wasm-bindgen's web target, with a function that replaces a stopped instance (guard.js).
 BINDGEN_FLAGS := --target web --experimental-reset-state-function
@@ -70,12 +87,16 @@ MAKE_PACKAGE_JSON := const fs = require("fs"); \
   const version = /^version = "(.*)"/m.exec(fs.readFileSync("Cargo.toml", "utf8"))[1]; \
   const { name, ...rest } = JSON.parse(fs.readFileSync("pkg.json", "utf8")); \
   fs.writeFileSync("pkg/package.json", JSON.stringify({ name, version, ...rest }, null, 2) + "\n");
-pkg: tools
-	cargo build --release --target $(TARGET) --lib
-	$(SIMD) cargo build --release --target $(TARGET) --lib --target-dir target/simd
-	$(RELAXED) cargo build --release --target $(TARGET) --lib --target-dir target/relaxed
+release-baseline: tools
+	+cargo build --release --target $(TARGET) --lib --target-dir target/baseline
+release-simd: tools
+	+$(SIMD) cargo build --release --target $(TARGET) --lib --target-dir target/simd
+release-relaxed: tools
+	+$(RELAXED) cargo build --release --target $(TARGET) --lib --target-dir target/relaxed
+
+pkg: release-baseline release-simd release-relaxed
 	rm -rf pkg target/simd/bindgen target/relaxed/bindgen
-	wasm-bindgen $(BINDGEN_FLAGS) --out-dir pkg --out-name raglines_glue target/$(TARGET)/release/raglines.wasm
+	wasm-bindgen $(BINDGEN_FLAGS) --out-dir pkg --out-name raglines_glue target/baseline/$(TARGET)/release/raglines.wasm
 	mv pkg/raglines_glue_bg.wasm pkg/raglines_bg.wasm
 	@# The builds come from the same source, so they share one glue file.
 	for build in simd relaxed; do \

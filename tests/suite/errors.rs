@@ -84,7 +84,7 @@ tests! {
             f64::MAX, f64::MIN_POSITIVE, f64::NAN, f64::INFINITY,
         ];
         let mut rng = Rng::new(13);
-        let mut pick = |rng: &mut Rng| {
+        let pick = |rng: &mut Rng| {
             if rng.unit() < 0.5 { rng.range(-2.0, 2.0) } else { VALUES[(rng.next_u64() % 16) as usize] }
         };
         let (mut surfaces, mut refused) = (0, 0);
