@@ -15,28 +15,24 @@ export CHROMEDRIVER ?= /usr/bin/chromedriver
 export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER := wasm-bindgen-test-runner
 export WASM_BINDGEN_TEST_TIMEOUT ?= 600
 # The package's two vector builds: wasm simd128, and simd128 with relaxed SIMD (fused
-# multiply-adds). Each has its own target directory.
+# multiply-adds). Each build has its own target directories.
 SIMD := RUSTFLAGS="-C target-feature=+simd128"
 RELAXED := RUSTFLAGS="-C target-feature=+simd128,+relaxed-simd"
 
 .PHONY: test demo bench pkg tools browser js-deps lint native-test wasm-test js-test clean \
-  lint-native lint-wasm native-checks relaxed-checks release-baseline release-simd release-relaxed
+  lint-native lint-wasm release-baseline release-simd release-relaxed
 
-# Two chains run side by side, one a target directory (cargo locks a directory while it
-# builds): the native clippy and tests, and the relaxed build's clippy, wasm tests and
-# release; the other two release builds fill in as a chain ends. The `+` lines hand cargo
-# make's job slots, so the whole run keeps to two jobs on two cores. The package tests come
+# Five builds side by side, each in a target directory of its own (cargo locks a directory
+# while it builds; no two profiles share artifacts anyway): the native clippy and tests, the
+# relaxed build's clippy and wasm tests, and the three release builds of the package. The
+# `+` lines hand cargo make's job slots, so the whole run keeps to two jobs on two cores,
+# and a build's single-threaded link leaves its slot to the others. The package tests come
 # last, alone, as the viewer's tests time the page.
 test: tools browser js-deps
 	cargo fmt --check
-	+$(MAKE) --no-print-directory -j2 --output-sync=target native-checks relaxed-checks \
-	  release-baseline release-simd
+	+$(MAKE) --no-print-directory -j2 --output-sync=target native-test wasm-test \
+	  release-relaxed release-simd release-baseline
 	+$(MAKE) --no-print-directory js-test
-
-native-checks: native-test
-# The release build after the tests, not beside them: they share a target directory.
-relaxed-checks: wasm-test
-	+$(MAKE) --no-print-directory release-relaxed
 
 demo: pkg
 	node www/serve.mjs $(PORT)
@@ -88,26 +84,26 @@ MAKE_PACKAGE_JSON := const fs = require("fs"); \
   const { name, ...rest } = JSON.parse(fs.readFileSync("pkg.json", "utf8")); \
   fs.writeFileSync("pkg/package.json", JSON.stringify({ name, version, ...rest }, null, 2) + "\n");
 release-baseline: tools
-	+cargo build --release --target $(TARGET) --lib --target-dir target/baseline
+	+cargo build --release --target $(TARGET) --lib --target-dir target/release-baseline
 release-simd: tools
-	+$(SIMD) cargo build --release --target $(TARGET) --lib --target-dir target/simd
+	+$(SIMD) cargo build --release --target $(TARGET) --lib --target-dir target/release-simd
 release-relaxed: tools
-	+$(RELAXED) cargo build --release --target $(TARGET) --lib --target-dir target/relaxed
+	+$(RELAXED) cargo build --release --target $(TARGET) --lib --target-dir target/release-relaxed
 
 pkg: release-baseline release-simd release-relaxed
-	rm -rf pkg target/simd/bindgen target/relaxed/bindgen
-	wasm-bindgen $(BINDGEN_FLAGS) --out-dir pkg --out-name raglines_glue target/baseline/$(TARGET)/release/raglines.wasm
+	rm -rf pkg target/release-simd/bindgen target/release-relaxed/bindgen
+	wasm-bindgen $(BINDGEN_FLAGS) --out-dir pkg --out-name raglines_glue target/release-baseline/$(TARGET)/release/raglines.wasm
 	mv pkg/raglines_glue_bg.wasm pkg/raglines_bg.wasm
 	@# The builds come from the same source, so they share one glue file.
 	for build in simd relaxed; do \
-	  wasm-bindgen $(BINDGEN_FLAGS) --out-dir target/$$build/bindgen --out-name raglines_glue \
-	    target/$$build/$(TARGET)/release/raglines.wasm && \
-	  cmp pkg/raglines_glue.js target/$$build/bindgen/raglines_glue.js && \
-	  cp target/$$build/bindgen/raglines_glue_bg.wasm pkg/raglines_$${build}_bg.wasm || exit 1; \
+	  wasm-bindgen $(BINDGEN_FLAGS) --out-dir target/release-$$build/bindgen --out-name raglines_glue \
+	    target/release-$$build/$(TARGET)/release/raglines.wasm && \
+	  cmp pkg/raglines_glue.js target/release-$$build/bindgen/raglines_glue.js && \
+	  cp target/release-$$build/bindgen/raglines_glue_bg.wasm pkg/raglines_$${build}_bg.wasm || exit 1; \
 	done
 	rm -f pkg/raglines_glue_bg.wasm.d.ts
 	node -e '$(MAKE_PACKAGE_JSON)'
-	cp src/js/raglines.js src/js/raglines.d.ts src/js/guard.js src/js/workers.js src/js/workers.d.ts src/js/worker.js src/js/messages.js README.md pkg/
+	cp src/js/raglines.js src/js/raglines.d.ts src/js/guard.js src/js/workers.js src/js/workers.d.ts src/js/worker.js src/js/messages.js README.md LICENSE-MIT LICENSE-APACHE pkg/
 
 js-test: pkg js-deps browser
 	node --test tests/js/

@@ -143,6 +143,9 @@ function bytes(value, name) {
   return Object.create(null); // the engine names it: not a Uint8Array or an ArrayBuffer
 }
 
+/** What the engine calls on an array it refills: an own property of these names shadows it. */
+const TYPED_ARRAY_MEMBERS = ["set", "length", "buffer", "byteOffset", "byteLength", "subarray"];
+
 /** An earlier Mesh or GridRows handed back to be filled: its own Float32Arrays, checked. */
 function reuse(value, name) {
   if (value === undefined || value === null) return undefined;
@@ -153,7 +156,8 @@ function reuse(value, name) {
     let genuine = false;
     try {
       genuine = typedArrayName.call(array) === "Float32Array" &&
-        Object.getPrototypeOf(array) === Float32Array.prototype && Reflect.ownKeys(array).every((k) => typeof k === "string" && /^\d+$/.test(k));
+        Object.getPrototypeOf(array) === Float32Array.prototype &&
+        !TYPED_ARRAY_MEMBERS.some((member) => Object.hasOwn(array, member));
     } catch {
       genuine = false;
     }
