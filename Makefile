@@ -30,6 +30,8 @@ RELAXED := RUSTFLAGS="-C target-feature=+simd128,+relaxed-simd"
 # last, alone, as the viewer's tests time the page.
 test: tools browser js-deps
 	cargo fmt --check
+	@# Made first: two cargos creating target/ and a directory in it at once race.
+	mkdir -p target/relaxed target/release-baseline target/release-simd target/release-relaxed
 	+$(MAKE) --no-print-directory -j2 --output-sync=target native-test wasm-test \
 	  release-relaxed release-simd release-baseline
 	+$(MAKE) --no-print-directory js-test

@@ -1,6 +1,7 @@
 // The hostile-input suite (hostile.mjs) in Node and in headless Chromium, and the worker pool's
 // faults: every bad input a clear Error, a thousand times over, and the module still right.
 import assert from "node:assert/strict";
+import { execFileSync } from "node:child_process";
 import { readFileSync } from "node:fs";
 import { join } from "node:path";
 import { pathToFileURL } from "node:url";
@@ -47,6 +48,29 @@ test("Node: each hostile input, a thousand times, is a clear Error and the modul
   assert.match(restart.refusal, /^Surface: made by a wasm instance that has since been replaced/);
   assert.equal(restart.restarts, 1);
   assert.deepEqual(restart.fresh, clean, "a fresh instance evaluates the same");
+});
+
+test("Node: objects left to the garbage collector, across a restart, are freed without a throw", () => {
+  // Surfaces of the first instance are left unfreed, the instance is replaced, and the
+  // collector runs: their finalizers must skip the new instance, and nothing may throw.
+  const script = `import { execFileSync } from "node:child_process";
+import { readFileSync } from "node:fs";
+const r = await import(${JSON.stringify(String(pathToFileURL(join(top, "pkg", "raglines.js"))))});
+const exports = r.initSync({ module: readFileSync(${JSON.stringify(join(top, "pkg", "raglines_bg.wasm"))}) });
+const lines = { p0: [0, 0, 0, 1, 0, 1], p1: [1, 1, 0, 0, 1, 1] };
+const tick = () => new Promise((done) => setTimeout(done, 20));
+let kept = [];
+for (let k = 0; k < 2000; k++) kept.push(new r.Surface(lines, { sigma: 0.1 }));
+r.restartModule();
+kept = null;
+for (let k = 0; k < 10; k++) { globalThis.gc(); await tick(); }
+for (let k = 0; k < 2000; k++) new r.Surface(lines, { sigma: 0.1 });
+for (let k = 0; k < 10; k++) { globalThis.gc(); await tick(); }
+const s = new r.Surface(lines, { sigma: 0.1 });
+console.log(JSON.stringify({ finite: s.evaluateGrid(8, 8).positions.every(Number.isFinite), restarts: r.moduleStatus().restarts, memory: exports.memory.buffer.byteLength }));`;
+  const out = execFileSync("node", ["--expose-gc", "--input-type=module", "-e", script], { encoding: "utf8" });
+  const result = JSON.parse(out.trim().split("\n").at(-1));
+  assert.deepEqual([result.finite, result.restarts], [true, 1]);
 });
 
 test("Chromium: each hostile input, a thousand times, is a clear Error and the module keeps working", async () => {
