@@ -20,26 +20,25 @@ SIMD := RUSTFLAGS="-C target-feature=+simd128"
 RELAXED := RUSTFLAGS="-C target-feature=+simd128,+relaxed-simd"
 
 .PHONY: test demo bench pkg tools browser js-deps lint native-test wasm-test js-test clean \
-  lint-native lint-wasm native-chain wasm-chain release-baseline release-simd release-relaxed
+  lint-native lint-wasm wasm-chain release-baseline release-simd release-relaxed
 
-# Two chains side by side, every build in a target directory of its own (cargo locks a
-# directory while it builds; no two profiles share artifacts anyway): the native clippy and
-# tests, then the baseline release; the relaxed build's clippy and wasm tests, then the SIMD
-# and relaxed releases. The `+` lines hand cargo make's job slots, so the run keeps to two
-# jobs on two cores, and a chain's single-threaded link leaves its slot to the other. The
-# package tests come last, alone, as the viewer's tests time the page.
+# The builds side by side, each in a target directory of its own (cargo locks a directory
+# while it builds; no two profiles share artifacts anyway): the native clippy and tests, the
+# relaxed build's clippy, wasm tests and release, and the SIMD and baseline releases. The
+# `+` lines hand cargo make's job slots, so the run keeps to two jobs on two cores, and a
+# build's single-threaded link leaves its slot to another. The package tests come last,
+# alone, as the viewer's tests time the page.
 test: tools browser js-deps
 	cargo fmt --check
 	@# Made first: two cargos creating target/ and a directory in it at once race.
 	mkdir -p target/relaxed target/release-baseline target/release-simd target/release-relaxed
-	+$(MAKE) --no-print-directory -j2 --output-sync=target native-chain wasm-chain
+	+$(MAKE) --no-print-directory -j2 --output-sync=target native-test wasm-chain \
+	  release-simd release-baseline
 	+$(MAKE) --no-print-directory js-test
 
-# The two chains of `make test`, of about equal work, the test builds (the longest) first.
-native-chain: native-test
-	+$(MAKE) --no-print-directory release-baseline
+# The relaxed build's wasm tests, then its release; the SIMD and baseline releases fill in
+# beside the two test builds (of the orders tried, the fastest here).
 wasm-chain: wasm-test
-	+$(MAKE) --no-print-directory release-simd
 	+$(MAKE) --no-print-directory release-relaxed
 
 demo: pkg
