@@ -147,7 +147,7 @@ function bytes(value, name) {
 const TYPED_ARRAY_MEMBERS = ["set", "length", "buffer", "byteOffset", "byteLength", "subarray"];
 
 /** An earlier Mesh or GridRows handed back to be filled: its own Float32Arrays, checked. */
-function reuse(value, name) {
+export function reuse(value, name) {
   if (value === undefined || value === null) return undefined;
   if (typeof value !== "object") throw new Error(`${name}: expected a mesh an evaluation returned, got ${describe(value)}`);
   const arrays = {};
@@ -177,7 +177,7 @@ const fields = (keys, prefix) => (value, name) => {
   return copy;
 };
 
-const number = (value, name) => {
+export const number = (value, name) => {
   if (typeof value === "number") return value;
   throw new Error(`${name}: ${value === undefined ? "missing" : describe(value)}; expected a number`);
 };

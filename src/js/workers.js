@@ -13,7 +13,7 @@
 // The buffers go back to their worker with its next rows request, to be filled again.
 // Every method returns a promise; one that fails rejects with an Error naming the problem and
 // leaves the pool working, with the last good state.
-import { plain, readLines } from "./guard.js";
+import { number, plain, readLines, reuse as reused } from "./guard.js";
 import { Requests } from "./messages.js";
 import { wasmUrl } from "./raglines.js";
 
@@ -28,11 +28,7 @@ const STOPPED = /the wasm instance stopped|made by a wasm instance that has sinc
 
 /** Checks that each named value is a number: the workers would read a string as no rows. */
 function numbers(values) {
-  for (const [name, value] of Object.entries(values)) {
-    if (typeof value !== "number") {
-      throw new Error(`${name}: ${value === undefined ? "missing" : `a ${typeof value}`}; expected a number`);
-    }
-  }
+  for (const [name, value] of Object.entries(values)) number(value, name);
 }
 
 export class SurfaceWorkers {
@@ -171,11 +167,7 @@ export class SurfaceWorkers {
     this.#holds(kind, method);
     numbers(kind === "surface" ? { nu: grid.nu, nv: grid.nv } : { nx: grid.nu, ny: grid.nv });
     const { nu, nv } = grid;
-    for (const key of reuse == null ? [] : ["positions", "normals"]) {
-      if (!(reuse[key] instanceof Float32Array)) {
-        throw new Error(`reuse.${key}: not a Float32Array; expected a mesh an evaluation returned`);
-      }
-    }
+    reuse = reused(reuse, "reuse"); // its arrays, checked as the one-thread API checks them
     const n = this.#workers.length;
     // Contiguous bands of rows, one per worker, cut at whole culling tiles so the result is
     // exactly that of one Surface. Every worker validates the grid, so a bad resolution
