@@ -20,7 +20,8 @@ SIMD := RUSTFLAGS="-C target-feature=+simd128"
 RELAXED := RUSTFLAGS="-C target-feature=+simd128,+relaxed-simd"
 
 .PHONY: test demo bench pkg tools browser js-deps lint native-test wasm-test js-test clean \
-  lint-native lint-wasm wasm-chain release-baseline release-simd release-relaxed
+  lint-native lint-wasm wasm-chain release-baseline release-simd release-relaxed \
+  packaging-deps part-baseline part-simd part-relaxed
 
 # The builds side by side, each in a target directory of its own (cargo locks a directory
 # while it builds; no two profiles share artifacts anyway): the native clippy and tests, the
@@ -28,7 +29,7 @@ RELAXED := RUSTFLAGS="-C target-feature=+simd128,+relaxed-simd"
 # `+` lines hand cargo make's job slots, so the run keeps to two jobs on two cores, and a
 # build's single-threaded link leaves its slot to another. The package tests come last,
 # alone, as the viewer's tests time the page.
-test: tools browser js-deps
+test: tools browser js-deps packaging-deps
 	cargo fmt --check
 	@# Made first: two cargos creating target/ and a directory in it at once race.
 	mkdir -p target/relaxed target/release-baseline target/release-simd target/release-relaxed
@@ -36,10 +37,10 @@ test: tools browser js-deps
 	  release-simd release-baseline
 	+$(MAKE) --no-print-directory js-test
 
-# The relaxed build's wasm tests, then its release; the SIMD and baseline releases fill in
-# beside the two test builds (of the orders tried, the fastest here).
+# The relaxed build's wasm tests, then its part of the package; the SIMD and baseline parts
+# fill in beside the two test builds (of the orders tried, the fastest here).
 wasm-chain: wasm-test
-	+$(MAKE) --no-print-directory release-relaxed
+	+$(MAKE) --no-print-directory part-relaxed
 
 demo: pkg
 	node www/serve.mjs $(PORT)
@@ -83,13 +84,6 @@ native-test: lint-native
 wasm-test: tools browser lint-wasm
 	+$(RELAXED) cargo test --target $(TARGET) --target-dir target/relaxed
 
-# wasm-bindgen's web target, with a function that replaces a stopped instance (guard.js).
-BINDGEN_FLAGS := --target web --experimental-reset-state-function
-# The npm package: wasm-bindgen's web target, package.json from pkg.json + Cargo.toml's version.
-MAKE_PACKAGE_JSON := const fs = require("fs"); \
-  const version = /^version = "(.*)"/m.exec(fs.readFileSync("Cargo.toml", "utf8"))[1]; \
-  const { name, ...rest } = JSON.parse(fs.readFileSync("pkg.json", "utf8")); \
-  fs.writeFileSync("pkg/package.json", JSON.stringify({ name, version, ...rest }, null, 2) + "\n");
 release-baseline: tools
 	+cargo build --release --target $(TARGET) --lib --target-dir target/release-baseline
 release-simd: tools
@@ -97,20 +91,44 @@ release-simd: tools
 release-relaxed: tools
 	+$(RELAXED) cargo build --release --target $(TARGET) --lib --target-dir target/release-relaxed
 
-pkg: release-baseline release-simd release-relaxed
-	rm -rf pkg target/release-simd/bindgen target/release-relaxed/bindgen
-	wasm-bindgen $(BINDGEN_FLAGS) --out-dir pkg --out-name raglines_glue target/release-baseline/$(TARGET)/release/raglines.wasm
-	mv pkg/raglines_glue_bg.wasm pkg/raglines_bg.wasm
-	@# The builds come from the same source, so they share one glue file.
-	for build in simd relaxed; do \
-	  wasm-bindgen $(BINDGEN_FLAGS) --out-dir target/release-$$build/bindgen --out-name raglines_glue \
-	    target/release-$$build/$(TARGET)/release/raglines.wasm && \
-	  cmp pkg/raglines_glue.js target/release-$$build/bindgen/raglines_glue.js && \
-	  cp target/release-$$build/bindgen/raglines_glue_bg.wasm pkg/raglines_$${build}_bg.wasm || exit 1; \
-	done
-	rm -f pkg/raglines_glue_bg.wasm.d.ts
-	node -e '$(MAKE_PACKAGE_JSON)'
-	cp src/js/raglines.js src/js/raglines.d.ts src/js/guard.js src/js/workers.js src/js/workers.d.ts src/js/worker.js src/js/messages.js README.md LICENSE-MIT LICENSE-APACHE pkg/
+# One build's part of the package: the release, its bindings (wasm-bindgen's web target, with a
+# function that replaces a stopped instance, see guard.js), then wasm-opt from the current
+# binaryen (npm's; Debian's is old) without the name section. -O2 measured smaller than -O3
+# here, in less time; floats are left as they are, so results do not change.
+BINDGEN_FLAGS := --target web --experimental-reset-state-function
+WASM_OPT := packaging/node_modules/.bin/wasm-opt -O2 --strip-debug --strip-producers --strip-target-features
+part-baseline: release-baseline packaging-deps
+	+@$(MAKE) --no-print-directory target/parts/baseline/raglines_bg.wasm
+part-simd: release-simd packaging-deps
+	+@$(MAKE) --no-print-directory target/parts/simd/raglines_bg.wasm
+part-relaxed: release-relaxed packaging-deps
+	+@$(MAKE) --no-print-directory target/parts/relaxed/raglines_bg.wasm
+target/parts/%/raglines_bg.wasm: target/release-%/$(TARGET)/release/raglines.wasm
+	rm -rf target/parts/$*
+	wasm-bindgen $(BINDGEN_FLAGS) --out-dir target/parts/$* --out-name raglines_glue $<
+	$(WASM_OPT) target/parts/$*/raglines_glue_bg.wasm -o $@
+
+packaging-deps: packaging/node_modules/.installed
+
+packaging/node_modules/.installed: packaging/package.json packaging/package-lock.json
+	cd packaging && npm ci --no-audit --no-fund
+	touch $@
+
+# The npm package in pkg/: the three builds share one glue file, as they come from the same
+# source; packaging/finish.mjs writes package.json and the inline entry, and trims the glue.
+PKG_FILES := raglines.js raglines.d.ts raglines.cjs node.js loading.js inline.d.ts guard.js \
+  workers.js workers.d.ts worker.js messages.js
+pkg: part-baseline part-simd part-relaxed
+	rm -rf pkg
+	mkdir pkg
+	cmp target/parts/baseline/raglines_glue.js target/parts/simd/raglines_glue.js
+	cmp target/parts/baseline/raglines_glue.js target/parts/relaxed/raglines_glue.js
+	cp target/parts/baseline/raglines_glue.js target/parts/baseline/raglines_glue.d.ts pkg/
+	cp target/parts/baseline/raglines_bg.wasm pkg/raglines_bg.wasm
+	cp target/parts/simd/raglines_bg.wasm pkg/raglines_simd_bg.wasm
+	cp target/parts/relaxed/raglines_bg.wasm pkg/raglines_relaxed_bg.wasm
+	cp $(addprefix src/js/,$(PKG_FILES)) README.md LICENSE-MIT LICENSE-APACHE pkg/
+	node packaging/finish.mjs
 
 js-test: pkg js-deps browser
 	node --test tests/js/
@@ -125,4 +143,4 @@ bench: pkg js-deps browser
 
 clean:
 	cargo clean
-	rm -rf pkg tests/js/node_modules
+	rm -rf pkg tests/js/node_modules packaging/node_modules

@@ -59,10 +59,10 @@ async function start() {
   installExport({ state, surface, messages, idle: scheduler.idle, frame: display.frame });
   watchHash(datasets.applyHash);
   try {
-    // The build init() would pick (SIMD where the browser has it), compiled once for the page
-    // and its workers.
-    const module = await WebAssembly.compileStreaming(fetch(raglines.wasmUrl));
-    await init({ module_or_path: module });
+    // The build init() picks (SIMD where the browser has it), compiled once for the page and
+    // its workers.
+    await init();
+    const module = raglines.wasmModule();
     const workers = Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2));
     services.pool = await SurfaceWorkers.create({ workers, wasm: module });
     services.meshes = await MeshInput.create(module);

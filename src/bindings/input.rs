@@ -109,17 +109,38 @@ impl JsInputMesh {
     }
 }
 
+#[wasm_bindgen]
+extern "C" {
+    // The optional arguments' types: an `Option` of an extern type is optional in the
+    // generated TypeScript, where `Option<JsValue>` with `unchecked_param_type` is required.
+    #[wasm_bindgen(typescript_type = "string")]
+    pub type FileNameArg;
+    #[wasm_bindgen(typescript_type = "HeightGridOptions")]
+    pub type HeightGridOptionsArg;
+    #[wasm_bindgen(typescript_type = "MeshLineOptions")]
+    pub type MeshLineOptionsArg;
+    #[wasm_bindgen(typescript_type = "DepthLineOptions")]
+    pub type DepthLineOptionsArg;
+    #[wasm_bindgen(typescript_type = "{ scale?: number }")]
+    pub type DepthImageOptionsArg;
+}
+
+/// An optional argument as the readers take it: undefined when left out.
+fn given<T: Into<JsValue>>(argument: Option<T>) -> JsValue {
+    argument.map(Into::into).unwrap_or_default()
+}
+
 #[wasm_bindgen(js_class = InputMesh)]
 impl JsInputMesh {
     /// Reads an OBJ, PLY (ASCII or binary), OFF or STL file: the format from `fileName`'s
     /// extension when given, else from the content. Errors name the file's position.
     pub fn read(
         #[wasm_bindgen(unchecked_param_type = "Uint8Array | ArrayBuffer")] bytes: JsValue,
-        #[wasm_bindgen(unchecked_param_type = "string")] file_name: Option<JsValue>,
+        file_name: Option<FileNameArg>,
     ) -> Result<JsInputMesh, JsError> {
         let bytes = byte_array("bytes", &bytes)?;
         let file_name =
-            match file_name.filter(|v| !v.is_undefined() && !v.is_null()) {
+            match file_name.map(JsValue::from) {
                 Some(name) => Some(name.as_string().ok_or_else(|| {
                     JsError::new("fileName: expected a string such as \"scan.ply\"")
                 })?),
@@ -136,10 +157,10 @@ impl JsInputMesh {
         #[wasm_bindgen(unchecked_param_type = "Coordinates")] heights: JsValue,
         nx: f64,
         ny: f64,
-        #[wasm_bindgen(unchecked_param_type = "HeightGridOptions")] options: Option<JsValue>,
+        options: Option<HeightGridOptionsArg>,
     ) -> Result<JsInputMesh, JsError> {
         let heights = numbers("heights", &heights)?;
-        let (dx, dy, _) = grid_options(&options.unwrap_or_default(), false)?;
+        let (dx, dy, _) = grid_options(&given(options), false)?;
         let (nx, ny) = (count("nx", nx)?, count("ny", ny)?);
         let grid =
             HeightGrid::new(heights, nx, ny, dx, dy).map_err(|e| js_error_named(e, GRID_NAMES))?;
@@ -151,9 +172,9 @@ impl JsInputMesh {
     #[wasm_bindgen(js_name = fromHeightImage)]
     pub fn from_height_image(
         #[wasm_bindgen(unchecked_param_type = "Uint8Array | ArrayBuffer")] png: JsValue,
-        #[wasm_bindgen(unchecked_param_type = "HeightGridOptions")] options: Option<JsValue>,
+        options: Option<HeightGridOptionsArg>,
     ) -> Result<JsInputMesh, JsError> {
-        let (dx, dy, z_scale) = grid_options(&options.unwrap_or_default(), true)?;
+        let (dx, dy, z_scale) = grid_options(&given(options), true)?;
         let image = GrayImage::from_png_at_most(&byte_array("png", &png)?, MAX_GRID_VERTICES)
             .map_err(js_error)?;
         let grid = HeightGrid::from_image(&image, dx, dy, z_scale)
@@ -292,11 +313,8 @@ impl JsInputMesh {
     /// Lines along the mesh's edges, each undirected edge once, with parameters for every
     /// endpoint and every vertex.
     #[wasm_bindgen(unchecked_return_type = "MeshLines")]
-    pub fn lines(
-        &self,
-        #[wasm_bindgen(unchecked_param_type = "MeshLineOptions")] options: Option<JsValue>,
-    ) -> Result<JsValue, JsError> {
-        let options = line_options(&options.unwrap_or_default())?;
+    pub fn lines(&self, options: Option<MeshLineOptionsArg>) -> Result<JsValue, JsError> {
+        let options = line_options(&given(options))?;
         let part;
         let mesh = match options.component {
             Some(k) => {
@@ -499,12 +517,12 @@ pub fn depth_lines(
     #[wasm_bindgen(unchecked_param_type = "Coordinates")] depth: JsValue,
     width: f64,
     height: f64,
-    #[wasm_bindgen(unchecked_param_type = "DepthLineOptions")] options: Option<JsValue>,
+    options: Option<DepthLineOptionsArg>,
 ) -> Result<JsValue, JsError> {
     let depth = numbers("depth", &depth)?;
     let map =
         DepthMap::new(depth, count("width", width)?, count("height", height)?).map_err(js_error)?;
-    let options = depth_options(&options.unwrap_or_default())?;
+    let options = depth_options(&given(options))?;
     let lines = detect_depth_lines(&map, &options).map_err(js_error)?;
     if lines.is_empty() {
         return Err(JsError::new(
@@ -523,9 +541,9 @@ pub fn depth_lines(
 )]
 pub fn read_depth_image(
     #[wasm_bindgen(unchecked_param_type = "Uint8Array | ArrayBuffer")] png: JsValue,
-    #[wasm_bindgen(unchecked_param_type = "{ scale?: number }")] options: Option<JsValue>,
+    options: Option<DepthImageOptionsArg>,
 ) -> Result<JsValue, JsError> {
-    let options = options.unwrap_or_default();
+    let options = given(options);
     let scale = if options.is_undefined() || options.is_null() {
         1.0
     } else {

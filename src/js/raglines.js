@@ -3,6 +3,7 @@
 // simd128 with fused multiply-adds), SIMD, or the baseline.
 import initGlue, * as glue from "./raglines_glue.js";
 import { boundary } from "./guard.js";
+import { compile, compiled } from "./loading.js";
 
 let initialized = false;
 /** Where the shadow stack stands between calls in a working instance (see `stackMark`). */
@@ -44,14 +45,16 @@ export const relaxedSimdSupported = simdSupported &&
   WebAssembly.validate(probe([...SPLAT, ...SPLAT, ...SPLAT, 253, 133, 2]));
 
 /**
- * The build init() loads by default: raglines_relaxed_bg.wasm, raglines_simd_bg.wasm or
- * raglines_bg.wasm.
+ * The build init() loads by default, beside this file: raglines_relaxed_bg.wasm,
+ * raglines_simd_bg.wasm or raglines_bg.wasm. Each is a literal `new URL(file,
+ * import.meta.url)`, which bundlers (Vite, webpack, Rollup, Parcel) see and copy; it is formed
+ * on call, never at import, as a bundler's base URL may not be known yet.
  */
-export const wasmUrl = new URL(
-  relaxedSimdSupported ? "./raglines_relaxed_bg.wasm"
-    : simdSupported ? "./raglines_simd_bg.wasm" : "./raglines_bg.wasm",
-  import.meta.url,
-);
+export function wasmUrl() {
+  if (relaxedSimdSupported) return new URL("./raglines_relaxed_bg.wasm", import.meta.url);
+  if (simdSupported) return new URL("./raglines_simd_bg.wasm", import.meta.url);
+  return new URL("./raglines_bg.wasm", import.meta.url);
+}
 
 /** Whether the running module is a SIMD build (relaxed or not); set by init() and initSync(). */
 export let simd = false;
@@ -59,7 +62,8 @@ export let simd = false;
 /** Whether the running module is the relaxed-SIMD build; set by init() and initSync(). */
 export let relaxedSimd = false;
 
-function loaded(exports) {
+function loaded(module, exports) {
+  compiled.module = module;
   initialized = true;
   stackMark = glue.stackMark();
   simd = glue.simdBuild();
@@ -68,19 +72,49 @@ function loaded(exports) {
 }
 
 /**
- * Loads the wasm module. Without arguments it fetches `wasmUrl`; like wasm-bindgen's init it
- * also takes `{ module_or_path }` (a URL, a Response, bytes or a compiled WebAssembly.Module).
- * Once loaded, a second call loads nothing; if the instance had stopped, it starts a fresh one.
+ * The compiled WebAssembly.Module of the running instance (null before init()): what to post
+ * to workers of your own, which then call `init({ module_or_path: module })` and fetch nothing.
+ */
+export function wasmModule() {
+  return compiled.module;
+}
+
+/** The load under way, so that calls of init() made meanwhile share it. */
+let loading = null;
+
+/**
+ * Loads the wasm module and resolves to its exports (`memory` is the one to watch). Without
+ * arguments it loads `wasmUrl()` (in Node, through the package's "node" entry, from the
+ * file); `{ module_or_path }` gives it instead: a URL, a string, a Response, bytes or a
+ * compiled WebAssembly.Module. Errors name the URL and what came back. Once loaded, a second
+ * call loads nothing; if the instance had stopped, it starts a fresh one.
  */
 export default async function init(options) {
   if (initialized) return healthy();
-  return loaded(await initGlue(options ?? { module_or_path: wasmUrl }));
+  if (options !== undefined && (options === null || typeof options !== "object" || !("module_or_path" in options))) {
+    throw new Error("init: expected no argument or { module_or_path }");
+  }
+  loading ??= (async () => {
+    const module = await compile(options === undefined ? wasmUrl() : options.module_or_path);
+    return loaded(module, await initGlue({ module_or_path: module }));
+  })();
+  try {
+    return await loading;
+  } finally {
+    loading = null;
+  }
 }
 
 /** Loads the wasm module synchronously from `{ module }` (bytes or a WebAssembly.Module). */
 export function initSync(options) {
   if (initialized) return healthy();
-  return loaded(glue.initSync(options));
+  if (loading) throw new Error("initSync: init() is loading the module; await it instead");
+  const source = options?.module;
+  if (!(source instanceof WebAssembly.Module || source instanceof ArrayBuffer || ArrayBuffer.isView(source))) {
+    throw new Error("initSync: expected { module }, the wasm file's bytes or a WebAssembly.Module");
+  }
+  const module = source instanceof WebAssembly.Module ? source : new WebAssembly.Module(source);
+  return loaded(module, glue.initSync({ module }));
 }
 
 function healthy() {

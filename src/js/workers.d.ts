@@ -1,10 +1,11 @@
-import type { LineArrays, SurfaceOptions, HeightFieldOptions, Mesh, DistanceReport, Coordinates } from "./raglines.js";
+import type { LineArrays, SurfaceOptions, HeightFieldOptions, Mesh, DistanceReport, Coordinates, WasmModule, WebUrl } from "./raglines.js";
 
 /** Evaluates raglines grids across Web Workers, split by rows. */
 export class SurfaceWorkers {
   /** Starts `workers` module workers (default: one per core, at most 8) and loads the wasm in
-   * each; `wasm` is the wasm file's URL (default: the build init() picks) or a compiled module. */
-  static create(options?: { workers?: number; wasm?: URL | string | WebAssembly.Module }): Promise<SurfaceWorkers>;
+   * each; `wasm` is the wasm file's URL or a compiled module (default: the module init()
+   * compiled, loaded now if it was not). */
+  static create(options?: { workers?: number; wasm?: WebUrl | string | WasmModule }): Promise<SurfaceWorkers>;
   /** Number of workers. */
   readonly size: number;
   /** Whether the workers run a SIMD build (relaxed or not). */

@@ -15,7 +15,8 @@
 // leaves the pool working, with the last good state.
 import { number, plain, readLines, reuse as reused } from "./guard.js";
 import { Requests } from "./messages.js";
-import { wasmUrl } from "./raglines.js";
+import { compile, compiled } from "./loading.js";
+import init from "./raglines.js";
 
 /** A sensible default: one worker per core, at most 8. */
 function defaultWorkers() {
@@ -48,18 +49,22 @@ export class SurfaceWorkers {
   /**
    * Starts `workers` module workers and loads the wasm in each.
    * @param {{ workers?: number, wasm?: URL | string | WebAssembly.Module }} [options]
-   *   `wasm`: the wasm file's URL (default: the build `init()` picks, the fastest supported),
+   *   `wasm`: the wasm file's URL (default: the module `init()` compiled, loaded now if not yet),
    *   or a compiled module.
    */
   static async create({ workers = defaultWorkers(), wasm } = {}) {
     if (!Number.isInteger(workers) || workers < 1 || workers > 64) {
       throw new Error(`workers: must be an integer from 1 to 64, got ${workers}`);
     }
-    const url = wasm instanceof WebAssembly.Module ? null : String(wasm ?? wasmUrl);
     let module = wasm;
-    if (url !== null) {
+    if (wasm === undefined) {
+      // The module init() compiled for this thread (loaded now if it was not yet).
+      await init();
+      module = compiled.module;
+    } else if (!(wasm instanceof WebAssembly.Module)) {
+      const url = String(wasm);
       try {
-        module = await WebAssembly.compileStreaming(fetch(url));
+        module = await compile(url);
       } catch (error) {
         throw new Error(`SurfaceWorkers.create: could not load the wasm from ${url}: ${error?.message ?? error}`, { cause: error });
       }
@@ -213,8 +218,9 @@ export class SurfaceWorkers {
   }
 
   #start(k) {
-    const url = new URL("./worker.js", import.meta.url);
-    const worker = new Worker(url, { type: "module" });
+    // Written out in the call, as bundlers (Vite, webpack) recognize a worker by this form.
+    const worker = new Worker(new URL("./worker.js", import.meta.url), { type: "module" });
+    const url = import.meta.url.replace(/[^/]*$/, "worker.js");
     worker.onmessage = ({ data }) => this.#requests.settle(data);
     worker.onerror = (event) => {
       event.preventDefault?.();

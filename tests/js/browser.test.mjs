@@ -47,7 +47,7 @@ test("the README's browser example runs in Chromium and gives the reference numb
   // Chromium runs relaxed SIMD, so init() loaded that build.
   const build = await page.evaluate(async () => {
     const r = await import("raglines");
-    return { simd: r.simd, relaxed: r.relaxedSimd, supported: r.relaxedSimdSupported, url: String(r.wasmUrl) };
+    return { simd: r.simd, relaxed: r.relaxedSimd, supported: r.relaxedSimdSupported, url: String(r.wasmUrl()) };
   });
   assert.deepEqual([build.simd, build.relaxed, build.supported], [true, true, true]);
   assert.match(build.url, /raglines_relaxed_bg\.wasm$/);

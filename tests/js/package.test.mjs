@@ -29,7 +29,7 @@ const before = [raglines.simd, raglines.relaxedSimd];
 raglines.initSync({ module: readFileSync(new URL(import.meta.resolve("raglines/${file}"))) });
 const s = new raglines.Surface({ p0: [0, 0, 0], p1: [1, 0, 1] }, { sigma: 0.1, bounds: [0, 1, -1, 1] });
 console.log(JSON.stringify({ before, simd: raglines.simd, relaxed: raglines.relaxedSimd, at: [...s.evaluateAt([0.25], [0.5])],
-  supported: [raglines.simdSupported, raglines.relaxedSimdSupported], url: String(raglines.wasmUrl) }));`, flags));
+  supported: [raglines.simdSupported, raglines.relaxedSimdSupported], url: String(raglines.wasmUrl()) }));`, flags));
   const builds = [["raglines_bg.wasm", false, false], ["raglines_simd_bg.wasm", true, false], ["raglines_relaxed_bg.wasm", true, true, relaxedFlag]];
   for (const [file, simd, relaxed, flags] of builds) {
     const r = load(file, flags);
@@ -53,13 +53,55 @@ test("the package manifest is complete and matches Cargo.toml", () => {
   assert.equal(manifest.sideEffects, false);
   assert.deepEqual([...files].sort(), [...manifest.files, "package.json"].sort());
   const entry = readFileSync(join(app, "node_modules", "raglines", "raglines.d.ts"), "utf8");
-  for (const piece of ['export * from "./raglines_glue.js"', "export let simd: boolean", "export let relaxedSimd: boolean", "export default function init"]) {
+  assert.deepEqual(manifest.repository?.type, "git");
+  for (const entry of ["./inline", "./workers.js", "./worker.js", "./package.json"]) assert.ok(manifest.exports[entry], entry);
+  for (const piece of ["Surface,", "} from \"./raglines_glue.js\"", "export let simd: boolean", "export let relaxedSimd: boolean", "export default function init"]) {
     assert.ok(entry.includes(piece), `raglines.d.ts lacks ${piece}`);
   }
   const types = readFileSync(join(app, "node_modules", "raglines", "raglines_glue.d.ts"), "utf8");
   for (const piece of ["export class Surface", "export class HeightField", 'evaluateGrid(nu: number, nv: number, reuse?: Pick<Mesh, "positions" | "normals"> | null): Mesh', "export interface SurfaceOptions", "lineCount", "free(): void"]) {
     assert.ok(types.includes(piece), `raglines.d.ts lacks ${piece}`);
   }
+});
+
+test("Node: await init() with no argument loads the build this Node runs", () => {
+  const out = JSON.parse(run(`import init, { Surface, simd, wasmModule, wasmUrl } from "raglines";
+const exports = await init();
+const again = await init();
+const s = new Surface({ p0: [0, 0, 0], p1: [1, 0, 1] }, { sigma: 0.1, bounds: [0, 1, -1, 1] });
+console.log(JSON.stringify({ simd, at: [...s.evaluateAt([0.25], [0.5])], memory: exports.memory.buffer.byteLength > 0,
+  same: again.memory === exports.memory, module: wasmModule() instanceof WebAssembly.Module, url: String(wasmUrl()) }));`));
+  assert.deepEqual([out.simd, out.memory, out.same, out.module], [true, true, true, true]);
+  assert.ok(Math.abs(out.at[0] - 0.25) < 1e-6 && Math.abs(out.at[2] - 0.25) < 1e-6, `${out.at}`);
+  assert.match(out.url, /^file:.*raglines_(relaxed|simd)_bg\.wasm$/);
+});
+
+test("Node: require() gives the package where Node can, or says what to write", () => {
+  const script = join(app, "required.cjs");
+  writeFileSync(script, `try {
+  const { default: init, Surface } = require("raglines");
+  init().then(() => console.log(JSON.stringify({ loaded: new Surface({ p0: [0, 0, 0], p1: [1, 1, 1] }, { sigma: 0.1 }).lineCount })));
+} catch (error) { console.log(JSON.stringify({ message: error.message })); }`);
+  const out = JSON.parse(execFileSync("node", [script], { cwd: app, encoding: "utf8" }));
+  if (out.message !== undefined) assert.match(out.message, /ES module.*await import\("raglines"\)/s);
+  else assert.equal(out.loaded, 1);
+  // Where require(esm) is off, the message; Node 20.19 and later have it on, unless told not to.
+  if (process.allowedNodeEnvironmentFlags.has("--no-experimental-require-module")) {
+    const off = JSON.parse(execFileSync("node", ["--no-experimental-require-module", script], { cwd: app, encoding: "utf8" }));
+    assert.match(off.message, /ES module.*await import\("raglines"\)/s);
+  }
+});
+
+test("Node: a missing or wrong wasm file is an Error naming the URL", () => {
+  const out = JSON.parse(run(`import init from "raglines";
+const messages = [];
+for (const source of [new URL("file:///nonexistent/raglines.wasm"), new TextEncoder().encode("<!DOCTYPE html>"), 42]) {
+  try { await init({ module_or_path: source }); messages.push(null); } catch (e) { messages.push(e.message); }
+}
+console.log(JSON.stringify(messages));`));
+  assert.match(out[0], /nonexistent\/raglines\.wasm/);
+  assert.match(out[1], /not a wasm file \(it starts with "<!DOCTYPE html>"\)/);
+  assert.match(out[2], /module_or_path: expected a URL/);
 });
 
 test("Table 1 evaluates in Node to the float64 reference", () => {

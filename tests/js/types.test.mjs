@@ -1,0 +1,154 @@
+// The package's TypeScript declarations, installed from the tarball: a file that uses every
+// public name compiles under --strict with lib ES2022 alone (no DOM, no Node types) and with
+// the DOM, misuse is an error (the types are not `any`), and every JavaScript snippet of the
+// README and docs/ type-checks against them.
+import assert from "node:assert/strict";
+import { execFileSync } from "node:child_process";
+import { readdirSync, readFileSync, writeFileSync } from "node:fs";
+import { join } from "node:path";
+import { test } from "node:test";
+import { installPackage, top } from "./helpers.mjs";
+
+const { app } = installPackage();
+const tsc = join(top, "tests", "js", "node_modules", "typescript", "bin", "tsc");
+const typeRoots = [join(top, "tests", "js", "node_modules", "@types")];
+
+/** Runs tsc on `files` in the app with these options; returns its diagnostics ("" if none). */
+function check(name, files, options) {
+  const config = join(app, `tsconfig.${name}.json`);
+  writeFileSync(config, JSON.stringify({
+    compilerOptions: { strict: true, noEmit: true, target: "ES2022", skipLibCheck: false, typeRoots, ...options },
+    files,
+  }));
+  try {
+    execFileSync(process.execPath, [tsc, "-p", config], { cwd: app, encoding: "utf8", stdio: "pipe" });
+    return "";
+  } catch (error) {
+    return `${error.stdout}${error.stderr}`;
+  }
+}
+
+// Every public name, used as the docs say, with the optional arguments left out; the lines
+// marked @ts-expect-error must fail to compile (they would not with `any`).
+const everyName = `import init, {
+  initSync, Surface, HeightField, InputMesh, depthLines, gridIndices, gridTileRows, readDepthImage,
+  simdBuild, relaxedSimdBuild, simdSupported, relaxedSimdSupported, wasmUrl, wasmModule, simd,
+  relaxedSimd, coveredTriangles, restartModule, moduleStatus,
+} from "raglines";
+import type {
+  Coordinates, LineArrays, SurfaceOptions, HeightFieldOptions, Mesh, GridRows, MeshLineOptions,
+  MeshLines, MeshTopologyReport, HeightGridOptions, DepthLineOptions, DepthLines, DistanceReport,
+  ModuleSource, WasmModule, WebUrl, InstanceExports,
+} from "raglines";
+import initInline from "raglines/inline";
+import { SurfaceWorkers } from "raglines/workers.js";
+
+export async function all(bytes: Uint8Array, png: Uint8Array): Promise<number> {
+  const exports: InstanceExports = await init();
+  const buffer: ArrayBuffer = exports.memory.buffer;
+  await initInline();
+  initSync({ module: bytes });
+  const source: ModuleSource = bytes;
+  await init({ module_or_path: source });
+  const url: WebUrl = wasmUrl();
+  const module: WasmModule | null = wasmModule();
+  const flags: boolean[] = [simd, relaxedSimd, simdSupported, relaxedSimdSupported, simdBuild(), relaxedSimdBuild()];
+  const p0: Coordinates = new Float64Array([0, 0, 0]);
+  const lines: LineArrays = { p0, p1: [1, 0, 1] };
+  const options: SurfaceOptions = { sigma: 0.1, topology: "torus" };
+  const surface = new Surface(lines, options);
+  surface.sigma = 0.05;
+  surface.setSmoothness({ stretch: 0.2 });
+  let mesh: Mesh = surface.evaluateGrid(16, 16);
+  mesh = surface.evaluateGrid(16, 16, mesh);
+  const rows: GridRows = surface.evaluateGridRows(16, 16, 0, gridTileRows());
+  const at: Float32Array = surface.evaluateAt([0.5], [0.5]);
+  const fieldOptions: HeightFieldOptions = { sigma: 2 };
+  const field = new HeightField({ p0: [0, 0, 0], p1: [10, 0, 5] }, fieldOptions);
+  const heights: Float32Array = field.evaluateGrid(0, 1, 0, 1, 4, 4);
+  const read = InputMesh.read(bytes);
+  const named = InputMesh.read(bytes.buffer as ArrayBuffer, "scan.ply");
+  const grid: HeightGridOptions = { dx: 2 };
+  const terrain = InputMesh.fromHeights([0, 1, 2, 3], 2, 2);
+  const image = InputMesh.fromHeightImage(png);
+  const edges: MeshLineOptions = { edges: { minDihedral: 30 }, parametrization: "sphere-map" };
+  const meshLines: MeshLines = read.lines();
+  const sharp: MeshLines = named.lines(edges);
+  const topology: MeshTopologyReport = read.topology;
+  const distance: DistanceReport = surface.distanceToPoints(meshLines.vertexPositions, meshLines.vertexUv);
+  const kept: Uint32Array = coveredTriangles(gridIndices(16, 16, "plane"), read.coverage(meshLines, 16, 16));
+  const depth = readDepthImage(png);
+  const detector: DepthLineOptions = { creaseAngle: 15 };
+  const found: DepthLines = depthLines(depth.depth, depth.width, depth.height);
+  const more: DepthLines = depthLines(depth.depth, depth.width, depth.height, detector);
+  const status: { restarts: number; lastRestart: string | null } = moduleStatus();
+  const pool = await SurfaceWorkers.create({ workers: 2 });
+  await pool.setSurface(lines, options);
+  const pooled: Mesh = await pool.evaluateGrid(16, 16, mesh);
+  pool.terminate();
+  // @ts-expect-error: sigma is required
+  new Surface(lines, {});
+  // @ts-expect-error: not a topology
+  new Surface(lines, { sigma: 1, topology: "cone" });
+  // @ts-expect-error: evaluateGrid returns a Mesh, not a number
+  const wrong: number = surface.evaluateGrid(4, 4);
+  // @ts-expect-error: lineCount is read-only
+  surface.lineCount = 3;
+  for (const object of [surface, field, read, named, terrain, image]) object.free();
+  restartModule();
+  return buffer.byteLength + String(url).length + (module ? 1 : 0) + flags.length + rows.nu + at.length +
+    heights.length + grid.dx! + sharp.lineCount + topology.components.length + distance.rms + kept.length +
+    found.lineCount + more.lineCount + status.restarts + pooled.nu + wrong;
+}
+`;
+
+test("every public name compiles under --strict, with lib ES2022 alone and with the DOM", () => {
+  writeFileSync(join(app, "all.ts"), everyName);
+  const runs = {
+    "ES2022, bundler resolution": { lib: ["ES2022"], types: [], module: "ESNext", moduleResolution: "bundler" },
+    "ES2022, Node resolution": { lib: ["ES2022"], types: [], module: "NodeNext", moduleResolution: "NodeNext" },
+    "ES2022 + DOM": { lib: ["ES2022", "DOM"], types: [], module: "ESNext", moduleResolution: "bundler" },
+    "ES2022 + Node types": { lib: ["ES2022"], types: ["node"], module: "NodeNext", moduleResolution: "NodeNext" },
+  };
+  for (const [name, options] of Object.entries(runs)) {
+    assert.equal(check(name.replace(/\W+/g, "-"), ["all.ts"], options), "", name);
+  }
+});
+
+test("misuse fails to compile: the checks above can fail", () => {
+  writeFileSync(join(app, "misuse.ts"), everyName.replace("// @ts-expect-error: sigma is required\n", ""));
+  const out = check("misuse", ["misuse.ts"], { lib: ["ES2022"], types: [], module: "ESNext", moduleResolution: "bundler" });
+  assert.match(out, /misuse\.ts\(\d+,\d+\): error TS2345: .*sigma/s);
+});
+
+test("the declarations have no `any` in the user-facing API", () => {
+  const dir = join(app, "node_modules", "raglines");
+  for (const file of readdirSync(dir).filter((f) => f.endsWith(".d.ts"))) {
+    const text = readFileSync(join(dir, file), "utf8").replace(/\/\*[\s\S]*?\*\/|\/\/.*$/gm, "");
+    assert.doesNotMatch(text, /\bany\b/, file);
+  }
+});
+
+/** The fenced JavaScript blocks of a Markdown file that import the package. */
+function snippets(file) {
+  const text = readFileSync(join(top, file), "utf8");
+  return [...text.matchAll(/```js\n([\s\S]*?)```/g)].map((m) => m[1]).filter((code) => /from "raglines/.test(code));
+}
+
+test("every JavaScript snippet in the README and docs/ type-checks", () => {
+  const files = ["README.md", ...readdirSync(join(top, "docs")).filter((f) => f.endsWith(".md")).map((f) => `docs/${f}`)];
+  const written = [];
+  for (const file of files) {
+    snippets(file).forEach((code, k) => {
+      const name = `snippet-${file.replace(/\W+/g, "-")}-${k}.mjs`;
+      // Each is a module of its own, as it would be in a page or a script.
+      writeFileSync(join(app, name), code.includes("export") ? code : `${code}\nexport {};\n`);
+      written.push(name);
+    });
+  }
+  assert.ok(written.length >= 4, `found ${written.length} snippets`);
+  const out = check("snippets", written, {
+    lib: ["ES2022", "DOM"], types: ["node"], module: "NodeNext", moduleResolution: "NodeNext", allowJs: true, checkJs: true,
+  });
+  assert.equal(out, "", "the snippets as tsc sees them");
+});
