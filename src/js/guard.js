@@ -233,6 +233,9 @@ function arguments_(label, spec, args) {
   return spec.map(([name, reader], i) => reader(args[i], name));
 }
 
+/** `table[key]` if the table has it itself (not `constructor` from Object.prototype, say). */
+const own = (table, key) => (Object.hasOwn(table, key) ? table[key] : undefined);
+
 /**
  * The guard of one glue module: `ready` says whether it was loaded, `restart` replaces a
  * stopped instance (wasm-bindgen's `__wbg_reset_state`), `alive` asks whether it answers.
@@ -264,7 +267,7 @@ export function boundary({ ready, restart, alive }) {
     }
   };
 
-  const check = (self, Class, label, { freeing = false } = {}) => {
+  const check = (self, { Class, name }, label, { freeing = false } = {}) => {
     let branded = false;
     try {
       branded = self !== null && typeof self === "object" && Class.prototype.isPrototypeOf(self);
@@ -273,64 +276,69 @@ export function boundary({ ready, restart, alive }) {
     }
     const own = branded ? Object.getOwnPropertyDescriptor(self, "__wbg_ptr") : undefined;
     if (!own || typeof own.value !== "number") {
-      throw new TypeError(`${label}: called on ${describe(self)} that is not a ${Class.name}`);
+      throw new TypeError(`${label}: called on ${describe(self)} that is not a ${name}`);
     }
     if (own.value === 0) {
       if (freeing) return false;
-      throw new Error(`${Class.name}: used after free()`);
+      throw new Error(`${name}: used after free()`);
     }
     if (self.__wbg_inst !== undefined && self.__wbg_inst !== state.instance) {
       if (freeing) {
         self.__destroy_into_raw(); // its memory went with the old instance
         return false;
       }
-      throw new Error(`${Class.name}: made by a wasm instance that has since been replaced; make it again`);
+      throw new Error(`${name}: made by a wasm instance that has since been replaced; make it again`);
     }
     return true;
   };
 
-  const method = (Class, key, fn, spec) => {
-    const label = `${Class.name}.${key}`;
+  const method = (kind, key, fn, spec) => {
+    const label = `${kind.name}.${key}`;
     return function (...args) {
-      check(this, Class, label);
+      check(this, kind, label);
       const clean = spec ? arguments_(label, spec, args) : args.map((a, i) => plain(a, `${label} argument ${i + 1}`));
       return enter(label, () => fn.apply(this, clean));
     };
   };
 
-  /** Guards a glue class in place, and returns the constructor to export in its stead. */
-  const guardClass = (Class) => {
-    const spec = ARGUMENTS[Class.name] ?? {};
+  /**
+   * Guards the glue class `Class`, which the API calls `name`, in place, and returns the
+   * constructor to export in its stead. The name is given, not read from the class, as
+   * minifiers rename classes.
+   */
+  const guardClass = (Class, name) => {
+    const kind = { Class, name };
+    const spec = own(ARGUMENTS, name) ?? {};
     const proto = Class.prototype;
     for (const [key, desc] of Object.entries(Object.getOwnPropertyDescriptors(proto))) {
       if (key === "constructor" || key.startsWith("__")) continue;
       if (key === "free") {
         const free = desc.value;
         desc.value = function () {
-          if (check(this, Class, `${Class.name}.free`, { freeing: true })) enter(`${Class.name}.free`, () => free.call(this));
+          if (check(this, kind, `${name}.free`, { freeing: true })) enter(`${name}.free`, () => free.call(this));
         };
       } else if (typeof desc.value === "function") {
-        desc.value = method(Class, key, desc.value, spec[key]);
+        desc.value = method(kind, key, desc.value, own(spec, key));
       } else {
-        if (desc.get) desc.get = method(Class, key, desc.get, []);
-        if (desc.set) desc.set = method(Class, key, desc.set, [[key, SETTERS[key] ?? plain]]);
+        if (desc.get) desc.get = method(kind, key, desc.get, []);
+        if (desc.set) desc.set = method(kind, key, desc.set, [[key, SETTERS[key] ?? plain]]);
       }
       Object.defineProperty(proto, key, desc);
     }
     if (Symbol.dispose && proto[Symbol.dispose]) proto[Symbol.dispose] = proto.free;
     for (const key of Object.getOwnPropertyNames(Class)) {
       const fn = Class[key];
-      if (typeof fn !== "function" || key.startsWith("__") || !spec[key]) continue;
-      const label = `${Class.name}.${key}`;
+      if (typeof fn !== "function" || key.startsWith("__") || !own(spec, key)) continue;
+      const label = `${name}.${key}`;
       Class[key] = function (...args) {
-        const clean = arguments_(label, spec[key], args);
+        const clean = arguments_(label, own(spec, key), args);
         return enter(label, () => fn.apply(Class, clean));
       };
     }
-    const label = `new ${Class.name}`;
+    const label = `new ${name}`;
     return new Proxy(Class, {
       construct(target, args, newTarget) {
-        const clean = arguments_(label, spec.constructor ?? [], args);
+        const clean = arguments_(label, own(spec, "constructor") ?? [], args);
         return enter(label, () => Reflect.construct(target, clean, newTarget));
       },
     });
@@ -338,7 +346,7 @@ export function boundary({ ready, restart, alive }) {
 
   /** Guards a glue function. */
   const guardFunction = (fn, name) => {
-    const spec = ARGUMENTS[name] ?? [];
+    const spec = own(ARGUMENTS, name) ?? [];
     return function (...args) {
       const clean = arguments_(name, spec, args);
       return enter(name, () => fn(...clean));

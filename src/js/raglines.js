@@ -20,9 +20,9 @@ const guard = boundary({
   },
 });
 
-export const Surface = guard.guardClass(glue.Surface);
-export const HeightField = guard.guardClass(glue.HeightField);
-export const InputMesh = guard.guardClass(glue.InputMesh);
+export const Surface = guard.guardClass(glue.Surface, "Surface");
+export const HeightField = guard.guardClass(glue.HeightField, "HeightField");
+export const InputMesh = guard.guardClass(glue.InputMesh, "InputMesh");
 export const depthLines = guard.guardFunction(glue.depthLines, "depthLines");
 export const gridIndices = guard.guardFunction(glue.gridIndices, "gridIndices");
 export const readDepthImage = guard.guardFunction(glue.readDepthImage, "readDepthImage");

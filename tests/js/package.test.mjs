@@ -205,3 +205,11 @@ console.log(JSON.stringify({ name: lines.parametrization, folded: lines.quality.
   assert.ok(out.kept > 0.1 * out.all && out.kept < 0.45 * out.all, `${out.kept} of ${out.all} triangles kept`);
   assert.deepEqual(out.small, [0, 1, 2]);
 });
+
+test("Node: raglines/inline loads the SIMD build it carries, with no file beside it", () => {
+  const out = JSON.parse(run(`import init, { Surface, simd, relaxedSimd, wasmModule } from "raglines/inline";
+await init();
+const s = new Surface({ p0: [0, 0, 0], p1: [1, 1, 1] }, { sigma: 0.1 });
+console.log(JSON.stringify({ simd, relaxedSimd, n: s.lineCount, module: wasmModule() instanceof WebAssembly.Module }));`));
+  assert.deepEqual(out, { simd: true, relaxedSimd: false, n: 1, module: true });
+});
