@@ -158,7 +158,7 @@ console.log(JSON.stringify({ messages, same: JSON.stringify(before) === JSON.str
 });
 
 test("the README's Node example works as written", () => {
-  const node = readmeBlocks("js").find((b) => b.includes("initSync"));
+  const node = readmeBlocks("js").find((b) => b.includes("new HeightField"));
   assert.ok(node, "README has a Node example");
   assert.match(run(node), /Float32Array\(1\) \[ 2\.5 \]/);
 });
