@@ -117,7 +117,8 @@ packaging/node_modules/.installed: packaging/package.json packaging/package-lock
 # The npm package in pkg/: the three builds share one glue file, as they come from the same
 # source; packaging/finish.mjs writes package.json and the inline entry, and trims the glue.
 PKG_FILES := raglines.js raglines.d.ts raglines.cjs node.js loading.js inline.d.ts guard.js \
-  workers.js workers.d.ts worker.js messages.js three.js three.d.ts
+  workers.js workers.d.ts worker.js messages.js three.js three.d.ts render.js io.js \
+  element.js element.d.ts
 pkg: part-baseline part-simd part-relaxed
 	rm -rf pkg
 	mkdir pkg

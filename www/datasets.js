@@ -2,7 +2,7 @@
 // opened or dropped, the samples (opened like dropped files), and what a link asks for. A mesh
 // or image is read in the input worker (meshes.js), in stages with a progress indication: parse,
 // lines, a coarse first surface, then the full grid.
-import { boundingBox, LineData, parseLineFile } from "./io.js";
+import { boundingBox, LineData, parseLineFile } from "/pkg/io.js";
 import { fileKind, lineOptions, suggestedSigma } from "./meshes.js";
 import { DEFAULT_PRESET, presetOf } from "./presets.js";
 import { sampleOf } from "./samples.js";

@@ -1,5 +1,5 @@
 // The Export buttons: the surface as OBJ or STL, the lines as JSON, the view as PNG.
-import { linesToJson, meshToObj, meshToStl } from "./io.js";
+import { linesToJson, meshToObj, meshToStl } from "/pkg/io.js";
 import { $, fmt } from "./ui.js";
 
 export function installExport({ state, surface, messages, idle, frame }) {

@@ -50,7 +50,7 @@ test("the package manifest is complete and matches Cargo.toml", () => {
   assert.equal(manifest.version, version);
   assert.equal(manifest.type, "module");
   assert.equal(manifest.exports["."].types, "./raglines.d.ts");
-  assert.equal(manifest.sideEffects, false);
+  assert.deepEqual(manifest.sideEffects, ["./element.js"], "only the element's file defines something on import");
   assert.deepEqual([...files].sort(), [...manifest.files, "package.json"].sort());
   const entry = readFileSync(join(app, "node_modules", "raglines", "raglines.d.ts"), "utf8");
   assert.deepEqual(manifest.repository?.type, "git");

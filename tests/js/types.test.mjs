@@ -115,6 +115,32 @@ test("every public name compiles under --strict, with lib ES2022 alone and with 
   }
 });
 
+test("the element's and the three.js helper's types compile with the DOM (and three's types)", () => {
+  writeFileSync(join(app, "element.ts"), `import { RaglinesSurface, type EvaluatedDetail } from "raglines/element.js";
+import { meshGeometry, surfaceGeometry } from "raglines/three.js";
+import { BufferGeometry } from "three";
+import init, { Surface } from "raglines";
+
+export async function use(): Promise<number> {
+  const element: RaglinesSurface = document.createElement("raglines-surface");
+  element.setAttribute("sigma", "0.05");
+  element.lines = { p0: [0, 0, 0], p1: [1, 1, 1] };
+  element.addEventListener("evaluated", (event) => {
+    const detail: EvaluatedDetail = event.detail;
+    console.log(detail.mesh.nu, detail.milliseconds);
+  });
+  document.body.append(element);
+  await init();
+  const surface = new Surface({ p0: [0, 0, 0], p1: [1, 1, 1] }, { sigma: 0.1 });
+  const geometry: BufferGeometry = surfaceGeometry(surface, 8, 8);
+  meshGeometry(surface.evaluateGrid(8, 8), geometry);
+  return (element.surface?.nu ?? 0) + (RaglinesSurface.pool === null ? 0 : 1);
+}
+`);
+  const out = check("element", ["element.ts"], { lib: ["ES2022", "DOM"], types: [], module: "ESNext", moduleResolution: "bundler" });
+  assert.equal(out, "");
+});
+
 test("misuse fails to compile: the checks above can fail", () => {
   writeFileSync(join(app, "misuse.ts"), everyName.replace("// @ts-expect-error: sigma is required\n", ""));
   const out = check("misuse", ["misuse.ts"], { lib: ["ES2022"], types: [], module: "ESNext", moduleResolution: "bundler" });

@@ -5,7 +5,7 @@ import { mkdirSync, readFileSync } from "node:fs";
 import { join } from "node:path";
 import { after, before, test } from "node:test";
 import { coveredTriangles, depthLines, initSync as initPackage, InputMesh, readDepthImage, Surface } from "../../pkg/raglines.js";
-import { formatNumber, parseLineFile } from "../../www/io.js";
+import { formatNumber, parseLineFile } from "../../src/js/io.js";
 import { bumpySphere, edgeKeys, gridEdgeCount, kneeTube, ridgeHeights, samples, toObj, toOff, toPly, toStl } from "../../www/samples/make-samples.mjs";
 import { demoMounts, serve } from "../../www/serve.mjs";
 import { fixture, launchChromium, top } from "./helpers.mjs";

@@ -1,4 +1,4 @@
-// WebGL2 drawing for the viewer: a background gradient, the surface (analytic normals,
+// WebGL2 drawing for the viewer and for <raglines-surface> (element.js): a background gradient, the surface (analytic normals,
 // two-sided lighting, colour by material, height or distance), an optional grid wireframe,
 // and the input lines as screen-space ribbons coloured by their data value.
 
@@ -373,7 +373,7 @@ export class Renderer {
   /**
    * Draws a frame. `view`: { eye, target, up, fovy, near, far }; `options`: { colourBy,
    * range: [lo, hi] for the surface, lineRange, lineHalfWidth (CSS pixels, default 2.1), wireframe,
-   * lines, through, dpr }.
+   * lines, through, dpr, front: the surface's colour as linear [r, g, b] (default a warm sand) }.
    */
   draw(view, options) {
     const gl = this.gl, canvas = this.canvas;
@@ -417,7 +417,7 @@ export class Renderer {
       gl.uniform3fv(s.uniforms.u_key, key);
       gl.uniform3fv(s.uniforms.u_fill, fill);
       gl.uniform3fv(s.uniforms.u_up, view.up);
-      gl.uniform3f(s.uniforms.u_front, 0.86, 0.76, 0.60);
+      gl.uniform3fv(s.uniforms.u_front, options.front ?? [0.86, 0.76, 0.60]);
       gl.uniform3f(s.uniforms.u_back, 0.52, 0.63, 0.78);
       gl.uniform1i(s.uniforms.u_swap, this.inward ? 1 : 0);
       gl.uniform1i(s.uniforms.u_colourBy, options.colourBy);
@@ -472,5 +472,18 @@ export class Renderer {
       gl.disable(gl.BLEND);
     }
     gl.bindVertexArray(null);
+  }
+
+  /** Deletes every GL object and lets the context go: the renderer cannot draw again. */
+  dispose() {
+    const gl = this.gl;
+    for (const program of [this.background, this.surface, this.wire, this.line]) gl.deleteProgram(program.program);
+    for (const buffer of [this.positionBuffer, this.normalBuffer, this.valueBuffer, this.indexBuffer, this.wireBuffer, this.cornerBuffer, this.instanceBuffer]) {
+      gl.deleteBuffer(buffer);
+    }
+    for (const vao of [this.emptyVao, this.surfaceVao, this.wireVao, this.lineVao]) gl.deleteVertexArray(vao);
+    gl.deleteTexture(this.maps);
+    gl.getExtension("WEBGL_lose_context")?.loseContext();
+    this.triangleCount = this.wireCount = this.lineCount = 0;
   }
 }

@@ -1,0 +1,37 @@
+// raglines/element.js: importing it defines <raglines-surface> (needs the DOM library).
+import type { LineArrays, Mesh } from "./raglines.js";
+import type { SurfaceWorkers } from "./workers.js";
+
+/** What `evaluated` events carry. */
+export interface EvaluatedDetail {
+  mesh: Mesh & { topology: string };
+  sigma: number;
+  stretch: number;
+  lineCount: number;
+  milliseconds: number;
+}
+
+/**
+ * `<raglines-surface>`: attributes `src` (a line JSON or CSV file, or an OBJ, PLY, OFF or
+ * STL mesh), `sigma` (default 0.05), `stretch` (0.5), `resolution` (96 a side), `topology`
+ * (for line files without one), `colour` ("#rrggbb" or "height"), `controls` (sliders),
+ * `camera` ("yaw pitch zoom", degrees). Events `evaluated` and `error` (the last surface stays).
+ */
+export class RaglinesSurface extends HTMLElement {
+  /** The worker pool the elements share, or null when none is connected. */
+  static readonly pool: Promise<SurfaceWorkers> | null;
+  /** The lines drawn; setting them replaces `src`'s. */
+  get lines(): LineArrays | null;
+  set lines(lines: LineArrays);
+  /** The last surface evaluated, or null. */
+  readonly surface: (Mesh & { topology: string }) | null;
+  addEventListener<K extends keyof HTMLElementEventMap>(type: K, listener: (this: RaglinesSurface, event: HTMLElementEventMap[K]) => void, options?: boolean | AddEventListenerOptions): void;
+  addEventListener(type: "evaluated", listener: (this: RaglinesSurface, event: CustomEvent<EvaluatedDetail>) => void, options?: boolean | AddEventListenerOptions): void;
+  addEventListener(type: string, listener: EventListenerOrEventListenerObject, options?: boolean | AddEventListenerOptions): void;
+}
+
+declare global {
+  interface HTMLElementTagNameMap {
+    "raglines-surface": RaglinesSurface;
+  }
+}
