@@ -1,13 +1,13 @@
 // The raglines viewer's entry point: it makes the state objects (state.js) and the modules that
 // share them, then starts the package and opens what the link says.
 //   controls.js   the panel's controls and their events, and the keyboard
-//   datasets.js   presets, samples, and files opened or dropped (line files in the package's io.js; meshes
-//                 and images in meshes.js, read in mesh-worker.js; the figures in presets.js, the
-//                 real-data samples in samples.js)
+//   datasets.js   presets, samples, and files opened or dropped (line files read by the
+//                 package's io.js; meshes and images in meshes.js, read in mesh-worker.js; the
+//                 figures in presets.js, the real-data samples in samples.js)
 //   scheduler.js  evaluations in the workers: one at a time, the newest request wins
 //   distance.js   how close the surface comes to an input mesh's vertices
-//   display.js    what is on screen, the legend and the readout (WebGL2 drawing in the package's render.js,
-//                 which <raglines-surface> draws with too)
+//   display.js    what is on screen, the legend and the readout (WebGL2 drawing in the
+//                 package's render.js, which <raglines-surface> draws with too)
 //   camera.js     the orbit camera, its views, and the pointer
 //   url-state.js  the state in the link
 //   export.js     OBJ, STL, lines and PNG downloads
