@@ -215,6 +215,8 @@ export const ARGUMENTS = {
     setSmoothness: [smoothness],
   },
   InputMesh: {
+    // Not made with new: a string here is the message that says what to call instead.
+    constructor: "an InputMesh is made by InputMesh.read, InputMesh.fromHeights or InputMesh.fromHeightImage",
     read: [["bytes", bytes], ["fileName", string(true)]],
     fromHeights: [coordinates("heights"), ...numbers("nx", "ny"), options()],
     fromHeightImage: [["png", bytes], options()],
@@ -338,7 +340,9 @@ export function boundary({ ready, restart, alive }) {
     const label = `new ${name}`;
     return new Proxy(Class, {
       construct(target, args, newTarget) {
-        const clean = arguments_(label, own(spec, "constructor") ?? [], args);
+        const made = own(spec, "constructor") ?? [];
+        if (typeof made === "string") throw new TypeError(`${label}: ${made}`);
+        const clean = arguments_(label, made, args);
         return enter(label, () => Reflect.construct(target, clean, newTarget));
       },
     });

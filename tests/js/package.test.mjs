@@ -3,6 +3,7 @@ import assert from "node:assert/strict";
 import { execFileSync } from "node:child_process";
 import { readFileSync, writeFileSync } from "node:fs";
 import { join } from "node:path";
+import { pathToFileURL } from "node:url";
 import { test } from "node:test";
 import { installPackage, readmeBlocks, referencePlane, table1, top } from "./helpers.mjs";
 
@@ -212,4 +213,37 @@ await init();
 const s = new Surface({ p0: [0, 0, 0], p1: [1, 1, 1] }, { sigma: 0.1 });
 console.log(JSON.stringify({ simd, relaxedSimd, n: s.lineCount, module: wasmModule() instanceof WebAssembly.Module }));`));
   assert.deepEqual(out, { simd: true, relaxedSimd: false, n: 1, module: true });
+});
+
+test("the guard's argument table covers every method and function of the bindings, with their arity", async () => {
+  const dir = join(app, "node_modules", "raglines");
+  const { ARGUMENTS } = await import(pathToFileURL(join(dir, "guard.js")));
+  const glue = await import(pathToFileURL(join(dir, "raglines_glue.js")));
+  const missing = [];
+  const compare = (label, fn, spec) => {
+    if (!spec) missing.push(`${label}: no entry`);
+    else if (typeof spec === "string") return; // not constructible; the entry says what to call
+    else if (spec.length !== fn.length) missing.push(`${label}: ${spec.length} arguments in the table, ${fn.length} in the glue`);
+  };
+  for (const name of ["Surface", "HeightField", "InputMesh"]) {
+    const Class = glue[name];
+    const table = ARGUMENTS[name];
+    for (const key of Object.getOwnPropertyNames(Class.prototype)) {
+      const { value } = Object.getOwnPropertyDescriptor(Class.prototype, key);
+      if (typeof value !== "function" || key === "free" || key.startsWith("__")) continue;
+      compare(`${name}.${key}`, value, Object.hasOwn(table, key) ? table[key] : undefined);
+    }
+    for (const key of Object.getOwnPropertyNames(Class)) {
+      if (typeof Class[key] !== "function" || key.startsWith("__")) continue;
+      compare(`${name}.${key}`, Class[key], table[key]);
+    }
+  }
+  for (const [key, fn] of Object.entries(glue)) {
+    if (typeof fn !== "function" || /^[A-Z]/.test(key) || key.startsWith("__") || key === "default" || key === "initSync" || fn.length === 0) continue;
+    compare(key, fn, ARGUMENTS[key]);
+  }
+  assert.deepEqual(missing, []);
+  const refused = JSON.parse(run(`${init}import { InputMesh } from "raglines";
+try { new InputMesh(); console.log("null"); } catch (e) { console.log(JSON.stringify([e.constructor.name, e.message])); }`));
+  assert.deepEqual(refused, ["TypeError", "new InputMesh: an InputMesh is made by InputMesh.read, InputMesh.fromHeights or InputMesh.fromHeightImage"]);
 });
