@@ -28,7 +28,9 @@ const types = "pkg/raglines_glue.d.ts";
 let declarations = read(types);
 declarations = declarations.replace(/^ *\[Symbol\.dispose\]\(\): void;\n/gm, "");
 declarations = replaced(declarations, "export function __wbg_reset_state(): void;\n", "", types);
-declarations = declarations.slice(0, declarations.indexOf("export type InitInput")).trimEnd() + "\n";
+const loader = declarations.indexOf("export type InitInput");
+if (loader < 0) throw new Error(`${types}: expected to find "export type InitInput"`);
+declarations = declarations.slice(0, loader).trimEnd() + "\n";
 writeFileSync(types, declarations);
 
 const simd = readFileSync("pkg/raglines_simd_bg.wasm").toString("base64");
@@ -40,12 +42,16 @@ import load, { simdSupported } from "./raglines.js";
 export * from "./raglines.js";
 
 const WASM = "${simd}";
+let bytes = null;
 
+/** Loads the embedded build (decoded once); with \`{ module_or_path }\`, that instead. Call it
+ * before anything that loads the module itself (SurfaceWorkers, <raglines-surface>). */
 export default function init(options) {
   if (options !== undefined) return load(options);
   if (!simdSupported) {
     return Promise.reject(new Error("raglines/inline: this engine has no wasm SIMD; import \\"raglines\\" instead, which loads the baseline build"));
   }
-  return load({ module_or_path: Uint8Array.from(atob(WASM), (c) => c.charCodeAt(0)) });
+  bytes ??= Uint8Array.from(atob(WASM), (c) => c.charCodeAt(0));
+  return load({ module_or_path: bytes });
 }
 `);

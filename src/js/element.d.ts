@@ -11,10 +11,16 @@ export interface EvaluatedDetail {
   milliseconds: number;
 }
 
+/** The element's own events: `error` is a CustomEvent here, not the DOM's ErrorEvent. */
+export interface RaglinesSurfaceEventMap {
+  evaluated: CustomEvent<EvaluatedDetail>;
+  error: CustomEvent<{ error: Error }>;
+}
+
 /**
  * `<raglines-surface>`: attributes `src` (a line JSON or CSV file, or an OBJ, PLY, OFF or
  * STL mesh), `sigma` (default 0.05), `stretch` (0.5), `resolution` (96 a side), `topology`
- * (for line files without one), `colour` ("#rrggbb" or "height"), `controls` (sliders),
+ * (overrides a line file's; a mesh's comes from its parametrization), `colour` ("#rrggbb" or "height"), `controls` (sliders),
  * `camera` ("yaw pitch zoom", degrees). Events `evaluated` and `error` (the last surface stays).
  */
 export class RaglinesSurface extends HTMLElement {
@@ -25,9 +31,12 @@ export class RaglinesSurface extends HTMLElement {
   set lines(lines: LineArrays);
   /** The last surface evaluated, or null. */
   readonly surface: (Mesh & { topology: string }) | null;
+  addEventListener<K extends keyof RaglinesSurfaceEventMap>(type: K, listener: (this: RaglinesSurface, event: RaglinesSurfaceEventMap[K]) => void, options?: boolean | AddEventListenerOptions): void;
   addEventListener<K extends keyof HTMLElementEventMap>(type: K, listener: (this: RaglinesSurface, event: HTMLElementEventMap[K]) => void, options?: boolean | AddEventListenerOptions): void;
-  addEventListener(type: "evaluated", listener: (this: RaglinesSurface, event: CustomEvent<EvaluatedDetail>) => void, options?: boolean | AddEventListenerOptions): void;
   addEventListener(type: string, listener: EventListenerOrEventListenerObject, options?: boolean | AddEventListenerOptions): void;
+  removeEventListener<K extends keyof RaglinesSurfaceEventMap>(type: K, listener: (this: RaglinesSurface, event: RaglinesSurfaceEventMap[K]) => void, options?: boolean | EventListenerOptions): void;
+  removeEventListener<K extends keyof HTMLElementEventMap>(type: K, listener: (this: RaglinesSurface, event: HTMLElementEventMap[K]) => void, options?: boolean | EventListenerOptions): void;
+  removeEventListener(type: string, listener: EventListenerOrEventListenerObject, options?: boolean | EventListenerOptions): void;
 }
 
 declare global {

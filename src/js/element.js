@@ -20,15 +20,35 @@ const FOVY = (32 * Math.PI) / 180;
 const shared = { pool: null, users: 0, queue: Promise.resolve(), holder: null };
 
 function sharedPool() {
-  shared.pool ??= SurfaceWorkers.create({ workers: Math.max(1, Math.min(4, globalThis.navigator?.hardwareConcurrency ?? 2)) });
+  if (!shared.pool) {
+    const pool = SurfaceWorkers.create({ workers: Math.max(1, Math.min(4, globalThis.navigator?.hardwareConcurrency ?? 2)) });
+    shared.pool = pool;
+    // A failed start is not kept: the next request tries again.
+    pool.catch(() => shared.pool === pool && (shared.pool = null));
+  }
   return shared.pool;
 }
 
-/** Runs `job(pool)` after the jobs queued before it. */
-function queued(job) {
-  const run = shared.queue.then(async () => job(await sharedPool()));
+/** Runs `job(pool)` for `element` after the jobs queued before it; none once it has left. */
+function queued(element, job) {
+  const run = shared.queue.then(async () => {
+    if (!element.isConnected || shared.users === 0) throw new Error("<raglines-surface>: removed from the page");
+    return job(await sharedPool());
+  });
   shared.queue = run.catch(() => {});
   return run;
+}
+
+/** Ends the pool once no element uses it; a move in the page (out and back in the same
+ * task) keeps it. */
+function release() {
+  setTimeout(() => {
+    if (shared.users > 0 || !shared.pool) return;
+    const pool = shared.pool;
+    shared.pool = null;
+    shared.holder = null;
+    pool.then((p) => p.terminate(), () => {});
+  });
 }
 
 /** `text` ("#rrggbb", "#rgb" or "height") as the renderer's options: a linear colour or the map. */
@@ -50,6 +70,10 @@ function numberAttribute(element, name, lo, hi) {
   return value;
 }
 
+// Server-side rendering imports this file with no DOM: the class is still defined, on a
+// stand-in base, and nothing is registered.
+const Base = globalThis.HTMLElement ?? class {};
+
 const STYLE = `
 :host { display: block; position: relative; width: 320px; height: 240px; outline: none; contain: content; }
 :host([hidden]) { display: none; }
@@ -63,7 +87,7 @@ canvas { width: 100%; height: 100%; display: block; touch-action: none; cursor: 
 label { display: flex; gap: 4px; align-items: center; }
 input { width: 90px; }`;
 
-export class RaglinesSurface extends HTMLElement {
+export class RaglinesSurface extends Base {
   static observedAttributes = ["src", "sigma", "stretch", "resolution", "topology", "colour", "controls", "camera"];
 
   /** The SurfaceWorkers pool the elements share (a promise), or null when none is connected. */
@@ -78,7 +102,7 @@ export class RaglinesSurface extends HTMLElement {
   #canvas;
   #message;
   #controls;
-  #orbit = { yaw: -60, pitch: 32, zoom: 1 };
+  #orbit = { yaw: -60, pitch: 32, zoom: 1, fromAttribute: undefined };
   #busy = false;
   #again = false;
   #resize = null;
@@ -97,6 +121,13 @@ export class RaglinesSurface extends HTMLElement {
     const [sigma, resolution] = this.#controls.querySelectorAll("input");
     sigma.addEventListener("input", () => this.setAttribute("sigma", (10 ** Number(sigma.value)).toPrecision(3)));
     resolution.addEventListener("input", () => this.setAttribute("resolution", resolution.value));
+    this.addEventListener("keydown", (e) => this.#key(e));
+    // Lines set before this file defined the element sit on the instance, hiding the setter.
+    if (Object.hasOwn(this, "lines")) {
+      const lines = this.lines;
+      delete this.lines;
+      this.lines = lines;
+    }
   }
 
   /** The lines drawn: { p0, p1, uv0?, uv1? }, as `new Surface` takes them. Setting them
@@ -106,6 +137,7 @@ export class RaglinesSurface extends HTMLElement {
   }
 
   set lines(lines) {
+    this.#loads++; // a file still loading no longer replaces these
     try {
       const info = new LineData({ p0: Float64Array.from(lines.p0), p1: Float64Array.from(lines.p1),
         uv0: lines.uv0 ? Float64Array.from(lines.uv0) : null, uv1: lines.uv1 ? Float64Array.from(lines.uv1) : null });
@@ -148,14 +180,8 @@ export class RaglinesSurface extends HTMLElement {
     fresh.setAttribute("part", "canvas");
     this.#canvas.replaceWith(fresh);
     this.#canvas = fresh;
-    this.#orbit.installed = false;
-    if (shared.holder === this) shared.holder = null;
-    if (--shared.users === 0 && shared.pool) {
-      const pool = shared.pool;
-      shared.pool = null;
-      shared.holder = null;
-      pool.then((p) => p.terminate(), () => {});
-    }
+    if (shared.holder?.element === this) shared.holder = null;
+    if (--shared.users === 0) release();
   }
 
   attributeChangedCallback(name, old, value) {
@@ -171,8 +197,8 @@ export class RaglinesSurface extends HTMLElement {
   }
 
   async #load(src) {
-    if (!src) return;
     const load = ++this.#loads;
+    if (!src) return;
     try {
       const response = await fetch(new URL(src, document.baseURI));
       if (!response.ok) throw new Error(`HTTP ${response.status} ${response.statusText}`.trim());
@@ -180,6 +206,7 @@ export class RaglinesSurface extends HTMLElement {
       let info, topology = null;
       if (MESH_FILE.test(src)) {
         await init();
+        // A mesh's parametrization decides its topology; the attribute cannot change it.
         const mesh = InputMesh.read(new Uint8Array(await response.arrayBuffer()), name);
         try {
           const lines = mesh.lines();
@@ -190,7 +217,6 @@ export class RaglinesSurface extends HTMLElement {
         }
       } else {
         info = parseLineFile(await response.text(), name);
-        topology = info.topology;
       }
       if (load === this.#loads) this.#show(info, topology);
     } catch (error) {
@@ -198,6 +224,7 @@ export class RaglinesSurface extends HTMLElement {
     }
   }
 
+  /** `topology`: the mesh's, which the attribute does not override; null for line files. */
   #show(info, topology) {
     this.#data = { lines: info.arrays(), topology, info };
     this.#version++;
@@ -223,9 +250,9 @@ export class RaglinesSurface extends HTMLElement {
       const stretch = numberAttribute(this, "stretch", 0, 1e9);
       const n = Math.round(numberAttribute(this, "resolution", 3, 1024));
       const data = this.#data, version = this.#version;
-      const topology = this.getAttribute("topology") ?? data.topology ?? "plane";
+      const topology = data.topology ?? this.getAttribute("topology") ?? data.info.topology;
       const started = performance.now();
-      const mesh = await queued(async (pool) => {
+      const mesh = await queued(this, async (pool) => {
         const key = { element: this, version };
         if (shared.holder?.element !== this || shared.holder.version !== version) {
           shared.holder = null;
@@ -245,7 +272,7 @@ export class RaglinesSurface extends HTMLElement {
         detail: { mesh: this.#mesh, sigma, stretch, lineCount: data.info.count, milliseconds: performance.now() - started },
       }));
     } catch (error) {
-      this.#fail(error);
+      if (this.#connected) this.#fail(error);
     } finally {
       this.#busy = false;
       if (this.#again) {
@@ -300,40 +327,50 @@ export class RaglinesSurface extends HTMLElement {
     });
   }
 
+  #turn(dyaw, dpitch) {
+    this.#orbit.yaw += dyaw;
+    this.#orbit.pitch = Math.max(-89, Math.min(89, this.#orbit.pitch + dpitch));
+    this.#draw();
+  }
+
+  #zoom(factor) {
+    this.#orbit.zoom = Math.max(0.2, Math.min(20, this.#orbit.zoom * factor));
+    this.#draw();
+  }
+
+  #key(e) {
+    const turns = { ArrowLeft: [5, 0], ArrowRight: [-5, 0], ArrowUp: [0, 5], ArrowDown: [0, -5] };
+    if (turns[e.key]) this.#turn(...turns[e.key]);
+    else if (e.key === "+" || e.key === "=") this.#zoom(1.1);
+    else if (e.key === "-") this.#zoom(1 / 1.1);
+    else return;
+    e.preventDefault();
+  }
+
+  /** The pointer's orbit and zoom, on the current canvas (a fresh one after each removal). */
   #installOrbit() {
-    if (this.#orbit.installed) return;
-    this.#orbit.installed = true;
+    const canvas = this.#canvas;
+    if (canvas.dataset.orbit) return;
+    canvas.dataset.orbit = "on";
     let last = null;
-    const turn = (dyaw, dpitch) => {
-      this.#orbit.yaw += dyaw;
-      this.#orbit.pitch = Math.max(-89, Math.min(89, this.#orbit.pitch + dpitch));
-      this.#draw();
-    };
-    this.#canvas.addEventListener("pointerdown", (e) => {
+    canvas.addEventListener("pointerdown", (e) => {
       last = [e.clientX, e.clientY];
-      this.#canvas.setPointerCapture(e.pointerId);
+      canvas.setPointerCapture(e.pointerId);
     });
-    this.#canvas.addEventListener("pointermove", (e) => {
+    canvas.addEventListener("pointermove", (e) => {
       if (!last) return;
-      turn(-(e.clientX - last[0]) * 0.4, (e.clientY - last[1]) * 0.4);
+      this.#turn(-(e.clientX - last[0]) * 0.4, (e.clientY - last[1]) * 0.4);
       last = [e.clientX, e.clientY];
     });
-    this.#canvas.addEventListener("pointerup", () => (last = null));
-    this.#canvas.addEventListener("wheel", (e) => {
+    canvas.addEventListener("pointerup", () => (last = null));
+    canvas.addEventListener("wheel", (e) => {
       e.preventDefault();
-      this.#orbit.zoom = Math.max(0.2, Math.min(20, this.#orbit.zoom * Math.exp(-e.deltaY * 0.001)));
-      this.#draw();
+      this.#zoom(Math.exp(-e.deltaY * 0.001));
     }, { passive: false });
-    this.addEventListener("keydown", (e) => {
-      const keys = { ArrowLeft: [5, 0], ArrowRight: [-5, 0], ArrowUp: [0, 5], ArrowDown: [0, -5] };
-      if (keys[e.key]) turn(...keys[e.key]);
-      else if (e.key === "+" || e.key === "=") this.#orbit.zoom *= 1.1;
-      else if (e.key === "-") this.#orbit.zoom /= 1.1;
-      else return;
-      e.preventDefault();
-      this.#draw();
+    canvas.addEventListener("webglcontextlost", () => {
+      this.#message.textContent = "The browser took this view's WebGL context back (too many on the page).";
     });
   }
 }
 
-if (!customElements.get("raglines-surface")) customElements.define("raglines-surface", RaglinesSurface);
+if (globalThis.customElements && !customElements.get("raglines-surface")) customElements.define("raglines-surface", RaglinesSurface);

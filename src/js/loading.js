@@ -46,6 +46,10 @@ async function compileResponse(response, where) {
 
 async function compileUrl(url) {
   if (url.protocol === "file:") {
+    // Node without the "node" entry (a test runner that resolves browser conditions, say):
+    // its built-in fs, reached without an import a bundler would follow.
+    const fs = files.read ? null : globalThis.process?.getBuiltinModule?.("node:fs/promises");
+    if (fs) return compileBytes(await fs.readFile(url), url.href);
     if (!files.read) {
       throw new Error(`init: cannot fetch ${url.href} here; in Node, import "raglines" (its "node" ` +
         "entry reads the file), or pass init({ module_or_path }) the file's bytes");
@@ -72,7 +76,9 @@ export async function compile(source) {
   if (isResponse(source)) return compileResponse(source, source.url || "the Response");
   if (typeof Request === "function" && source instanceof Request) return compileUrl(new URL(source.url));
   if (source instanceof URL || typeof source === "string") {
-    const base = globalThis.location?.href ?? import.meta.url;
+    // A string is a URL: against the page in a browser, the working directory in Node.
+    const cwd = globalThis.process?.cwd?.();
+    const base = globalThis.location?.href ?? (cwd ? `file://${cwd.replace(/\\/g, "/").replace(/^\/?/, "/")}/` : import.meta.url);
     let url;
     try {
       url = new URL(source, base);

@@ -38,7 +38,7 @@ const probe = (body) =>
 const SPLAT = [65, 0, 253, 15];
 
 /** Whether this engine runs wasm SIMD, so that init() loads a SIMD build. */
-export const simdSupported = WebAssembly.validate(probe([...SPLAT, 253, 98]));
+export const simdSupported = typeof WebAssembly === "object" && WebAssembly.validate(probe([...SPLAT, 253, 98]));
 
 /** Whether this engine also runs wasm relaxed SIMD, so that init() loads the relaxed build. */
 export const relaxedSimdSupported = simdSupported &&
@@ -93,6 +93,12 @@ export default async function init(options) {
   if (initialized) return healthy();
   if (options !== undefined && (options === null || typeof options !== "object" || !("module_or_path" in options))) {
     throw new Error("init: expected no argument or { module_or_path }");
+  }
+  // An explicit source waits for a default load under way (the element's, say), and loads
+  // its own if that one failed.
+  if (loading && options !== undefined) {
+    await loading.catch(() => {});
+    if (initialized) return healthy();
   }
   loading ??= (async () => {
     const module = await compile(options === undefined ? wasmUrl() : options.module_or_path);

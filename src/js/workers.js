@@ -62,11 +62,11 @@ export class SurfaceWorkers {
       await init();
       module = compiled.module;
     } else if (!(wasm instanceof WebAssembly.Module)) {
-      const url = String(wasm);
       try {
-        module = await compile(url);
+        module = await compile(wasm);
       } catch (error) {
-        throw new Error(`SurfaceWorkers.create: could not load the wasm from ${url}: ${error?.message ?? error}`, { cause: error });
+        const message = String(error?.message ?? error).replace(/^init: /, "");
+        throw new Error(`SurfaceWorkers.create: wasm: ${message}`, { cause: error });
       }
     }
     const pool = new SurfaceWorkers();
@@ -220,11 +220,10 @@ export class SurfaceWorkers {
   #start(k) {
     // Written out in the call, as bundlers (Vite, webpack) recognize a worker by this form.
     const worker = new Worker(new URL("./worker.js", import.meta.url), { type: "module" });
-    const url = import.meta.url.replace(/[^/]*$/, "worker.js");
     worker.onmessage = ({ data }) => this.#requests.settle(data);
     worker.onerror = (event) => {
       event.preventDefault?.();
-      this.#requests.failWorker(worker, new Error(`worker ${k} (${url}): stopped: ${event.message ?? "failed to start"}`));
+      this.#requests.failWorker(worker, new Error(`worker ${k} (raglines/worker.js): stopped: ${event.message ?? "failed to start"}`));
     };
     return worker;
   }
@@ -244,6 +243,7 @@ export class SurfaceWorkers {
   }
 
   #all(message) {
+    if (this.#workers.length === 0) return Promise.reject(new Error("SurfaceWorkers: terminated"));
     return Promise.all(this.#workers.map((_, k) => this.#call(k, message())));
   }
 }

@@ -117,6 +117,7 @@ test("<raglines-surface>: draws, re-evaluates, keeps its surface on a bad src, s
     a.remove();
     const afterOne = { lost: contextA.isContextLost(), pool: RaglinesSurface.pool !== null };
     b.remove();
+    await new Promise((done) => setTimeout(done, 50)); // the pool ends once the task is over
     let terminated = false;
     try { await pool.evaluateGrid(8, 8); } catch (e) { terminated = /terminated/.test(e.message); }
     return { afterOne, pool: RaglinesSurface.pool, terminated, size: pool.size };
@@ -124,6 +125,42 @@ test("<raglines-surface>: draws, re-evaluates, keeps its surface on a bad src, s
   assert.deepEqual(removed.afterOne, { lost: true, pool: true });
   assert.equal(removed.pool, null);
   assert.equal(removed.terminated, true);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("<raglines-surface>: a move keeps the pool, a removal mid-evaluation ends it quietly", async () => {
+  const page = await browser.newPage();
+  const errors = [];
+  page.on("pageerror", (e) => errors.push(String(e)));
+  await page.route(`${url}element.html`, (route) => route.fulfill({ contentType: "text/html", body: PAGE }));
+  await page.goto(`${url}element.html`);
+  await page.waitForFunction(() => window.ready && count("a", "evaluated") >= 1 && count("b", "evaluated") >= 1, null, { timeout: 60000 });
+  const r = await page.evaluate(async () => {
+    const tick = (ms = 50) => new Promise((done) => setTimeout(done, ms));
+    const a = document.getElementById("a"), b = document.getElementById("b");
+    const pool = RaglinesSurface.pool;
+    // Moved: out of the page and back in one task.
+    document.body.append(a);
+    await tick();
+    const kept = RaglinesSurface.pool === pool;
+    const evaluations = count("a", "evaluated");
+    a.setAttribute("sigma", "0.03");
+    await new Promise((done) => a.addEventListener("evaluated", done, { once: true }));
+    const movedWorks = count("a", "evaluated") === evaluations + 1;
+    // Lines set on a new element that leaves at once; then everything leaves mid-evaluation.
+    const c = document.createElement("raglines-surface");
+    c.lines = { p0: [0, 0, 0, 1, 0, 1], p1: [1, 1, 0, 0, 1, 1] };
+    document.body.append(c);
+    c.remove();
+    const errorsBefore = log.filter((e) => e.type === "error").length;
+    a.setAttribute("sigma", "0.04");
+    a.remove();
+    b.remove();
+    await tick(300);
+    return { kept, movedWorks, pool: RaglinesSurface.pool, quiet: log.filter((e) => e.type === "error").length === errorsBefore };
+  });
+  assert.deepEqual(r, { kept: true, movedWorks: true, pool: null, quiet: true });
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -51,7 +51,7 @@ test("the package manifest is complete and matches Cargo.toml", () => {
   assert.equal(manifest.version, version);
   assert.equal(manifest.type, "module");
   assert.equal(manifest.exports["."].types, "./raglines.d.ts");
-  assert.deepEqual(manifest.sideEffects, ["./element.js"], "only the element's file defines something on import");
+  assert.deepEqual(manifest.sideEffects, ["./element.js", "./node.js", "./raglines.cjs"], "the files that do something on import");
   assert.deepEqual([...files].sort(), [...manifest.files, "package.json"].sort());
   const entry = readFileSync(join(app, "node_modules", "raglines", "raglines.d.ts"), "utf8");
   assert.deepEqual(manifest.repository?.type, "git");
