@@ -53,11 +53,11 @@ enum Evaluator {
 }
 
 impl Evaluator {
-    fn new(lines: &LineSet, smoothness: Smoothness) -> Self {
-        match lines.topology() {
-            Topology::Sphere => Evaluator::Sphere(sphere::Prepared::new(lines, smoothness)),
-            _ => Evaluator::Flat(flat::Prepared::new(lines, smoothness)),
-        }
+    fn new(lines: &LineSet, smoothness: Smoothness) -> Result<Self, Error> {
+        Ok(match lines.topology() {
+            Topology::Sphere => Evaluator::Sphere(sphere::Prepared::new(lines, smoothness)?),
+            _ => Evaluator::Flat(flat::Prepared::new(lines, smoothness)?),
+        })
     }
 }
 
@@ -87,7 +87,7 @@ impl Surface {
     /// on a cylinder or torus, which also bounds stretch there.
     pub fn new(lines: LineSet, smoothness: Smoothness) -> Result<Self, Error> {
         let smoothness = checked(&lines, smoothness)?;
-        let prepared = Evaluator::new(&lines, smoothness);
+        let prepared = Evaluator::new(&lines, smoothness)?;
         Ok(Surface {
             lines,
             smoothness,
@@ -138,8 +138,9 @@ impl Surface {
     /// Changes sigma and stretch. O(N); the lines are neither copied nor re-validated.
     /// On error nothing changes.
     pub fn set_smoothness(&mut self, smoothness: Smoothness) -> Result<(), Error> {
-        self.smoothness = checked(&self.lines, smoothness)?;
-        self.prepared = Evaluator::new(&self.lines, self.smoothness);
+        let smoothness = checked(&self.lines, smoothness)?;
+        self.prepared = Evaluator::new(&self.lines, smoothness)?;
+        self.smoothness = smoothness;
         Ok(())
     }
 

@@ -11,8 +11,9 @@
 use crate::eval::culling::CullLine;
 use crate::eval::gaussian::{for_each_image, nearest_offset, Exponent};
 use crate::eval::online_sums::{OnlineSums, Term};
+use crate::model::error::reserve;
 use crate::model::smoothness::inverse_square;
-use crate::model::{LineSet, Sample, Smoothness, Topology};
+use crate::model::{Error, LineSet, Sample, Smoothness, Topology};
 use core::f64::consts::LOG2_E;
 use glam::{DVec2, DVec3};
 
@@ -45,10 +46,14 @@ pub struct Prepared {
 }
 
 impl Prepared {
-    /// Prepares the lines for evaluation at `smoothness`.
-    pub fn new(lines: &LineSet, smoothness: Smoothness) -> Self {
+    /// Prepares the lines for evaluation at `smoothness`; [`Error::OutOfMemory`] if the
+    /// memory for them cannot be had.
+    pub fn new(lines: &LineSet, smoothness: Smoothness) -> Result<Self, Error> {
         let n = lines.len();
-        let (mut cull, mut lines_prepared) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        let (mut cull, mut lines_prepared, mut line_terms) = (Vec::new(), Vec::new(), Vec::new());
+        reserve(&mut cull, n, "the culling bounds of the lines")?;
+        reserve(&mut lines_prepared, n, "the prepared lines")?;
+        reserve(&mut line_terms, n, "the prepared lines")?;
         let mut max_sigma_along = 0.0;
         for g in lines.geometry() {
             let sigma_along = g.sigma_along(smoothness);
@@ -70,14 +75,15 @@ impl Prepared {
                 slope: g.slope(),
             });
         }
-        Prepared {
+        line_terms.extend(lines_prepared.iter().map(LineTerm::new));
+        Ok(Prepared {
             topology: lines.topology(),
-            line_terms: lines_prepared.iter().map(LineTerm::new).collect(),
+            line_terms,
             lines: lines_prepared,
             cull,
             max_sigma_along,
             sigma: smoothness.sigma,
-        }
+        })
     }
 
     /// The topology of the lines.

@@ -2,8 +2,9 @@
 
 use crate::eval::lanes::greater;
 use crate::eval::online_sums::{OnlineSums, Term};
+use crate::model::error::reserve;
 use crate::model::smoothness::half_inverse_square;
-use crate::model::{sphere_point, sphere_tangents, LineSet, Sample, Smoothness};
+use crate::model::{sphere_point, sphere_tangents, Error, LineSet, Sample, Smoothness};
 use glam::{DVec2, DVec3};
 
 /// One line's chord and coefficients at one smoothness.
@@ -96,13 +97,13 @@ pub struct Prepared {
 }
 
 impl Prepared {
-    /// Prepares every line of `lines` (whose parameters are sphere `(u, v)`) at `smoothness`.
-    pub fn new(lines: &LineSet, smoothness: Smoothness) -> Self {
-        Prepared {
-            lines: (0..lines.len())
-                .map(|i| PreparedLine::new(lines, i, smoothness))
-                .collect(),
-        }
+    /// Prepares every line of `lines` (whose parameters are sphere `(u, v)`) at `smoothness`;
+    /// [`Error::OutOfMemory`] if the memory for them cannot be had.
+    pub fn new(lines: &LineSet, smoothness: Smoothness) -> Result<Self, Error> {
+        let mut prepared = Vec::new();
+        reserve(&mut prepared, lines.len(), "the prepared lines")?;
+        prepared.extend((0..lines.len()).map(|i| PreparedLine::new(lines, i, smoothness)));
+        Ok(Prepared { lines: prepared })
     }
 
     /// The surface at `(u, v)`: the global sum over every line.

@@ -171,7 +171,7 @@ tests! {
         let mut rng = Rng::new(33);
         let lines = random_lines(&mut rng, 300, Topology::Plane, 0.05);
         let sigma = 0.008;
-        let prepared = Prepared::new(&lines, Smoothness::new(sigma).unwrap());
+        let prepared = Prepared::new(&lines, Smoothness::new(sigma).unwrap()).unwrap();
         let axis: Vec<f64> = grid::axis(64, false).collect();
         let stats = tiles::for_each_sample(&prepared, &axis, &axis, 1e-9, Kernel::Auto, |_, _, _| {});
         let (four, two) = (16 * 16, 32 * 32);
@@ -191,7 +191,7 @@ tests! {
             let lines = random_lines(&mut rng, 300, topology, 0.05);
             for spacings in [1.1, 1.3, 1.6] {
                 let sigma = spacings / (n - 1) as f64;
-                let prepared = Prepared::new(&lines, Smoothness::new(sigma).unwrap());
+                let prepared = Prepared::new(&lines, Smoothness::new(sigma).unwrap()).unwrap();
                 let us: Vec<f64> = grid::axis(n, topology.periodic_u()).collect();
                 let vs: Vec<f64> = grid::axis(n, topology.periodic_v()).collect();
                 let stats = tiles::for_each_sample(&prepared, &us, &vs, 1e-9, Kernel::Auto, |_, _, _| {});
@@ -206,7 +206,7 @@ tests! {
     fn culling_skips_most_pairs_at_small_sigma_and_finds_lines_far_away() {
         let mut rng = Rng::new(32);
         let lines = random_lines(&mut rng, 400, Topology::Plane, 0.05);
-        let prepared = Prepared::new(&lines, Smoothness::new(0.005).unwrap());
+        let prepared = Prepared::new(&lines, Smoothness::new(0.005).unwrap()).unwrap();
         let axis: Vec<f64> = grid::axis(192, false).collect();
         let mut count = 0;
         let pairs = tiles::for_each_sample(&prepared, &axis, &axis, 1e-9, Kernel::Auto, |_, _, s: raglines::Sample| {

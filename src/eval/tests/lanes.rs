@@ -67,7 +67,7 @@ tests! {
         for (topology, sigma) in [(Topology::Plane, 0.008), (Topology::Plane, 0.05), (Topology::Plane, 0.3), (Topology::Cylinder, 0.08), (Topology::Torus, 0.1)] {
             let lines = random_lines(&mut rng, 150, topology, 0.1);
             let smoothness = Smoothness::new(sigma).unwrap();
-            let prepared = Prepared::new(&lines, smoothness);
+            let prepared = Prepared::new(&lines, smoothness).unwrap();
             let (nu, nv) = (160, 150);
             let us: Vec<f64> = grid::axis(nu, topology.periodic_u()).collect();
             let vs: Vec<f64> = grid::axis(nv, topology.periodic_v()).collect();
@@ -96,7 +96,7 @@ tests! {
         // At sigma 1e-3 a tile of a 64 x 64 grid is 100 sigma wide: float32 would misweight
         // competing lines, so every tile takes the float64 kernel.
         let f = fixture("table1");
-        let prepared = Prepared::new(&f.lines, Smoothness::new(1e-3).unwrap());
+        let prepared = Prepared::new(&f.lines, Smoothness::new(1e-3).unwrap()).unwrap();
         let axis: Vec<f64> = grid::axis(64, false).collect();
         let stats = tiles::for_each_sample(&prepared, &axis, &axis, 1e-9, Kernel::Auto, |_, _, s: raglines::Sample| assert!(s.position.is_finite()));
         assert_eq!(stats.tiles_f32, 0);
