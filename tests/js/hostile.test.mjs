@@ -144,6 +144,6 @@ test("Chromium: the worker pool checks what it is given, reads the lines once, a
   assert.match(result.throwingLines, /^p0: reading it threw: no/);
   assert.ok(result.stillSame, "refused calls left the pool's surface as it was");
   assert.match(result.afterTerminate, /terminated/);
-  assert.match(result.badModule, /could not load the wasm from \/no-such\.wasm/);
+  assert.match(result.badModule, /^SurfaceWorkers\.create: wasm: fetching http:\/\/.*\/no-such\.wasm gave HTTP 404/);
   await page.close();
 });
