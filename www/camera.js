@@ -1,23 +1,8 @@
 // The camera: an orbit (yaw around z from +x and pitch above the xy plane, in degrees, at a
 // distance from a target), the views that frame the data, and the pointer's rotate, pan and zoom.
+import { FOVY } from "/pkg/render.js";
 import { presetOf } from "./presets.js";
 import { sampleOf } from "./samples.js";
-
-export const FOVY = (32 * Math.PI) / 180;
-
-/** The renderer's view of `camera`, its clip planes around `data`. */
-export function cameraView(camera, data) {
-  const c = camera;
-  const yaw = (c.yaw * Math.PI) / 180, pitch = (c.pitch * Math.PI) / 180;
-  const eye = [
-    c.target[0] + c.distance * Math.cos(pitch) * Math.cos(yaw),
-    c.target[1] + c.distance * Math.cos(pitch) * Math.sin(yaw),
-    c.target[2] + c.distance * Math.sin(pitch),
-  ];
-  const radius = data ? data.diagonal / 2 : 1;
-  const near = Math.max(c.distance - 3 * radius, c.distance * 0.02, 1e-6);
-  return { eye, target: c.target, up: [0, 0, 1], fovy: FOVY, near, far: c.distance + 4 * radius };
-}
 
 /**
  * The camera of `state.camera`: views that frame `state.data` (and the surface on screen when

@@ -1,8 +1,7 @@
 // What is on screen: the newest mesh handed to the renderer with its colour values, frames
 // drawn on demand at the canvas's device-pixel size, and the legend and readout over the view.
-import { cameraView } from "./camera.js";
 import { boundingBox, distanceToLines, fillMissingNormals } from "/pkg/io.js";
-import { MAP_DISTANCE, MAP_HEIGHT, MAP_LINES, mapColour } from "/pkg/render.js";
+import { cameraView, MAP_DISTANCE, MAP_HEIGHT, MAP_LINES, mapColour } from "/pkg/render.js";
 import { drawnTriangles } from "./trim.js";
 import { $, fmt } from "./ui.js";
 

@@ -9,12 +9,11 @@
 // from another element sends its lines first; requests run one at a time, in order.
 import init, { InputMesh } from "./raglines.js";
 import { LineData, parseLineFile } from "./io.js";
-import { MAP_HEIGHT, Renderer } from "./render.js";
+import { cameraView, FOVY, Renderer } from "./render.js";
 import { SurfaceWorkers } from "./workers.js";
 
 const MESH_FILE = /\.(obj|ply|off|stl)(\?|#|$)/i;
 const DEFAULTS = { sigma: 0.05, stretch: 0.5, resolution: 96 };
-const FOVY = (32 * Math.PI) / 180;
 
 /** The pool the elements share, and which element's lines it holds. */
 const shared = { pool: null, users: 0, queue: Promise.resolve(), holder: null };
@@ -102,7 +101,7 @@ export class RaglinesSurface extends Base {
   #canvas;
   #message;
   #controls;
-  #orbit = { yaw: -60, pitch: 32, zoom: 1, fromAttribute: undefined };
+  #orbit = { yaw: -60, pitch: 32, zoom: 1 };
   #busy = false;
   #again = false;
   #resize = null;
@@ -188,7 +187,8 @@ export class RaglinesSurface extends Base {
     if (old === value) return;
     if (name === "src") this.#load(value);
     else if (name === "controls") this.#syncControls();
-    else if (name === "colour" || name === "camera") this.#draw();
+    else if (name === "camera") this.#setCamera(value);
+    else if (name === "colour") this.#draw();
     else {
       if (name === "topology") this.#version++;
       this.#syncControls();
@@ -296,22 +296,21 @@ export class RaglinesSurface extends Base {
     resolution.value = String(value("resolution"));
   }
 
-  /** The orbit: yaw around z, pitch above the xy plane, from `camera` ("yaw pitch zoom") and
-   * the pointer and keys; framed on the lines' bounding box. */
-  #view() {
-    const [yaw, pitch, zoom] = (this.getAttribute("camera") ?? "").trim().split(/\s+/).map(Number);
-    const orbit = this.#orbit;
-    if (this.#orbit.fromAttribute !== this.getAttribute("camera") && Number.isFinite(yaw) && Number.isFinite(pitch)) {
-      Object.assign(orbit, { yaw, pitch, zoom: Number.isFinite(zoom) && zoom > 0 ? zoom : 1 });
+  /** `camera`: "yaw pitch zoom" (degrees; zoom 1 frames the lines), read when it changes. */
+  #setCamera(text) {
+    const [yaw, pitch, zoom] = (text ?? "").trim().split(/\s+/).map(Number);
+    if (Number.isFinite(yaw) && Number.isFinite(pitch)) {
+      Object.assign(this.#orbit, { yaw, pitch, zoom: Number.isFinite(zoom) && zoom > 0 ? zoom : 1 });
     }
-    orbit.fromAttribute = this.getAttribute("camera");
+    this.#draw();
+  }
+
+  /** The orbit framed on the lines' bounding box, as the viewer frames its data. */
+  #view() {
     const info = this.#data.info;
     const target = info.min.map((lo, c) => (lo + info.max[c]) / 2);
-    const radius = info.diagonal / 2;
-    const distance = (radius / Math.sin(FOVY / 2)) * 1.1 / orbit.zoom;
-    const a = (orbit.yaw * Math.PI) / 180, b = (orbit.pitch * Math.PI) / 180;
-    const eye = [0, 1, 2].map((c) => target[c] + distance * [Math.cos(b) * Math.cos(a), Math.cos(b) * Math.sin(a), Math.sin(b)][c]);
-    return { eye, target, up: [0, 0, 1], fovy: FOVY, near: Math.max(distance - 3 * radius, distance * 0.02), far: distance + 4 * radius };
+    const distance = (info.diagonal / 2 / Math.sin(FOVY / 2)) * 1.1 / this.#orbit.zoom;
+    return cameraView({ ...this.#orbit, target, distance }, info);
   }
 
   #draw() {
@@ -321,7 +320,6 @@ export class RaglinesSurface extends Base {
     if (this.#canvas.width !== width || this.#canvas.height !== height) [this.#canvas.width, this.#canvas.height] = [width, height];
     const info = this.#data.info;
     const range = [info.min[2], info.max[2] > info.min[2] ? info.max[2] : info.min[2] + 1];
-    this.#renderer.setInward?.(false);
     this.#renderer.draw(this.#view(), {
       ...colourOption(this.getAttribute("colour")), range, lineRange: range, lines: true, through: true, dpr, wireframe: false,
     });

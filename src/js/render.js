@@ -30,6 +30,27 @@ export function multiply(a, b) {
   return out;
 }
 
+// ---- the orbit camera the viewer and the element share ---------------------------------
+
+export const FOVY = (32 * Math.PI) / 180;
+
+/**
+ * The renderer's view of `camera` (yaw around z from +x and pitch above the xy plane, in
+ * degrees, at `distance` from `target`), its clip planes around `data` (its `diagonal`).
+ */
+export function cameraView(camera, data) {
+  const c = camera;
+  const yaw = (c.yaw * Math.PI) / 180, pitch = (c.pitch * Math.PI) / 180;
+  const eye = [
+    c.target[0] + c.distance * Math.cos(pitch) * Math.cos(yaw),
+    c.target[1] + c.distance * Math.cos(pitch) * Math.sin(yaw),
+    c.target[2] + c.distance * Math.sin(pitch),
+  ];
+  const radius = data ? data.diagonal / 2 : 1;
+  const near = Math.max(c.distance - 3 * radius, c.distance * 0.02, 1e-6);
+  return { eye, target: c.target, up: [0, 0, 1], fovy: FOVY, near, far: c.distance + 4 * radius };
+}
+
 // ---- colour maps -----------------------------------------------------------------------
 
 const hex = (h) => [1, 3, 5].map((k) => parseInt(h.slice(k, k + 2), 16));
