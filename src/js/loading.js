@@ -10,7 +10,7 @@ export const compiled = { module: null };
 
 const WASM_MAGIC = [0, 97, 115, 109];
 
-/** Whether `value` is a Response (or a Response-like object from another realm). */
+/** Whether `value` is a Response of this realm. */
 function isResponse(value) {
   return typeof Response === "function" && value instanceof Response;
 }
