@@ -1,5 +1,5 @@
-//! Times faer's sparse Cholesky against Jacobi-preconditioned conjugate gradients on the
-//! sphere map's Tutte system: a closed mesh (an OBJ file) punctured at its first triangle,
+//! Times raglines' sparse Cholesky (its own source files, included) against faer's and
+//! against Jacobi-preconditioned conjugate gradients on the sphere map's Tutte system: a closed mesh (an OBJ file) punctured at its first triangle,
 //! whose corners are fixed, with cotangent weights floored positive. The second argument
 //! reweights the edges by a smooth factor per vertex over that many decades, as the later
 //! reweighting rounds do, which makes the system worse conditioned.
@@ -8,6 +8,14 @@ use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Mat, Side};
 use std::time::Instant;
+
+// raglines' factorization, compiled here from the crate's own files.
+#[allow(dead_code)]
+#[path = "../../../src/input/embedding/sparse/cholesky.rs"]
+mod cholesky;
+#[allow(dead_code)]
+#[path = "../../../src/input/embedding/sparse/ordering.rs"]
+mod ordering;
 
 fn read_obj(path: &str) -> (Vec<[f64; 3]>, Vec<[usize; 3]>) {
     let text = std::fs::read_to_string(path).unwrap();
@@ -232,5 +240,39 @@ fn main() {
             / b[d].iter().map(|x| x * x).sum::<f64>().sqrt();
         res = res.max(rr);
     }
+    let nnz_faer = faer::sparse::linalg::cholesky::factorize_symbolic_cholesky(
+        mat.symbolic(),
+        Side::Lower,
+        Default::default(),
+        Default::default(),
+    )
+    .unwrap()
+    .len_val();
+    let lower: Vec<(u32, u32, f64)> = entries
+        .iter()
+        .filter(|e| e.0 >= e.1)
+        .map(|e| (e.0 as u32, e.1 as u32, e.2))
+        .collect();
+    let s = Instant::now();
+    let ours = cholesky::Symbolic::new(m, &lower).unwrap();
+    let o_sym = s.elapsed().as_secs_f64();
+    let s = Instant::now();
+    let factor = ours.factor(&lower).unwrap();
+    let o_num = s.elapsed().as_secs_f64();
+    let s = Instant::now();
+    let mut ox = b.clone();
+    for x in &mut ox {
+        ours.solve(&factor, x);
+    }
+    let o_solve = s.elapsed().as_secs_f64();
+    let o_diff = (0..2)
+        .flat_map(|d| (0..m).map(move |k| (d, k)))
+        .map(|(d, k)| (r[(k, d)] - ox[d][k]).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "raglines llt: symbolic {o_sym:.3} s, numeric {o_num:.3} s, 2 solves {o_solve:.4} s; \
+         nonzeros {} (faer {nnz_faer}); max |x_raglines - x_faer| {o_diff:.1e}",
+        ours.factor_size()
+    );
     println!("faer llt: matrix {:.3} s, symbolic {:.3} s, numeric {:.3} s, 2 solves {:.4} s; max |x_llt - x_pcg| {:.1e}, rel residual {:.1e}", t_build, t_sym, t_num, t_solve, diff, res);
 }
