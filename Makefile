@@ -20,27 +20,22 @@ SIMD := RUSTFLAGS="-C target-feature=+simd128"
 RELAXED := RUSTFLAGS="-C target-feature=+simd128,+relaxed-simd"
 
 .PHONY: test demo bench pkg tools browser js-deps lint native-test wasm-test js-test clean \
-  lint-native lint-wasm wasm-chain release-baseline release-simd release-relaxed \
+  lint-native lint-wasm release-baseline release-simd release-relaxed \
   packaging-deps part-baseline part-simd part-relaxed
 
 # The builds side by side, each in a target directory of its own (cargo locks a directory
 # while it builds; no two profiles share artifacts anyway): the native clippy and tests, the
-# relaxed build's clippy, wasm tests and release, and the SIMD and baseline releases. The
-# `+` lines hand cargo make's job slots, so the run keeps to two jobs on two cores, and a
-# build's single-threaded link leaves its slot to another. The package tests come last,
-# alone, as the viewer's tests time the page.
+# relaxed build's clippy and wasm tests, and the three releases with their bindings. The `+`
+# lines hand cargo make's job slots, so the run keeps to two jobs on two cores, and a build's
+# single-threaded link or a browser test run leaves its slot to another. The package tests
+# come last, alone, as the viewer's tests time the page.
 test: tools browser js-deps packaging-deps
 	cargo fmt --check
 	@# Made first: two cargos creating target/ and a directory in it at once race.
 	mkdir -p target/relaxed target/release-baseline target/release-simd target/release-relaxed
-	+$(MAKE) --no-print-directory -j2 --output-sync=target native-test wasm-chain \
-	  release-simd release-baseline
+	+$(MAKE) --no-print-directory -j2 --output-sync=target native-test wasm-test \
+	  part-relaxed part-simd part-baseline
 	+$(MAKE) --no-print-directory js-test
-
-# The relaxed build's wasm tests, then its part of the package; the SIMD and baseline parts
-# fill in beside the two test builds (of the orders tried, the fastest here).
-wasm-chain: wasm-test
-	+$(MAKE) --no-print-directory part-relaxed
 
 demo: pkg
 	node www/serve.mjs $(PORT)

@@ -6,11 +6,16 @@
 use crate::eval::gaussian::{for_each_image, nearest_offset, Exponent};
 use crate::eval::online_sums::Term;
 use crate::eval::sphere;
-use crate::model::{sphere_point, sphere_tangents, LineSet, Sample, Smoothness, Topology};
+use crate::model::{
+    sphere_point, sphere_tangents, LineGeometry, LineSet, Sample, Smoothness, Topology,
+};
 use glam::{DVec2, DVec3};
 
-/// Images whose weight is below `exp(-REFERENCE_SLACK)` of their line's nearest image are left
-/// out: `exp(-120)` is about 1e-52, far below what float64 can resolve in a sum.
+/// Images whose weight is below `exp(-REFERENCE_SLACK)` of the heaviest nearest image (of any
+/// line) are left out: `exp(-120)` is about 1e-52, far below what float64 can resolve in a
+/// sum. The bound is relative to a term that is kept, as SPEC.md asks; bounding each line by
+/// its own nearest image instead would keep, at small sigma, hundreds of images of a far,
+/// stretched line whose weights are `exp(-1e7)` of the sample's heaviest term.
 pub const REFERENCE_SLACK: f64 = 120.0;
 
 /// Which periodic images the reference sums.
@@ -38,8 +43,19 @@ pub fn evaluate_with(lines: &LineSet, smoothness: Smoothness, q: DVec2, images: 
         return two_pass(&terms);
     }
     let mut terms = Vec::new();
-    for line in lines.geometry() {
+    let nearest = |line: &LineGeometry| {
         let form = Exponent::new(line, smoothness);
+        let r0 = nearest_offset(topology, q, line.mid);
+        (form.at(r0) - line.weight.ln(), form, r0)
+    };
+    let heaviest = lines
+        .geometry()
+        .iter()
+        .map(|line| nearest(line).0)
+        .fold(f64::INFINITY, f64::min);
+    for line in lines.geometry() {
+        let (exponent, form, r0) = nearest(line);
+        let slack = (heaviest + REFERENCE_SLACK - exponent).clamp(0.0, REFERENCE_SLACK);
         let slope = line.slope();
         let value_grad = [slope * line.dir.x, slope * line.dir.y];
         let ln_weight = line.weight.ln();
@@ -51,9 +67,8 @@ pub fn evaluate_with(lines: &LineSet, smoothness: Smoothness, q: DVec2, images: 
                 exponent_grad: form.gradient(r),
             })
         };
-        let r0 = nearest_offset(topology, q, line.mid);
         match images {
-            Images::All => for_each_image(topology, &form, r0, REFERENCE_SLACK, push),
+            Images::All => for_each_image(topology, &form, r0, slack, push),
             Images::NearestOnly => push(r0),
         }
     }

@@ -7,19 +7,16 @@ use crate::eval::gaussian::{nearest_offset, Exponent};
 use crate::eval::tiling::Kernel;
 use crate::test_support::*;
 use glam::{DVec2, DVec3};
-use raglines::{grid, reference, LineSet, Smoothness, Surface, Topology};
+use raglines::{grid, reference, LineSet, Sample, Smoothness, Surface, Topology};
 
-/// Compares a culled grid with the reference at every sample.
-fn check_grid(label: &str, lines: &LineSet, sigma: f64, tolerance: f64, nu: usize, nv: usize) {
+/// Checks the grids of both kernels at each of `tolerances` against one float64 reference.
+fn check_grid(label: &str, lines: &LineSet, sigma: f64, tolerances: &[f64], nu: usize, nv: usize) {
+    let exact = reference_grid(lines, sigma, (nu, nv));
     for kernel in [Kernel::Auto, Kernel::Float64] {
-        check_grid_with(
-            &format!("{label} {kernel:?}"),
-            lines,
-            sigma,
-            tolerance,
-            (nu, nv),
-            kernel,
-        );
+        for &tolerance in tolerances {
+            let label = format!("{label} {kernel:?}");
+            compare_grid(&label, lines, sigma, tolerance, (nu, nv), kernel, &exact);
+        }
     }
 }
 
@@ -28,30 +25,62 @@ fn check_grid_with(
     lines: &LineSet,
     sigma: f64,
     tolerance: f64,
+    grid: (usize, usize),
+    kernel: Kernel,
+) {
+    let exact = reference_grid(lines, sigma, grid);
+    compare_grid(label, lines, sigma, tolerance, grid, kernel, &exact);
+}
+
+/// The float64 reference at the grid's samples, row by row: the costly part of a check,
+/// computed once for the grids compared with it.
+fn reference_grid(lines: &LineSet, sigma: f64, (nu, nv): (usize, usize)) -> Vec<Sample> {
+    let smoothness = Smoothness::new(sigma).unwrap();
+    let topology = lines.topology();
+    let us: Vec<f64> = grid::axis(nu, topology.periodic_u()).collect();
+    let vs: Vec<f64> = grid::axis(nv, topology.periodic_v()).collect();
+    vs.iter()
+        .flat_map(|&v| us.iter().map(move |&u| DVec2::new(u, v)))
+        .map(|uv| reference::evaluate(lines, smoothness, uv))
+        .collect()
+}
+
+fn compare_grid(
+    label: &str,
+    lines: &LineSet,
+    sigma: f64,
+    tolerance: f64,
     (nu, nv): (usize, usize),
     kernel: Kernel,
+    exact: &[Sample],
 ) {
     let smoothness = Smoothness::new(sigma).unwrap();
     let mut surface = Surface::new(lines.clone(), smoothness).unwrap();
     surface.set_tolerance(tolerance).unwrap();
     surface.set_kernel(kernel);
     let mesh = surface.evaluate_grid(nu, nv).unwrap();
-    let topology = lines.topology();
     let diag = lines.diagonal();
-    let us: Vec<f64> = grid::axis(nu, topology.periodic_u()).collect();
-    let vs: Vec<f64> = grid::axis(nv, topology.periodic_v()).collect();
-    for (j, &v) in vs.iter().enumerate() {
-        for (i, &u) in us.iter().enumerate() {
-            let k = 3 * (j * nu + i);
-            let at = |a: &[f32]| DVec3::new(a[k] as f64, a[k + 1] as f64, a[k + 2] as f64);
-            let exact = reference::evaluate(lines, smoothness, DVec2::new(u, v));
-            let label = format!("{label} sigma={sigma:e} tolerance={tolerance:e} ({i}, {j})");
-            assert_close3(&label, at(&mesh.positions), exact.position, 1e-5 * diag);
-            if normal_is_defined(&exact, diag) {
-                let angle = angle_degrees(at(&mesh.normals), exact.normal());
-                assert!(angle <= 0.1, "{label}: normal off by {angle} degrees");
-            }
+    for (k, exact) in exact.iter().enumerate() {
+        let (i, j) = (k % nu, k / nu);
+        let at = |a: &[f32]| DVec3::new(a[3 * k] as f64, a[3 * k + 1] as f64, a[3 * k + 2] as f64);
+        let label = format!("{label} sigma={sigma:e} tolerance={tolerance:e} ({i}, {j})");
+        assert_close3(&label, at(&mesh.positions), exact.position, 1e-5 * diag);
+        if normal_is_defined(exact, diag) {
+            let angle = angle_degrees(at(&mesh.normals), exact.normal());
+            assert!(angle <= 0.1, "{label}: normal off by {angle} degrees");
         }
+    }
+}
+
+/// Random lines on `topology` over the sigma sweep, at two tolerances (one test a topology,
+/// so that the test threads share them).
+fn check_random_sweep(topology: Topology) {
+    let mut rng = Rng::new(31 + topology as u64);
+    let lines = random_lines(&mut rng, 60, topology, 0.15);
+    for sigma in sigma_sweep(topology, 1.0) {
+        // 21 x 19 with tiles of 8: partial tiles on both axes.
+        let tolerances = [raglines::DEFAULT_TOLERANCE, 1e-6];
+        check_grid(topology.name(), &lines, sigma, &tolerances, 21, 19);
     }
 }
 
@@ -145,21 +174,23 @@ tests! {
         }
     }
 
-    fn culled_grids_match_the_reference_over_the_sigma_sweep() {
-        let mut rng = Rng::new(31);
-        for topology in [Topology::Plane, Topology::Cylinder, Topology::Torus] {
-            let lines = random_lines(&mut rng, 60, topology, 0.15);
-            for sigma in sigma_sweep(topology, 1.0) {
-                for tolerance in [raglines::DEFAULT_TOLERANCE, 1e-6] {
-                    // 21 x 19 with tiles of 8: partial tiles on both axes.
-                    check_grid(topology.name(), &lines, sigma, tolerance, 21, 19);
-                }
-            }
-        }
+    fn culled_plane_grids_match_the_reference_over_the_sigma_sweep() {
+        check_random_sweep(Topology::Plane);
+    }
+
+    fn culled_cylinder_grids_match_the_reference_over_the_sigma_sweep() {
+        check_random_sweep(Topology::Cylinder);
+    }
+
+    fn culled_torus_grids_match_the_reference_over_the_sigma_sweep() {
+        check_random_sweep(Topology::Torus);
+    }
+
+    fn culled_grids_of_the_paper_data_match_the_reference_over_the_sigma_sweep() {
         for name in FIXTURES {
             let f = fixture(name);
             for sigma in sigma_sweep(f.lines.topology(), 1.0) {
-                check_grid(name, &f.lines, sigma, raglines::DEFAULT_TOLERANCE, 17, 13);
+                check_grid(name, &f.lines, sigma, &[raglines::DEFAULT_TOLERANCE], 17, 13);
             }
         }
     }
@@ -176,8 +207,10 @@ tests! {
         let stats = tiles::for_each_sample(&prepared, &axis, &axis, 1e-9, Kernel::Auto, |_, _, _| {});
         let (four, two) = (16 * 16, 32 * 32);
         assert!(stats.tiles_f32 > four as u64 && stats.tiles_f32 <= two as u64, "{stats:?}");
+        let exact = reference_grid(&lines, sigma, (64, 64));
         for tolerance in [raglines::DEFAULT_TOLERANCE, 1e-6] {
-            check_grid_with("plane, 2 x 2 tiles", &lines, sigma, tolerance, (64, 64), Kernel::Auto);
+            let label = "plane, 2 x 2 tiles";
+            compare_grid(label, &lines, sigma, tolerance, (64, 64), Kernel::Auto, &exact);
         }
     }
 
@@ -232,6 +265,6 @@ tests! {
             line([0.05, 0.05], [0.15, 0.05], [0.0, 0.0, 0.0], [1.0, 0.0, 0.5]),
             line([0.05, 0.1], [0.05, 0.2], [0.0, 1.0, 0.0], [0.0, 2.0, 1.0]),
         ];
-        check_grid("far corner", &LineSet::new(moved, Topology::Plane).unwrap(), 1e-4, 1e-9, 9, 9);
+        check_grid("far corner", &LineSet::new(moved, Topology::Plane).unwrap(), 1e-4, &[1e-9], 9, 9);
     }
 }

@@ -33,7 +33,8 @@ tests! {
                 for ku in -60..=60 {
                     for kv in kv_range.clone() {
                         let k = DVec2::new(ku as f64, kv as f64);
-                        let count = visited.iter().filter(|s| **s == (ku, kv)).count();
+                        let count = visited.partition_point(|s| *s <= (ku, kv))
+                            - visited.partition_point(|s| *s < (ku, kv));
                         if form.at(r0 + k) <= budget {
                             assert_eq!(count, 1, "{topology:?} sigma={sigma} image {k} (E={} <= {budget}) visited {count} times", form.at(r0 + k));
                         } else {
