@@ -58,6 +58,45 @@ pub fn nearest_offset(topology: Topology, q: DVec2, mid: DVec2) -> DVec2 {
     topology.wrap_delta(q - mid)
 }
 
+/// The least exponent `E(r0 + k)` over a line's periodic images (at most `E(r0)`, where `r0`
+/// is the nearest image's offset). Far from a line at small sigma, a long, thin Gaussian can
+/// weigh far more at an image many periods along its axis than at the nearest one: the
+/// images worth summing are those near this least exponent, not near `E(r0)`, which can
+/// exceed it by millions.
+pub fn least_image_exponent(topology: Topology, form: &Exponent, r0: DVec2) -> f64 {
+    // The lattice points on either side of the real minimum of one axis.
+    let around = |x: f64, center: f64| {
+        let k = (center - x).floor();
+        [x + k, x + k + 1.0]
+    };
+    match topology {
+        Topology::Plane => form.at(r0),
+        Topology::Cylinder | Topology::Sphere => {
+            let center = -form.quv * r0.y / form.quu;
+            around(r0.x, center)
+                .into_iter()
+                .map(|xu| form.at(DVec2::new(xu, r0.y)))
+                .fold(form.at(r0), f64::min)
+        }
+        Topology::Torus => {
+            // Each column of images at its best row; no column beyond E(r0) can do better.
+            let budget = form.at(r0);
+            let half_u = (2.0 * budget * form.qvv / form.det).sqrt();
+            let lo = (-half_u - r0.x).ceil() as i64;
+            let hi = (half_u - r0.x).floor() as i64;
+            let mut least = budget;
+            for ku in lo.min(0)..=hi.max(0) {
+                let xu = r0.x + ku as f64;
+                let center = -form.quv * xu / form.qvv;
+                for xv in around(r0.y, center) {
+                    least = least.min(form.at(DVec2::new(xu, xv)));
+                }
+            }
+            least
+        }
+    }
+}
+
 /// Calls `visit(r)` for the offset `r = r0 + k` of every periodic image of a line whose
 /// exponent is at most `E(r0) + slack`, where `r0` is the nearest image's offset. Every image
 /// left out weighs less than `exp(-slack)` times the nearest one, which is itself one of the

@@ -3,7 +3,7 @@
 //! This is the yardstick the fast evaluators are tested against. It is written for clarity,
 //! not speed: it collects every term, finds the smallest exponent, then sums.
 
-use crate::eval::gaussian::{for_each_image, nearest_offset, Exponent};
+use crate::eval::gaussian::{for_each_image, least_image_exponent, nearest_offset, Exponent};
 use crate::eval::online_sums::Term;
 use crate::eval::sphere;
 use crate::model::{
@@ -11,11 +11,9 @@ use crate::model::{
 };
 use glam::{DVec2, DVec3};
 
-/// Images whose weight is below `exp(-REFERENCE_SLACK)` of the heaviest nearest image (of any
-/// line) are left out: `exp(-120)` is about 1e-52, far below what float64 can resolve in a
-/// sum. The bound is relative to a term that is kept, as SPEC.md asks; bounding each line by
-/// its own nearest image instead would keep, at small sigma, hundreds of images of a far,
-/// stretched line whose weights are `exp(-1e7)` of the sample's heaviest term.
+/// Images whose weight is below `exp(-REFERENCE_SLACK)` of the heaviest image (of any line)
+/// are left out: `exp(-120)` is about 1e-52, far below what float64 can resolve in a sum. The
+/// bound is relative to a term that is kept, as SPEC.md asks.
 pub const REFERENCE_SLACK: f64 = 120.0;
 
 /// Which periodic images the reference sums.
@@ -46,7 +44,8 @@ pub fn evaluate_with(lines: &LineSet, smoothness: Smoothness, q: DVec2, images: 
     let nearest = |line: &LineGeometry| {
         let form = Exponent::new(line, smoothness);
         let r0 = nearest_offset(topology, q, line.mid);
-        (form.at(r0) - line.weight.ln(), form, r0)
+        let least = least_image_exponent(topology, &form, r0);
+        (least - line.weight.ln(), form, r0)
     };
     let heaviest = lines
         .geometry()
@@ -55,7 +54,10 @@ pub fn evaluate_with(lines: &LineSet, smoothness: Smoothness, q: DVec2, images: 
         .fold(f64::INFINITY, f64::min);
     for line in lines.geometry() {
         let (exponent, form, r0) = nearest(line);
-        let slack = (heaviest + REFERENCE_SLACK - exponent).clamp(0.0, REFERENCE_SLACK);
+        // Relative to r0, as for_each_image counts: images up to the line's least exponent
+        // plus what is left of the slack after the heaviest image of any line.
+        let slack = (heaviest + REFERENCE_SLACK - exponent).clamp(0.0, REFERENCE_SLACK)
+            + (exponent + line.weight.ln() - form.at(r0));
         let slope = line.slope();
         let value_grad = [slope * line.dir.x, slope * line.dir.y];
         let ln_weight = line.weight.ln();

@@ -9,7 +9,7 @@
 //! as float32.
 
 use crate::eval::culling::CullLine;
-use crate::eval::gaussian::{for_each_image, nearest_offset, Exponent};
+use crate::eval::gaussian::{for_each_image, least_image_exponent, nearest_offset, Exponent};
 use crate::eval::online_sums::{OnlineSums, Term};
 use crate::model::error::reserve;
 use crate::model::smoothness::inverse_square;
@@ -17,7 +17,7 @@ use crate::model::{Error, LineSet, Sample, Smoothness, Topology};
 use core::f64::consts::LOG2_E;
 use glam::{DVec2, DVec3};
 
-/// Images weighing less than `exp(-KERNEL_SLACK)` (about 4e-18) of their line's nearest image
+/// Images weighing less than `exp(-KERNEL_SLACK)` (about 4e-18) of their line's heaviest image
 /// are skipped; their total stays far below SPEC.md's tolerance for any N this crate serves.
 pub const KERNEL_SLACK: f64 = 40.0;
 
@@ -154,7 +154,10 @@ impl Prepared {
         if self.topology == Topology::Plane {
             sums.add(&line.term(r0));
         } else {
-            for_each_image(self.topology, &line.form, r0, KERNEL_SLACK, |r| {
+            // Within the slack of the line's heaviest image, which may lie periods away.
+            let least = least_image_exponent(self.topology, &line.form, r0);
+            let slack = least + KERNEL_SLACK - line.form.at(r0);
+            for_each_image(self.topology, &line.form, r0, slack, |r| {
                 sums.add(&line.term(r))
             });
         }

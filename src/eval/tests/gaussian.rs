@@ -1,6 +1,6 @@
 //! The periodic images of a line's Gaussian: every image that matters is summed, once.
 
-use crate::eval::gaussian::{for_each_image, nearest_offset, Exponent};
+use crate::eval::gaussian::{for_each_image, least_image_exponent, nearest_offset, Exponent};
 use crate::test_support::*;
 use glam::DVec2;
 use raglines::{Smoothness, Topology};
@@ -42,6 +42,33 @@ tests! {
                         }
                     }
                 }
+            }
+        }
+    }
+
+    fn the_least_image_exponent_is_the_least_over_every_image() {
+        // Against brute force over a wide window, at sigmas where a far, stretched line's
+        // heaviest image lies many periods from its nearest one.
+        let mut rng = Rng::new(17);
+        for topology in [Topology::Plane, Topology::Cylinder, Topology::Torus] {
+            for _ in 0..300 {
+                let lines = random_lines(&mut rng, 1, topology, 0.7);
+                let g = lines.geometry()[0];
+                let sigma = [1e-4, 1e-3, 0.05, 1.0][rng.next_u64() as usize % 4];
+                let stretch = rng.range(0.0, 3.0);
+                let smoothness = Smoothness::new(sigma).unwrap().with_stretch(stretch).unwrap();
+                let form = Exponent::new(&g, smoothness);
+                let r0 = nearest_offset(topology, rng.vec2(0.0, 1.0), g.mid);
+                let least = least_image_exponent(topology, &form, r0);
+                let span = |periodic: bool| if periodic { -400..=400 } else { 0..=0 };
+                let mut brute = f64::INFINITY;
+                for ku in span(topology.periodic_u()) {
+                    for kv in span(topology.periodic_v()) {
+                        brute = brute.min(form.at(r0 + DVec2::new(ku as f64, kv as f64)));
+                    }
+                }
+                assert!(least <= form.at(r0));
+                assert!((least - brute).abs() <= 1e-9 * brute.max(1.0), "{topology:?} sigma={sigma}: {least} against {brute}");
             }
         }
     }
