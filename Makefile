@@ -63,7 +63,7 @@ lint: tools
 	+$(MAKE) --no-print-directory lint-native lint-wasm
 
 lint-native: tools
-	+cargo clippy --all-targets -- -D warnings
+	+cargo clippy --workspace --all-targets -- -D warnings
 
 # The relaxed build compiles every cfg the other two do (the lanes' simd128 paths included);
 # the scalar paths are the native build's.
@@ -126,15 +126,18 @@ pkg: part-baseline part-simd part-relaxed
 	cp $(addprefix src/js/,$(PKG_FILES)) README.md LICENSE-MIT LICENSE-APACHE pkg/
 	node packaging/finish.mjs
 
+# Two test files at a time, but the viewer's alone: it measures how long the page stalls.
+JS_TESTS := $(filter-out tests/js/viewer.test.mjs,$(wildcard tests/js/*.test.mjs))
 js-test: pkg js-deps browser
-	node --test tests/js/
+	node --test --test-concurrency=2 $(JS_TESTS)
+	node --test tests/js/viewer.test.mjs
 
 # Benchmarks, measured and never asserted: the scenarios in headless Chromium, then the same
 # natively with criterion; prints one table (also in target/bench/table.md, for BENCHMARKS.md).
 bench: pkg js-deps browser
-	cargo bench --bench profile -- json
+	cargo bench -p raglines-benches --bench profile -- json
 	node benches/browser.mjs
-	cargo bench --bench evaluate
+	cargo bench -p raglines-benches --bench evaluate
 	node benches/report.mjs
 
 clean:

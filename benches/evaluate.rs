@@ -14,6 +14,7 @@ use std::io::Write;
 const EXACT_PAIRS_LIMIT: u64 = 300_000_000;
 
 fn bench(c: &mut Criterion) {
+    scenarios::enter_repository_root();
     let all = scenarios::all();
     std::fs::create_dir_all("target/bench").unwrap();
     let json: Vec<_> = all.iter().map(|s| s.to_json()).collect();

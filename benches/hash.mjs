@@ -1,6 +1,6 @@
 // A fingerprint of every scenario's grid in each wasm build (positions and normals, bit for
 // bit), to show that a change leaves the outputs as they were: `node benches/hash.mjs`, after
-// `make pkg` and `cargo bench --bench profile -- json`. `cargo bench --bench profile -- hash`
+// `make pkg` and `cargo bench -p raglines-benches --bench profile -- json`. `cargo bench -p raglines-benches --bench profile -- hash`
 // prints the same for the native build.
 import { readFileSync } from "node:fs";
 import { join } from "node:path";

@@ -1,5 +1,5 @@
 // The parametrizations computed from the mesh, timed in wasm (Node, one thread): reads the
-// OBJ files `cargo bench --bench profile -- parametrize` writes to target/bench/ and times
+// OBJ files `cargo bench -p raglines-benches --bench profile -- parametrize` writes to target/bench/ and times
 // `mesh.lines()` on each. `node benches/parametrize.mjs [relaxed|simd|baseline] [mesh]`: with a
 // mesh's name, that one alone (the resident memory is then that mesh's).
 // Node 20 runs the relaxed build with `--experimental-wasm-relaxed-simd`.

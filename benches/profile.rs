@@ -1,5 +1,5 @@
 //! One scenario, a fixed number of times, for instruction counts under callgrind:
-//! `cargo bench --bench profile --no-run`, then
+//! `cargo bench -p raglines-benches --bench profile --no-run`, then
 //! `valgrind --tool=callgrind target/release/deps/profile-* <name> <sigma index> <runs>`.
 //! Prints the (sample, line) pairs one evaluation sums and the time per grid. Also
 //! `-- parametrize` (the maps on large meshes, timed) and `-- classes` (the test meshes'
@@ -11,6 +11,7 @@ use raglines::{Smoothness, Surface};
 use std::hint::black_box;
 
 fn main() {
+    scenarios::enter_repository_root();
     let args: Vec<String> = std::env::args()
         .skip(1)
         .filter(|a| a != "--bench")

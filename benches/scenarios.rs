@@ -9,6 +9,12 @@ use raglines::sphere_point;
 use raglines::{Line, LineSet, Parametrization, Topology};
 use serde::Serialize;
 
+/// Makes the repository's root the working directory: cargo runs a bench in its package's
+/// directory, and the benches read and write the root's `target/bench/`.
+pub fn enter_repository_root() {
+    std::env::set_current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).unwrap();
+}
+
 /// One scenario: lines, a grid and a sigma.
 pub struct Scenario {
     pub name: String,
