@@ -9,7 +9,7 @@ use crate::eval::normal_writer::{FourSamples, GridVisit};
 use crate::eval::tiling::{Kernel, Stats};
 use crate::eval::{flat, sphere};
 use crate::model::bounding_box::{bounds2, bounds3};
-use crate::model::error::zeros;
+use crate::model::error::{reserve, zeros};
 use crate::model::lines::check_finite_at;
 use crate::model::{grid_layout, Error, LineSet, Sample, Smoothness, Topology};
 use core::mem::take;
@@ -157,11 +157,13 @@ impl Surface {
     /// are culled together, with this surface's tolerance.
     pub fn evaluate_at(&self, u: &[f64], v: &[f64]) -> Result<Vec<f32>, Error> {
         check_samples(u, v, ("u", "v"))?;
-        let points: Vec<DVec2> = u.iter().zip(v).map(|(&u, &v)| DVec2::new(u, v)).collect();
+        let mut points = Vec::new();
+        reserve(&mut points, u.len(), "the points")?;
+        points.extend(u.iter().zip(v).map(|(&u, &v)| DVec2::new(u, v)));
         let mut out = zeros(3 * u.len(), "the positions")?;
         self.for_each_point(&points, |k, sample| {
             out[3 * k..3 * k + 3].copy_from_slice(&sample.position.as_vec3().to_array())
-        });
+        })?;
         Ok(out)
     }
 
@@ -196,7 +198,7 @@ impl Surface {
             if d > max {
                 (max, max_vertex) = (d, k);
             }
-        });
+        })?;
         let (lo, hi) = bounds3(points.iter().copied());
         Ok(DistanceReport {
             rms: (sum / points.len() as f64).sqrt(),
@@ -209,7 +211,12 @@ impl Surface {
 
     /// Evaluates scattered parameter points, calling `visit(k, sample)` for point `k`: cell by
     /// cell, each cell culling the lines once with this surface's tolerance.
-    fn for_each_point(&self, points: &[DVec2], mut visit: impl FnMut(usize, Sample)) {
+    /// [`Error::OutOfMemory`] if the memory for grouping the points cannot be had.
+    fn for_each_point(
+        &self,
+        points: &[DVec2],
+        mut visit: impl FnMut(usize, Sample),
+    ) -> Result<(), Error> {
         let mut guard = self.scratch.try_lock();
         let mut fresh = Buffers::default();
         let buffers = match guard.as_deref_mut() {
@@ -218,7 +225,7 @@ impl Surface {
         };
         match &self.prepared {
             Evaluator::Sphere(sphere) => {
-                sphere.for_each_point(&mut buffers.sphere, points, self.tolerance, visit);
+                sphere.for_each_point(&mut buffers.sphere, points, self.tolerance, visit)?;
             }
             Evaluator::Flat(prepared) if self.tolerance <= 0.0 => {
                 for (k, &q) in points.iter().enumerate() {
@@ -233,9 +240,11 @@ impl Surface {
                     topology,
                     prepared.max_sigma_along(),
                 );
-                let all: Vec<u32> = (0..prepared.len() as u32).collect();
+                let mut all = Vec::new();
+                reserve(&mut all, prepared.len(), "the culling lists")?;
+                all.extend(0..prepared.len() as u32);
                 let (mut bounds, mut run_kept, mut kept) = (Vec::new(), Vec::new(), Vec::new());
-                let cells = cells(points, topology);
+                let cells = cells(points, topology)?;
                 let lines = prepared.cull_lines();
                 // The rectangle holding some points (periodic axes wrapped).
                 let rect_of = |members: &[u32]| {
@@ -281,6 +290,7 @@ impl Surface {
                 }
             }
         }
+        Ok(())
     }
 
     /// The surface on an `nu x nv` grid over the unit parameter square, with analytic normals

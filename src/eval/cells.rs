@@ -1,7 +1,8 @@
 //! Scattered parameter points, grouped into cells so that nearby points share one culling pass.
 
 use crate::model::bounding_box::bounds2;
-use crate::model::Topology;
+use crate::model::error::{reserve, zeros};
+use crate::model::{Error, Topology};
 use core::ops::Range;
 use glam::DVec2;
 
@@ -36,9 +37,13 @@ impl Cells {
     }
 }
 
-/// Groups `points` into cells of about [`POINTS_PER_CELL`] points and runs of cells.
-pub(crate) fn cells(points: &[DVec2], topology: Topology) -> Cells {
-    let wrapped: Vec<DVec2> = points.iter().map(|&q| topology.wrap_point(q)).collect();
+/// Groups `points` into cells of about [`POINTS_PER_CELL`] points and runs of cells;
+/// [`Error::OutOfMemory`] if the memory for the grouping cannot be had.
+pub(crate) fn cells(points: &[DVec2], topology: Topology) -> Result<Cells, Error> {
+    const WHAT: &str = "the grouping of the points";
+    let mut wrapped = Vec::new();
+    reserve(&mut wrapped, points.len(), WHAT)?;
+    wrapped.extend(points.iter().map(|&q| topology.wrap_point(q)));
     let (lo, hi) = bounds2(wrapped.iter().copied());
     let side = ((points.len() / POINTS_PER_CELL) as f64)
         .sqrt()
@@ -60,7 +65,7 @@ pub(crate) fn cells(points: &[DVec2], topology: Topology) -> Cells {
     };
     let keys = runs_per_row * runs_per_row * per_run;
     // Counting sort by key.
-    let mut starts = vec![0usize; keys + 1];
+    let mut starts: Vec<usize> = zeros(keys + 1, WHAT)?;
     for &q in &wrapped {
         starts[key_of(q) + 1] += 1;
     }
@@ -68,14 +73,17 @@ pub(crate) fn cells(points: &[DVec2], topology: Topology) -> Cells {
         starts[c + 1] += starts[c];
     }
     let mut next = starts.clone();
-    let mut order = vec![0u32; points.len()];
+    let mut order: Vec<u32> = zeros(points.len(), WHAT)?;
     for (k, &q) in wrapped.iter().enumerate() {
         let c = key_of(q);
         order[next[c]] = k as u32;
         next[c] += 1;
     }
     // Keep the non-empty cells, noting where each run's cells begin.
+    // At most one cell a point, and one run a cell.
     let (mut cell_starts, mut runs) = (Vec::new(), Vec::new());
+    reserve(&mut cell_starts, keys.min(points.len()) + 1, WHAT)?;
+    reserve(&mut runs, keys.min(points.len()) + 1, WHAT)?;
     let mut last_run = usize::MAX;
     for key in 0..keys {
         if starts[key + 1] > starts[key] {
@@ -88,9 +96,9 @@ pub(crate) fn cells(points: &[DVec2], topology: Topology) -> Cells {
     }
     cell_starts.push(points.len());
     runs.push(cell_starts.len() - 1);
-    Cells {
+    Ok(Cells {
         order,
         starts: cell_starts,
         runs,
-    }
+    })
 }

@@ -7,7 +7,7 @@ use crate::eval::cells::cells;
 use crate::eval::culling::cull_with;
 use crate::eval::online_sums::OnlineSums;
 use crate::eval::tiling::{squares, Kernel, Stats, TILE};
-use crate::model::{sphere_point, sphere_tangents, Sample, Topology};
+use crate::model::{sphere_point, sphere_tangents, Error, Sample, Topology};
 use core::mem::take;
 use core::ops::Range;
 use glam::{DVec2, DVec3};
@@ -148,16 +148,16 @@ impl Prepared {
 
     /// Evaluates scattered points `uv`, nearby ones culled together, with `tolerance` as in
     /// [`Prepared::for_each_sample`]; calls `visit(k, sample)` for point `k`. Returns the
-    /// pairs summed.
+    /// pairs summed, or [`Error::OutOfMemory`] if the points cannot be grouped.
     pub(crate) fn for_each_point(
         &self,
         scratch: &mut Scratch,
         uv: &[DVec2],
         tolerance: f64,
         mut visit: impl FnMut(usize, Sample),
-    ) -> u64 {
+    ) -> Result<u64, Error> {
         let slack = self.slack(tolerance);
-        let cells = cells(uv, Topology::Sphere);
+        let cells = cells(uv, Topology::Sphere)?;
         scratch.points.clear();
         scratch.points.extend(cells.order.iter().map(|&k| {
             let q = uv[k as usize];
@@ -180,10 +180,11 @@ impl Prepared {
         scratch
             .supers
             .extend((0..scratch.runs.len()).map(|r| r..r + 1));
-        self.evaluate_groups(scratch, slack, false, |k, sample| {
-            visit(cells.order[k] as usize, sample)
-        })
-        .pairs
+        Ok(self
+            .evaluate_groups(scratch, slack, false, |k, sample| {
+                visit(cells.order[k] as usize, sample)
+            })
+            .pairs)
     }
 
     /// `ln(N / tolerance)`, or infinity (keep every line) for tolerance 0.
