@@ -265,31 +265,32 @@ impl Symbolic {
             }
         }
 
-        // Fundamental supernodes (a column joins its only child's run when its pattern is
-        // the child's less the child), merged with the run before while `relaxed` allows.
+        // Runs of columns, each column's parent the next: a column joins the run before it
+        // when it is its only child's parent and its pattern is the child's less the child
+        // (a fundamental supernode), or when the explicit zeros that storing the run as one
+        // block would add are few enough for `relaxed`. Either way a run's rows are its
+        // columns and its last column's pattern below it.
         let mut first: Vec<u32> = Vec::new();
-        let (mut real, mut last) = (0usize, 0usize);
+        let mut real = 0usize;
         for j in 0..n {
             let fundamental = j > 0
                 && parent[j - 1] == j as u32
                 && counts[j - 1] == counts[j] + 1
                 && children[j] == 1;
             let merge = j > 0 && !fundamental && {
-                // The current run's last column's parent is `j`'s run when its run starts
-                // here: the next fundamental run's end is not known yet, so merging is
-                // judged one column at a time, as if the run ended at `j`.
+                // Judged one column at a time, as if the run ended at `j`.
                 let f = *first.last().unwrap() as usize;
                 let width = j + 1 - f;
                 let rows = width + counts[j] - 1;
                 let stored = width * rows - width * (width - 1) / 2;
-                parent[last] == j as u32 && relaxed(width, stored - (real + counts[j]), stored)
+                parent[j - 1] == j as u32
+                    && relaxed(width, stored.saturating_sub(real + counts[j]), stored)
             };
             if j == 0 || !(fundamental || merge) {
                 first.push(j as u32);
                 real = 0;
             }
             real += counts[j];
-            last = j;
         }
         first.push(n as u32);
         let supernodes = first.len() - 1;
