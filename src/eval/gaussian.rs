@@ -98,19 +98,21 @@ pub fn least_image_exponent(topology: Topology, form: &Exponent, r0: DVec2) -> f
 }
 
 /// Calls `visit(r)` for the offset `r = r0 + k` of every periodic image of a line whose
-/// exponent is at most `E(r0) + slack`, where `r0` is the nearest image's offset. Every image
-/// left out weighs less than `exp(-slack)` times the nearest one, which is itself one of the
-/// terms of the sum: the bound is relative to what is kept, as SPEC.md asks. The ranges come
-/// from minimizing the quadratic form exactly over each free axis, so a long, thin Gaussian
-/// costs no more images than it needs. On the plane only `r0` itself is visited.
+/// exponent is at most `budget`, and for `r0`, the nearest image's offset, whatever its
+/// exponent. Callers set the budget from a term that is kept (the line's heaviest image,
+/// [`least_image_exponent`], plus a slack): every image left out then weighs less than
+/// `exp(-slack)` times it, relative to what is kept, as SPEC.md asks. The budget is absolute,
+/// not a slack over `E(r0)`: far from a line at small sigma `E(r0)` can pass 1e17, where
+/// adding a slack of 40 to it is lost to rounding. The ranges come from minimizing the
+/// quadratic form exactly over each free axis, so a long, thin Gaussian costs no more images
+/// than it needs. On the plane only `r0` itself is visited.
 pub fn for_each_image(
     topology: Topology,
     form: &Exponent,
     r0: DVec2,
-    slack: f64,
+    budget: f64,
     mut visit: impl FnMut(DVec2),
 ) {
-    let budget = form.at(r0) + slack;
     // The integer shifts k with |r0 + k - center| <= half_width.
     let shifts = |start: f64, center: f64, half_width: f64| {
         let lo = (center - half_width - start).ceil() as i64;
@@ -137,7 +139,8 @@ pub fn for_each_image(
                 let center = -form.quv * xu / form.qvv;
                 let floor = 0.5 * xu * xu * form.det / form.qvv;
                 let half_v = (2.0 * greater(budget - floor, 0.0) / form.qvv).sqrt();
-                if budget < floor {
+                // Column 0 holds r0, which is always visited.
+                if budget < floor && ku != 0 {
                     continue;
                 }
                 for kv in shifts(r0.y, center, half_v) {

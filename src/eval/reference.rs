@@ -54,10 +54,10 @@ pub fn evaluate_with(lines: &LineSet, smoothness: Smoothness, q: DVec2, images: 
         .fold(f64::INFINITY, f64::min);
     for line in lines.geometry() {
         let (exponent, form, r0) = nearest(line);
-        // Relative to r0, as for_each_image counts: images up to the line's least exponent
-        // plus what is left of the slack after the heaviest image of any line.
-        let slack = (heaviest + REFERENCE_SLACK - exponent).clamp(0.0, REFERENCE_SLACK)
-            + (exponent + line.weight.ln() - form.at(r0));
+        // Images up to the line's least exponent plus what is left of the slack after the
+        // heaviest image of any line.
+        let slack = (heaviest + REFERENCE_SLACK - exponent).clamp(0.0, REFERENCE_SLACK);
+        let budget = exponent + line.weight.ln() + slack;
         let slope = line.slope();
         let value_grad = [slope * line.dir.x, slope * line.dir.y];
         let ln_weight = line.weight.ln();
@@ -70,7 +70,7 @@ pub fn evaluate_with(lines: &LineSet, smoothness: Smoothness, q: DVec2, images: 
             })
         };
         match images {
-            Images::All => for_each_image(topology, &form, r0, slack, push),
+            Images::All => for_each_image(topology, &form, r0, budget, push),
             Images::NearestOnly => push(r0),
         }
     }

@@ -395,12 +395,12 @@ fn one_flat_chart(mesh: &PolygonMesh) -> bool {
 
 /// The choice by shape, for a mesh without copies of a vertex.
 fn by_shape(mesh: &PolygonMesh) -> Parametrization {
-    if mesh.face_count() == 0 {
-        return Parametrization::Planar(None);
-    }
     let topology = MeshTopology::of(mesh);
+    // No faces, or none the topology counts (every one degenerate): nothing to map.
+    let Some(part) = topology.components.first() else {
+        return Parametrization::Planar(None);
+    };
     let simple = topology.is_simple();
-    let part = &topology.components[0];
     if simple && part.boundaries == 0 && part.genus() == Some(0) {
         // A centre every ray from which meets the surface once makes the projection exact
         // enough and fast; other closed objects need a map of their own.

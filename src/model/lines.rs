@@ -1,9 +1,10 @@
 //! Line segments with their parameter coordinates, validated once, and their per-line quantities.
 
 use crate::model::bounding_box::bounds3;
-use crate::model::error::{reserve, Error};
+use crate::model::error::{reserve, Error, Number};
 use crate::model::planar_domain::PlanarDomain;
 use crate::model::smoothness::Smoothness;
+use crate::model::sphere_chart::{sphere_point, SPHERE_RADIUS};
 use crate::model::topology::Topology;
 use glam::{DVec2, DVec3};
 
@@ -83,6 +84,55 @@ impl LineGeometry {
     pub fn value(&self, along: f64) -> DVec3 {
         self.mid_point + self.slope() * along
     }
+}
+
+/// How far from its midpoint, in parameter units, a line's linear extension is evaluated at
+/// most: across the unit square from a midpoint `|mid - centre|` away on the plane; on a
+/// periodic axis the images summed reach some hundred periods along a line stretched as far
+/// as the bounds allow; on the sphere, the chord across it.
+fn reach(g: &LineGeometry, topology: Topology) -> f64 {
+    match topology {
+        Topology::Plane => (g.mid - DVec2::splat(0.5)).length() + 1.0,
+        Topology::Cylinder | Topology::Torus => 1e3,
+        Topology::Sphere => 2.0 * SPHERE_RADIUS,
+    }
+}
+
+/// Refuses a line whose linear extension would leave the coordinates' range somewhere the
+/// surface is evaluated: a 3-D length over a parameter length so small that the slope, times
+/// the distance it is evaluated at, passes [`MAX_COORDINATE`] (past it the float32 output
+/// overflows and the surface comes out infinite or NaN).
+fn check_extension(
+    i: usize,
+    line: &Line,
+    g: &LineGeometry,
+    topology: Topology,
+) -> Result<(), Error> {
+    // The parameter length the evaluator divides by: the chord on the sphere.
+    let length = match topology {
+        Topology::Sphere => (sphere_point(line.uv1) - sphere_point(line.uv0)).length(),
+        _ => g.length,
+    };
+    let delta = 2.0 * g.half_delta.length();
+    if length <= 0.0 || delta == 0.0 {
+        return Ok(());
+    }
+    let extent = delta / length * reach(g, topology);
+    if extent > MAX_COORDINATE {
+        return Err(Error::InvalidArgument {
+            argument: "uv1",
+            message: format!(
+                "line {i}: its endpoints are {} apart in 3-D but {} apart in parameters, so \
+                 its linear extension reaches {} across the domain, past the {} coordinates \
+                 may reach; give its endpoints parameters farther apart or leave it out",
+                Number(delta),
+                Number(length),
+                Number(extent),
+                Number(MAX_COORDINATE)
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// Flat coordinate arrays as the JS API takes them: `p0`, `p1` with 3 numbers per line,
@@ -275,6 +325,9 @@ impl LineSet {
         let mut geometry = Vec::new();
         reserve(&mut geometry, lines.len(), "p0")?;
         geometry.extend(lines.iter().map(|l| LineGeometry::new(l, topology)));
+        for (i, (line, g)) in lines.iter().zip(&geometry).enumerate() {
+            check_extension(i, line, g, topology)?;
+        }
         Ok(LineSet {
             lines,
             geometry,

@@ -28,6 +28,34 @@ const P1: [f64; 6] = [1.0, 1.0, 0.0, 0.0, 1.0, 1.0];
 const UV: [f64; 4] = [0.0, 0.0, 1.0, 0.0];
 
 tests! {
+    fn a_line_whose_extension_overflows_is_refused_and_one_just_short_of_it_is_finite() {
+        // A fuzz input on the sphere: a line 1e16 long in 3-D whose u, near 1e16, wraps to
+        // 7.5e-68 from its other end (on the plane, unwrapped, it is an ordinary long line).
+        // Its slope, 1e83, gave infinite positions.
+        let (p0, p1) = ([1.07e16, 2.2e-311, 1.08e16], [1.08e16, 1.09e16, 1.09e16]);
+        let (uv0, uv1) = ([5.6e-309, 0.0], [1.08e16, 7.5e-68]);
+        let arrays = LineArrays { p0: &p0, p1: &p1, uv0: Some(&uv0), uv1: Some(&uv1) };
+        for topology in [Topology::Sphere, Topology::Cylinder, Topology::Torus] {
+            let lines = LineSet::from_arrays(&arrays, topology, None);
+            assert_message(lines, &["uv1", "line 0", "linear extension", "1e30"]);
+        }
+        // The same 3-D line over parameters 1e-9 apart, beside an ordinary one: a slope near
+        // 1e25, whose extension stays inside the range everywhere it is evaluated.
+        let p0 = [p0, [0.0; 3]].concat();
+        let p1 = [p1, [1.0; 3]].concat();
+        let (uv0, uv1) = ([0.0, 0.5, 0.0, 0.0], [1e-9, 0.5, 1.0, 1.0]);
+        let arrays = LineArrays { p0: &p0, p1: &p1, uv0: Some(&uv0), uv1: Some(&uv1) };
+        for topology in [Topology::Sphere, Topology::Plane, Topology::Torus] {
+            let lines = LineSet::from_arrays(&arrays, topology, None).unwrap();
+            for sigma in [1e-3, 0.3] {
+                let surface = Surface::new(lines.clone(), Smoothness::new(sigma).unwrap());
+                let mesh = surface.unwrap().evaluate_grid(5, 5).unwrap();
+                let finite = mesh.positions.iter().chain(&mesh.normals).all(|x| x.is_finite());
+                assert!(finite, "{topology:?} sigma {sigma}: {:?}", mesh.positions);
+            }
+        }
+    }
+
     fn length_problems_name_the_array() {
         assert_message(build(&P0[..5], &P1, None), &["p0", "length 5", "multiple of 3"]);
         assert_message(build(&P0, &P1[..3], None), &["p1", "length 3", "does not match p0", "expected 6"]);
@@ -107,7 +135,8 @@ tests! {
             assert!(mesh.positions.iter().chain(&mesh.normals).all(|x| x.is_finite()), "case {case}: {p0:?} {p1:?} {smoothness:?}");
             surfaces += 1;
         }
-        // Both outcomes occur, so the test exercises both.
-        assert!(surfaces > 20 && refused > 20, "{surfaces} surfaces, {refused} refused");
+        // Both outcomes occur, so the test exercises both (most sets hold a value that is
+        // refused, or a line whose linear extension would overflow).
+        assert!(surfaces >= 10 && refused >= 10, "{surfaces} surfaces, {refused} refused");
     }
 }

@@ -718,6 +718,11 @@ fn fuzz_inputs_give_ok_or_error_without_panic() {
             if let Err(Error::InvalidArgument { .. }) = result {
                 continue;
             }
+            if let Ok(mesh) = &result {
+                // As the fuzz target does: lines with the automatic parametrization, Ok or an
+                // error, never a panic (one input, all its triangles degenerate, panicked).
+                let _ = raglines::MeshLines::new(mesh, EdgeSelection::All, None);
+            }
             ok_or_positioned(result, &context);
             files += 1;
         }

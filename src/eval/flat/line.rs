@@ -156,8 +156,8 @@ impl Prepared {
         } else {
             // Within the slack of the line's heaviest image, which may lie periods away.
             let least = least_image_exponent(self.topology, &line.form, r0);
-            let slack = least + KERNEL_SLACK - line.form.at(r0);
-            for_each_image(self.topology, &line.form, r0, slack, |r| {
+            let budget = least + KERNEL_SLACK;
+            for_each_image(self.topology, &line.form, r0, budget, |r| {
                 sums.add(&line.term(r))
             });
         }

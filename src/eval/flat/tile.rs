@@ -235,9 +235,7 @@ impl TileTerms {
                 let form = line.form;
                 let c = greater(cutoff + line.ln_weight, 0.0);
                 let y = c + k * (2.0 * c).sqrt() + 2.5 * k * k;
-                for_each_image(topology, &form, r0, greater(y - form.at(r0), 0.0), |x| {
-                    ok &= keep!(i, x)
-                });
+                for_each_image(topology, &form, r0, y, |x| ok &= keep!(i, x));
             }
             if !ok {
                 break;

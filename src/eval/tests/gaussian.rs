@@ -22,7 +22,7 @@ tests! {
                 let r0 = nearest_offset(topology, q, g.mid);
                 let slack = 40.0;
                 let mut visited = Vec::new();
-                for_each_image(topology, &form, r0, slack, |r| {
+                for_each_image(topology, &form, r0, form.at(r0) + slack, |r| {
                     let k = (r - r0).round();
                     assert!((r - r0 - k).length() < 1e-9, "shift {} is not whole", r - r0);
                     visited.push((k.x as i64, k.y as i64));
