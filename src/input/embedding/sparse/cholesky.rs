@@ -344,6 +344,11 @@ impl Symbolic {
         })
     }
 
+    /// The number of unknowns.
+    pub(crate) fn size(&self) -> usize {
+        self.order.len()
+    }
+
     /// The number of entries stored for `L` (its nonzeros and the supernodes' zeros).
     pub(crate) fn factor_size(&self) -> usize {
         *self.block_starts.last().unwrap()

@@ -50,6 +50,13 @@ impl Cholesky {
                 }
             ),
         };
+        // An entry outside the matrix would index past the order's arrays.
+        if entries
+            .iter()
+            .any(|e| e.0 as usize >= n || e.1 as usize >= n)
+        {
+            return Err(fail(FactorError::PatternDiffers));
+        }
         let mut lower = Vec::new();
         lower
             .try_reserve_exact(entries.iter().filter(|e| e.0 >= e.1).count())
@@ -59,6 +66,9 @@ impl Cholesky {
             Some(Pattern(s)) => s.clone(),
             None => Arc::new(Symbolic::new(n, &lower).map_err(fail)?),
         };
+        if symbolic.size() != n {
+            return Err(fail(FactorError::PatternDiffers));
+        }
         if let Some(p) = pattern {
             p.get_or_insert_with(|| Pattern(symbolic.clone()));
         }

@@ -46,10 +46,13 @@ pub(crate) fn nested_dissection(graph: &Graph) -> Vec<u32> {
         let root = search.far_vertex(graph, part[0]);
         search.levels(graph, root);
         if search.reached.len() < part.len() {
-            // Disconnected: the component reached, then the rest, with nothing between.
-            let (component, rest) = search.split_reached(&part);
-            parts.push((rest, start + component.len()));
-            parts.push((component, start));
+            // Disconnected: each component a part of its own, with nothing between them.
+            let mut at = start;
+            for component in search.components(graph, &part) {
+                let size = component.len();
+                parts.push((component, at));
+                at += size;
+            }
             continue;
         }
         let Some(middle) = search.middle_level(part.len()) else {
@@ -151,14 +154,22 @@ impl Search {
         root
     }
 
-    /// The part's vertices the last search reached, and the others.
-    fn split_reached(&self, part: &[u32]) -> (Vec<u32>, Vec<u32>) {
-        let rest = part
-            .iter()
-            .copied()
-            .filter(|&v| self.seen[v as usize] != self.visit)
-            .collect();
-        (self.reached.clone(), rest)
+    /// The connected components of the current part, found in one pass: each search's
+    /// vertices leave the part (stamp 0 is no part's), so the next starts from a vertex no
+    /// earlier search reached. Splitting one component off at a time would cost the
+    /// component count times the part's size (a hundred thousand isolated vertices).
+    fn components(&mut self, graph: &Graph, part: &[u32]) -> Vec<Vec<u32>> {
+        let mut components = Vec::new();
+        for &v in part {
+            if self.in_part(v) {
+                self.levels(graph, v);
+                for &w in &self.reached {
+                    self.part[w as usize] = 0;
+                }
+                components.push(self.reached.clone());
+            }
+        }
+        components
     }
 
     /// The level at which half the part has been reached, kept off the first and last.
@@ -242,6 +253,18 @@ mod tests {
                 sorted.sort_unstable();
                 assert_eq!(sorted, (0..n).collect::<Vec<_>>());
             }
+        }
+
+        fn isolated_vertices_and_a_star_are_ordered_in_linear_time() {
+            // 200,000 vertices with no edge, and a star of 200,000 leaves: one component a
+            // pass would take minutes; the star's centre is its separator, ordered last.
+            let (starts, neighbours) = from_edges(200_000, &[]);
+            let order = nested_dissection(&Graph { starts: &starts, neighbours: &neighbours });
+            assert_eq!(order.len(), 200_000);
+            let star: Vec<(u32, u32)> = (1..200_000).map(|v| (0, v)).collect();
+            let (starts, neighbours) = from_edges(200_000, &star);
+            let order = nested_dissection(&Graph { starts: &starts, neighbours: &neighbours });
+            assert_eq!(*order.last().unwrap(), 0, "the centre is eliminated last");
         }
 
         fn a_middle_level_splits_a_grid_in_balanced_halves() {
