@@ -113,11 +113,14 @@ pub fn for_each_image(
     budget: f64,
     mut visit: impl FnMut(DVec2),
 ) {
-    // The integer shifts k with |r0 + k - center| <= half_width.
-    let shifts = |start: f64, center: f64, half_width: f64| {
+    // The integer shifts k with |start + k - center| <= half_width, and 0 (r0's own) when
+    // `with_zero`: added on its own, not by widening the range, so that a heaviest image
+    // many periods away costs no walk over the images between.
+    let shifts = |start: f64, center: f64, half_width: f64, with_zero: bool| {
         let lo = (center - half_width - start).ceil() as i64;
         let hi = (center + half_width - start).floor() as i64;
-        lo.min(0)..=hi.max(0)
+        let zero = (with_zero && !(lo..=hi).contains(&0)).then_some(0);
+        zero.into_iter().chain(lo..=hi)
     };
     match topology {
         Topology::Plane => visit(r0),
@@ -127,14 +130,14 @@ pub fn for_each_image(
             let center = -form.quv * r0.y / form.quu;
             let floor = 0.5 * r0.y * r0.y * form.det / form.quu;
             let half = (2.0 * greater(budget - floor, 0.0) / form.quu).sqrt();
-            for k in shifts(r0.x, center, half) {
+            for k in shifts(r0.x, center, half, true) {
                 visit(DVec2::new(r0.x + k as f64, r0.y));
             }
         }
         Topology::Torus => {
             // Minimized over x_v, E(x_u) = x_u^2 det / (2 Q_vv).
             let half_u = (2.0 * budget * form.qvv / form.det).sqrt();
-            for ku in shifts(r0.x, 0.0, half_u) {
+            for ku in shifts(r0.x, 0.0, half_u, true) {
                 let xu = r0.x + ku as f64;
                 let center = -form.quv * xu / form.qvv;
                 let floor = 0.5 * xu * xu * form.det / form.qvv;
@@ -143,7 +146,7 @@ pub fn for_each_image(
                 if budget < floor && ku != 0 {
                     continue;
                 }
-                for kv in shifts(r0.y, center, half_v) {
+                for kv in shifts(r0.y, center, half_v, ku == 0) {
                     visit(DVec2::new(xu, r0.y + kv as f64));
                 }
             }
