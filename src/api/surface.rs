@@ -77,7 +77,12 @@ fn checked(lines: &LineSet, smoothness: Smoothness) -> Result<Smoothness, Error>
     let topology = lines.topology();
     // The sphere sums no images: only the cylinder and the torus have a bound.
     let periodic = matches!(topology, Topology::Cylinder | Topology::Torus);
-    smoothness.checked_for((hi - lo).max_element(), periodic)
+    let longest = lines
+        .geometry()
+        .iter()
+        .map(|g| g.length)
+        .fold(0.0, f64::max);
+    smoothness.checked_for((hi - lo).max_element(), periodic, longest)
 }
 
 impl Surface {

@@ -274,17 +274,23 @@ impl PolygonMesh {
                 from..=to
             };
             // A cell's three indices, each under 2^20 (the box is one diagonal wide, a cell
-            // 1024e-9 of it) but for one below 0 or above, in 21 bits each.
+            // 1024e-9 of it) but for one below 0 or above, in 21 bits each. A box of
+            // subnormal size makes cells too small for that; the indices then wrap, and cells
+            // that share a key only cost comparisons (found by fuzzing: an overflow).
             let home = corner.as_i64vec3().to_array();
             let cell_key = |[x, y, z]: [i64; 3]| {
-                let bits = |i: i64| (i + 1) as u64 & 0x1f_ffff;
+                let bits = |i: i64| i.wrapping_add(1) as u64 & 0x1f_ffff;
                 bits(x) | bits(y) << 21 | bits(z) << 42
             };
             let mut found = None;
             'search: for dx in span(0) {
                 for dy in span(1) {
                     for dz in span(2) {
-                        let key = cell_key([home[0] + dx, home[1] + dy, home[2] + dz]);
+                        let key = cell_key([
+                            home[0].wrapping_add(dx),
+                            home[1].wrapping_add(dy),
+                            home[2].wrapping_add(dz),
+                        ]);
                         let mut w = last.get(&key).copied().unwrap_or(u32::MAX);
                         while w != u32::MAX {
                             if (positions[w as usize] - p).length() <= tolerance {

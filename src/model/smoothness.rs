@@ -57,7 +57,16 @@ impl Smoothness {
     /// 1e-15: the float32 kernel's exponents leave its range below, and the surface comes out
     /// NaN) to 1e6 times it, or [`MAX_PERIODIC_SIGMA`] on a periodic axis, which also bounds
     /// stretch there. SPEC.md's accuracy holds from 1e-4 to 10 times the domain.
-    pub(crate) fn checked_for(self, extent: f64, periodic: bool) -> Result<Self, Error> {
+    ///
+    /// `longest` is the longest line's parameter length: off the periodic axes the Gaussian
+    /// along it, `sigma + stretch * longest`, is held to the same 1e6 times the extent (beyond,
+    /// it is as flat along the line as it can be, and far beyond it overflows to infinity).
+    pub(crate) fn checked_for(
+        self,
+        extent: f64,
+        periodic: bool,
+        longest: f64,
+    ) -> Result<Self, Error> {
         let smoothness = self.validated()?;
         let extent = if extent > 0.0 { extent } else { 1.0 };
         let low = (1e-6 * extent).max(1e-15);
@@ -79,6 +88,20 @@ impl Smoothness {
                     } else {
                         " (1e-6 to 1e6 times the extent of their parameters)"
                     }
+                ),
+            });
+        }
+        let along = smoothness.sigma_along(longest);
+        if !periodic && along > high {
+            return Err(Error::InvalidArgument {
+                argument: "stretch",
+                message: format!(
+                    "{} makes the Gaussian along the longest line ({} long) {} wide, more than \
+                     the {} these lines take (1e6 times the extent of their parameters)",
+                    Number(smoothness.stretch),
+                    Number(longest),
+                    Number(along),
+                    Number(high)
                 ),
             });
         }

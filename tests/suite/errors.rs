@@ -28,6 +28,24 @@ const P1: [f64; 6] = [1.0, 1.0, 0.0, 0.0, 1.0, 1.0];
 const UV: [f64; 4] = [0.0, 0.0, 1.0, 0.0];
 
 tests! {
+    fn a_stretch_that_overflows_the_gaussian_along_a_line_is_refused() {
+        // A fuzz input: one line of parameter length 2.3e18 at sigma 2.3e17 and stretch
+        // 2.2e306, whose sigma along the line was infinite and the surface NaN.
+        let (p0, p1) = ([1.08e16, 2.2e-307, -6.9e-258], [5.46e16, 2.7e-283, 1.08e16]);
+        let (uv0, uv1) = ([-3e-206, -3e-301], [-1e-262, 2.25e18]);
+        let arrays = LineArrays { p0: &p0, p1: &p1, uv0: Some(&uv0), uv1: Some(&uv1) };
+        let lines = LineSet::from_arrays(&arrays, Topology::Plane, None).unwrap();
+        let at = |stretch: f64| Surface::new(lines.clone(), Smoothness { sigma: 2.3e17, stretch });
+        assert_message(at(2.2e306), &["stretch", "2.2e306", "longest line"]);
+        // At the bound, sigma along the line 1e6 times the extent: finite.
+        let mesh = at(4e5).unwrap().evaluate_grid(5, 5).unwrap();
+        assert!(mesh.positions.iter().chain(&mesh.normals).all(|x| x.is_finite()));
+        // The setter refuses it too and keeps the surface.
+        let mut surface = at(1.0).unwrap();
+        assert_message(surface.set_smoothness(Smoothness { sigma: 2.3e17, stretch: 2.2e306 }), &["stretch"]);
+        assert_eq!(surface.smoothness().stretch, 1.0);
+    }
+
     fn a_line_whose_extension_overflows_is_refused_and_one_just_short_of_it_is_finite() {
         // A fuzz input on the sphere: a line 1e16 long in 3-D whose u, near 1e16, wraps to
         // 7.5e-68 from its other end (on the plane, unwrapped, it is an ordinary long line).
