@@ -40,24 +40,29 @@ pub fn evaluate_with(lines: &LineSet, smoothness: Smoothness, q: DVec2, images: 
             .collect();
         return two_pass(&terms);
     }
-    let mut terms = Vec::new();
-    let nearest = |line: &LineGeometry| {
-        let form = Exponent::new(line, smoothness);
-        let r0 = nearest_offset(topology, q, line.mid);
-        let least = least_image_exponent(topology, &form, r0);
-        (least - line.weight.ln(), form, r0)
-    };
+    // Each line's form, nearest offset and least image exponent, found once.
+    let found: Vec<(Exponent, DVec2, f64)> = lines
+        .geometry()
+        .iter()
+        .map(|line| {
+            let form = Exponent::new(line, smoothness);
+            let r0 = nearest_offset(topology, q, line.mid);
+            (form, r0, least_image_exponent(topology, &form, r0))
+        })
+        .collect();
+    let weighted = |line: &LineGeometry, least: f64| least - line.weight.ln();
     let heaviest = lines
         .geometry()
         .iter()
-        .map(|line| nearest(line).0)
+        .zip(&found)
+        .map(|(line, &(_, _, least))| weighted(line, least))
         .fold(f64::INFINITY, f64::min);
-    for line in lines.geometry() {
-        let (exponent, form, r0) = nearest(line);
+    let mut terms = Vec::new();
+    for (line, &(form, r0, least)) in lines.geometry().iter().zip(&found) {
         // Images up to the line's least exponent plus what is left of the slack after the
         // heaviest image of any line.
-        let slack = (heaviest + REFERENCE_SLACK - exponent).clamp(0.0, REFERENCE_SLACK);
-        let budget = exponent + line.weight.ln() + slack;
+        let slack = heaviest + REFERENCE_SLACK - weighted(line, least);
+        let budget = least + slack.clamp(0.0, REFERENCE_SLACK);
         let slope = line.slope();
         let value_grad = [slope * line.dir.x, slope * line.dir.y];
         let ln_weight = line.weight.ln();
