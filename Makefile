@@ -113,7 +113,7 @@ packaging/node_modules/.installed: packaging/package.json packaging/package-lock
 # source; packaging/finish.mjs writes package.json and the inline entry, and trims the glue.
 PKG_FILES := raglines.js raglines.d.ts raglines.cjs node.js loading.js inline.d.ts guard.js \
   workers.js workers.d.ts worker.js messages.js three.js three.d.ts render.js io.js \
-  element.js element.d.ts
+  element.js element.d.ts gpu.js gpu.d.ts gpu_kernels.js
 pkg: part-baseline part-simd part-relaxed
 	rm -rf pkg
 	mkdir pkg

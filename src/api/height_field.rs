@@ -150,6 +150,7 @@ impl HeightField {
             (0..ny).map(y_at),
             rows,
             |i, j, sample| visit(j * nx + i, x_at(i), y_at(start + j), sample),
+            None,
         );
         Ok(stats.pairs)
     }

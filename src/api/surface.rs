@@ -6,6 +6,7 @@ use crate::eval::cells::cells;
 use crate::eval::culling;
 use crate::eval::culling::Rect;
 use crate::eval::normal_writer::{FourSamples, GridVisit};
+use crate::eval::tile_export::TileExport;
 use crate::eval::tiling::{Kernel, Stats};
 use crate::eval::{flat, sphere};
 use crate::model::bounding_box::{bounds2, bounds3};
@@ -346,20 +347,48 @@ impl Surface {
         out.resize(nu * rows.len())?;
         let us = grid_layout::axis(nu, topology.periodic_u());
         let vs = grid_layout::axis(nv, topology.periodic_v());
-        let stats = self.for_each_grid_sample(us, vs, rows, RowsWriter { out, nu });
+        let stats = self.for_each_grid_sample(us, vs, rows, RowsWriter { out, nu }, None);
         out.pairs = stats.pairs;
         Ok(())
     }
 
+    /// The whole `nu x nv` grid of [`Surface::evaluate_grid`] into `out`, except the tiles
+    /// the float32 kernel takes, which go to `export` as records (as far as each of its
+    /// arrays stays within `limit_bytes`) for another processor to sum: their vertices in
+    /// `out` are left as they were. What an evaluation did is returned; on error `out` and
+    /// `export` are left as they were. (Used by the wasm bindings and the tests.)
+    #[cfg_attr(not(any(test, target_arch = "wasm32")), allow(dead_code))]
+    pub(crate) fn export_grid(
+        &self,
+        (nu, nv): (usize, usize),
+        out: &mut GridRows,
+        export: &mut TileExport,
+        limit_bytes: usize,
+    ) -> Result<Stats, Error> {
+        let topology = self.lines.topology();
+        let nu = grid_layout::resolution("nu", nu as f64, topology.periodic_u())?;
+        let nv = grid_layout::resolution("nv", nv as f64, topology.periodic_v())?;
+        out.resize(nu * nv)?;
+        export.begin(limit_bytes);
+        let us = grid_layout::axis(nu, topology.periodic_u());
+        let vs = grid_layout::axis(nv, topology.periodic_v());
+        let writer = RowsWriter { out, nu };
+        let stats = self.for_each_grid_sample(us, vs, 0..nv, writer, Some(export));
+        out.pairs = stats.pairs + export.pairs;
+        Ok(stats)
+    }
+
     /// Evaluates the grid `us x vs[rows]` tile by tile, with this surface's tolerance and
     /// kernel and its reused buffers, giving `visit` sample `(i, j)` (`j` counted from
-    /// `rows.start`).
+    /// `rows.start`); with `export`, the float32 tiles go there instead, as far as it has
+    /// room.
     pub(crate) fn for_each_grid_sample(
         &self,
         us: impl Iterator<Item = f64>,
         vs: impl Iterator<Item = f64>,
         rows: Range<usize>,
         mut visit: impl GridVisit,
+        export: Option<&mut TileExport>,
     ) -> Stats {
         let evaluate = move |buffers: &mut Buffers| {
             let (mut axis_u, mut axis_v) = take(&mut buffers.flat.axes);
@@ -378,6 +407,7 @@ impl Surface {
                     tolerance,
                     kernel,
                     visit,
+                    export,
                 ),
                 Evaluator::Sphere(sphere) => sphere.for_each_sample(
                     &mut buffers.sphere,
@@ -386,6 +416,7 @@ impl Surface {
                     tolerance,
                     kernel,
                     |i, j, s| visit.sample(i, j, s),
+                    export,
                 ),
             };
             buffers.flat.axes = (axis_u, axis_v);

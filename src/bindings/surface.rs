@@ -8,10 +8,11 @@ use super::input::distance_object;
 use super::output::{reused_arrays, rows_object, Reused, SharedIndices};
 use crate::api::grid_mesh::GridRows;
 use crate::api::surface::Surface;
+use crate::eval::tile_export::TileExport;
 use crate::model::lines::{points2, points3};
 use crate::model::{grid_layout, LineArrays, LineSet, PlanarDomain, Smoothness};
 use core::cell::RefCell;
-use js_sys::Float32Array;
+use js_sys::{Float32Array, Object, Reflect, Uint32Array};
 use wasm_bindgen::prelude::*;
 
 /// A parametric surface F(u, v) fitted to 3-D lines. Free it with `.free()` when done: that
@@ -23,6 +24,8 @@ pub struct JsSurface {
     indices: SharedIndices,
     /// Where grids are evaluated before they are copied out, kept for the next grid.
     output: RefCell<GridRows>,
+    /// The tiles the last `exportGridTiles` wrote out, kept for the next grid.
+    export: RefCell<TileExport>,
 }
 
 #[wasm_bindgen(js_class = Surface)]
@@ -66,6 +69,7 @@ impl JsSurface {
             inner,
             indices: SharedIndices::default(),
             output: RefCell::default(),
+            export: RefCell::default(),
         })
     }
 
@@ -154,6 +158,70 @@ impl JsSurface {
         rows_object(&self.output, reuse, None, (nu, nv), |out| {
             self.inner.evaluate_rows_into(nu, nv, rows, out)
         })
+    }
+}
+
+#[wasm_bindgen(js_class = Surface)]
+impl JsSurface {
+    /// For the package's `gpu.js`: the nu x nv grid of evaluateGrid, with the tiles the
+    /// float32 kernel takes written out as records for the GPU kernels (as far as each array
+    /// stays within `limitBytes`) and the rest evaluated here. Returns `{ kind, positions,
+    /// normals, patches, slots, terms, tilesExported, tilesF32, tilesF64, pairs,
+    /// pairsExported }`, the arrays views of wasm memory, valid until the next call into
+    /// the module: the caller copies them at once (to GPU buffers). The vertices of exported
+    /// tiles in `positions` and `normals` hold whatever they held.
+    #[wasm_bindgen(js_name = exportGridTiles, skip_typescript)]
+    pub fn export_grid_tiles(
+        &self,
+        nu: f64,
+        nv: f64,
+        limit_bytes: f64,
+    ) -> Result<JsValue, JsError> {
+        let (nu, nv) = self.resolutions(nu, nv)?;
+        if limit_bytes.is_nan() || limit_bytes < 0.0 {
+            return Err(JsError::new(&format!(
+                "limitBytes: {limit_bytes}; expected a number of bytes, 0 or more"
+            )));
+        }
+        let limit = limit_bytes.min(u32::MAX as f64) as usize;
+        let (mut out, mut export) = (self.output.take(), self.export.take());
+        let done = self
+            .inner
+            .export_grid((nu, nv), &mut out, &mut export, limit);
+        let object = done.map_err(js_error).map(|stats| {
+            let object = Object::new();
+            let set = |key: &str, value: JsValue| {
+                // A plain new object: setting a property cannot fail.
+                let _ = Reflect::set(&object, &JsValue::from_str(key), &value);
+            };
+            let kind = if self.inner.lines().topology() == crate::model::Topology::Sphere {
+                "sphere"
+            } else {
+                "flat"
+            };
+            set("kind", kind.into());
+            // SAFETY: views of buffers this object keeps; the caller copies them before it
+            // calls into the module again (which could move or grow its memory).
+            unsafe {
+                set("positions", Float32Array::view(&out.positions).into());
+                set("normals", Float32Array::view(&out.normals).into());
+                set("patches", Uint32Array::view(export.patches()).into());
+                set("slots", Uint32Array::view(export.slots()).into());
+                set("terms", Uint32Array::view(export.terms()).into());
+            }
+            set("tilesExported", (stats.tiles_exported as f64).into());
+            set(
+                "tilesF32",
+                ((stats.tiles_f32 - stats.tiles_exported) as f64).into(),
+            );
+            set("tilesF64", (stats.tiles_f64 as f64).into());
+            set("pairs", (stats.pairs as f64).into());
+            set("pairsExported", (export.pairs as f64).into());
+            JsValue::from(object)
+        });
+        self.output.replace(out);
+        self.export.replace(export);
+        object
     }
 }
 

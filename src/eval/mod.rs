@@ -13,6 +13,7 @@ pub(crate) mod normal_writer;
 pub(crate) mod online_sums;
 pub mod reference;
 pub(crate) mod sphere;
+pub(crate) mod tile_export;
 pub(crate) mod tile_sums;
 pub(crate) mod tiling;
 

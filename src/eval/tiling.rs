@@ -29,6 +29,9 @@ pub struct Stats {
     pub tiles_quartered: u64,
     /// Tiles evaluated by the float64 kernel.
     pub tiles_f64: u64,
+    /// Of the float32 tiles, those written to a [`crate::eval::tile_export::TileExport`]
+    /// instead (their pairs are not in `pairs`).
+    pub tiles_exported: u64,
 }
 
 impl core::ops::AddAssign for Stats {
@@ -37,6 +40,7 @@ impl core::ops::AddAssign for Stats {
         self.tiles_f32 += more.tiles_f32;
         self.tiles_quartered += more.tiles_quartered;
         self.tiles_f64 += more.tiles_f64;
+        self.tiles_exported += more.tiles_exported;
     }
 }
 

@@ -70,13 +70,16 @@ export function referencePlane({ p0, p1, uv0, uv1 }, sigma, stretch, u, v) {
 
 /**
  * Launches Debian's Chromium headless through playwright-core (no browser download). With
- * `webgl: true` it renders WebGL2 on SwiftShader (CPU) instead of disabling the GPU.
+ * `webgl: true` it renders WebGL2 on SwiftShader (CPU) instead of disabling the GPU; with
+ * `webgpu: true` it also runs WebGPU there (Vulkan on SwiftShader; pages from http://127.0.0.1,
+ * a secure context, get `navigator.gpu`).
  */
-export async function launchChromium({ webgl = false } = {}) {
+export async function launchChromium({ webgl = false, webgpu = false } = {}) {
   const { chromium } = await import("playwright-core");
-  const gpu = webgl
-    ? ["--enable-unsafe-swiftshader", "--use-angle=swiftshader", "--enable-webgl", "--ignore-gpu-blocklist"]
-    : ["--disable-gpu"];
+  const swiftshader = ["--enable-unsafe-swiftshader", "--use-angle=swiftshader", "--enable-webgl", "--ignore-gpu-blocklist"];
+  const gpu = webgpu
+    ? [...swiftshader, "--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-vulkan=swiftshader", "--use-webgpu-adapter=swiftshader"]
+    : webgl ? swiftshader : ["--disable-gpu"];
   return chromium.launch({
     executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
     args: ["--no-sandbox", ...gpu, "--disable-background-networking", "--disable-component-update", "--no-first-run", "--disable-sync"],

@@ -15,6 +15,7 @@ use crate::eval::culling::Rect;
 use crate::eval::gaussian::{for_each_image, nearest_offset};
 use crate::eval::lanes::{greater, lesser, select, F32x4};
 use crate::eval::normal_writer::{FourSamples, GridVisit};
+use crate::eval::tile_export::{TileExport, FLAT_SLOT_WORDS, FLAT_TERM_WORDS};
 use crate::eval::tile_sums::{sum_in_chunks, too_coarse, Partial, Totals, FLUSH_TERMS, MAX_WIDTH};
 use crate::model::Topology;
 use core::f64::consts::LOG2_E;
@@ -88,6 +89,17 @@ impl Term {
             value: value.as_vec3().to_array(),
             line: prepared.line_term(i),
         }
+    }
+
+    /// The term's record for [`TileExport`] (its layout is documented there).
+    fn words(&self) -> [u32; FLAT_TERM_WORDS] {
+        let l = &self.line;
+        let [v, s, vu, vv] = [self.value, l.slope, l.value_u, l.value_v];
+        [
+            self.a0, self.gu, self.gv, v[0], v[1], v[2], l.quu, l.quv, l.qvv, l.dir[0], l.dir[1],
+            s[0], s[1], s[2], vu[0], vu[1], vu[2], vv[0], vv[1], vv[2],
+        ]
+        .map(f32::to_bits)
     }
 }
 
@@ -445,6 +457,55 @@ impl TileTerms {
             let at = lanes.map(|(i, j)| (i0 + i, j0 + j));
             visit.four(&at[..(count - start).min(4)], &samples);
         }
+    }
+
+    /// Writes the tile the last build took to `export` instead of evaluating it: the samples
+    /// `(us[i], vs[j])` as vertices `(j0 + j) nu + i0 + i`, with the offsets
+    /// [`TileTerms::evaluate`] would give its lanes. False, writing nothing, when the export
+    /// has no room for it.
+    pub(crate) fn export(
+        &self,
+        (us, vs): (&[f64], &[f64]),
+        (i0, j0, nu): (usize, usize, usize),
+        export: &mut TileExport,
+    ) -> bool {
+        let samples = us.len() * vs.len();
+        let terms = self.terms.len() + self.quarter_terms.len();
+        let patches = if self.quartered { 4 } else { 1 };
+        let slot_room = (samples, FLAT_SLOT_WORDS);
+        if !export.room(patches, slot_room, (terms, FLAT_TERM_WORDS)) {
+            return false;
+        }
+        let main = export.push_terms(self.terms.iter().flat_map(Term::words), FLAT_TERM_WORDS);
+        let offset = |i: usize, j: usize, center: DVec2| {
+            [(us[i] - center.x) as f32, (vs[j] - center.y) as f32]
+        };
+        if !self.quartered {
+            let patch = export.push_patch(main, 0..0, self.reference_value);
+            for j in 0..vs.len() {
+                for i in 0..us.len() {
+                    let [du, dv] = offset(i, j, self.center);
+                    export.push_slot((j0 + j) * nu + i0 + i, patch, &[du, dv, 0.0, 0.0]);
+                }
+            }
+            export.pairs += (samples * self.terms.len()) as u64;
+            return true;
+        }
+        let mut start = 0;
+        for (q, &end) in self.quarter_ends.iter().enumerate() {
+            let own = &self.quarter_terms[start..end];
+            start = end;
+            let extra = export.push_terms(own.iter().flat_map(Term::words), FLAT_TERM_WORDS);
+            let patch = export.push_patch(main.clone(), extra, self.reference_value);
+            let (qi, qj) = (2 * (q % 2), 2 * (q / 2));
+            for (i, j) in [(qi, qj), (qi + 1, qj), (qi, qj + 1), (qi + 1, qj + 1)] {
+                let [du, dv] = offset(i, j, self.center);
+                let [qu, qv] = offset(i, j, self.quarter_centers[q]);
+                export.push_slot((j0 + j) * nu + i0 + i, patch, &[du, dv, qu, qv]);
+            }
+            export.pairs += (4 * (self.terms.len() + own.len())) as u64;
+        }
+        true
     }
 
     /// [`TileTerms::evaluate`] for a 4 x 4 tile with quarter terms: a vector per quarter,

@@ -12,6 +12,7 @@ use super::tile::TileTerms;
 use crate::eval::culling::{cull, cull_plane_many, slack, Rect};
 use crate::eval::lanes::{greater, lesser};
 use crate::eval::normal_writer::GridVisit;
+use crate::eval::tile_export::TileExport;
 use crate::eval::tiling::{squares, Kernel, Stats, TILE};
 use crate::model::Topology;
 use core::mem::take;
@@ -61,10 +62,14 @@ pub fn for_each_sample(
         tolerance,
         kernel,
         visit,
+        None,
     )
 }
 
-/// [`for_each_sample`] with buffers kept between calls.
+/// [`for_each_sample`] with buffers kept between calls; with `export`, the tiles the float32
+/// kernel takes are written there (as vertices `j us.len() + i`) instead, as far as it has
+/// room, and `visit` gets only the others.
+#[allow(clippy::too_many_arguments)]
 pub fn for_each_sample_with(
     scratch: &mut Scratch,
     prepared: &Prepared,
@@ -73,6 +78,7 @@ pub fn for_each_sample_with(
     tolerance: f64,
     kernel: Kernel,
     mut visit: impl GridVisit,
+    export: Option<&mut TileExport>,
 ) -> Stats {
     if tolerance <= 0.0 {
         for (j, &v) in vs.iter().enumerate() {
@@ -111,6 +117,7 @@ pub fn for_each_sample_with(
         quarter_bounds: take(&mut scratch.quarter_bounds),
         terms: take(&mut scratch.terms),
         stats: Stats::default(),
+        export,
     };
     for (bi, bj) in squares(0..us.len(), 0..vs.len(), BLOCK) {
         let block = walk.rect(bi.start, bi.end, bj.start, bj.end);
@@ -164,6 +171,7 @@ struct Walk<'a> {
     quarter_bounds: Vec<[f64; 4]>,
     terms: TileTerms,
     stats: Stats,
+    export: Option<&'a mut TileExport>,
 }
 
 impl Walk<'_> {
@@ -203,6 +211,14 @@ impl Walk<'_> {
         visit: &mut impl GridVisit,
     ) {
         self.stats.tiles_f32 += 1;
+        if let Some(export) = self.export.as_deref_mut() {
+            let (us, vs) = (&self.us[is.clone()], &self.vs[js.clone()]);
+            let at = (is.start, js.start, self.us.len());
+            if self.terms.export((us, vs), at, export) {
+                self.stats.tiles_exported += 1;
+                return;
+            }
+        }
         let quartered = self.terms.quartered_pairs();
         self.stats.tiles_quartered += u64::from(quartered.is_some());
         self.stats.pairs += quartered.unwrap_or((is.len() * js.len() * lines) as u64);

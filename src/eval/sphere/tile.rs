@@ -12,6 +12,7 @@
 
 use super::line::PreparedLine;
 use crate::eval::lanes::F32x4;
+use crate::eval::tile_export::{TileExport, SPHERE_SLOT_WORDS, SPHERE_TERM_WORDS};
 use crate::eval::tile_sums::{sum_in_chunks, too_coarse, Partial, MAX_WIDTH};
 use crate::model::Sample;
 use core::f64::consts::LOG2_E;
@@ -32,6 +33,18 @@ struct SphereTerm {
     value: [f32; 3],
     /// Value per unit of offset along the chord.
     slope: [f32; 3],
+}
+
+impl SphereTerm {
+    /// The term's record for [`TileExport`] (its layout is documented there).
+    fn words(&self) -> [u32; SPHERE_TERM_WORDS] {
+        let [g, d, v, s] = [self.grad, self.dir, self.value, self.slope];
+        [
+            self.e0, g[0], g[1], g[2], d[0], d[1], d[2], self.bend, v[0], v[1], v[2], s[0], s[1],
+            s[2], 0.0, 0.0,
+        ]
+        .map(f32::to_bits)
+    }
 }
 
 /// Up to four points as vector lanes: offsets from the centre and tangents, and the parts of
@@ -167,6 +180,43 @@ impl TileTerms {
     /// How many terms the last successful build kept.
     pub(crate) fn term_count(&self) -> usize {
         self.terms.len()
+    }
+
+    /// Writes the group the last build took to `export` instead of evaluating it: point `k`
+    /// of `points` (point `first + k` of the walk) as vertex `vertex(first + k)`, with the
+    /// offsets and tangents [`TileTerms::evaluate`] would give its lanes. False, writing
+    /// nothing, when the export has no room for it.
+    pub(crate) fn export(
+        &self,
+        points: &[(DVec3, [DVec3; 2])],
+        first: usize,
+        vertex: impl Fn(usize) -> usize,
+        export: &mut TileExport,
+    ) -> bool {
+        let room = (points.len(), SPHERE_SLOT_WORDS);
+        if !export.room(1, room, (self.terms.len(), SPHERE_TERM_WORDS)) {
+            return false;
+        }
+        let terms = self.terms.iter().flat_map(SphereTerm::words);
+        let main = export.push_terms(terms, SPHERE_TERM_WORDS);
+        let patch = export.push_patch(main, 0..0, self.reference_value);
+        let beta = self.beta;
+        for (k, &(s, [east, north])) in points.iter().enumerate() {
+            let x = s - self.center;
+            let [o, e, n] = [x, east, north].map(|v| v.as_vec3().to_array());
+            let round = [
+                beta * x.length_squared(),
+                2.0 * beta * x.dot(east),
+                2.0 * beta * x.dot(north),
+            ]
+            .map(|r| r as f32);
+            let inputs = [
+                o[0], o[1], o[2], e[0], e[1], e[2], n[0], n[1], n[2], round[0], round[1], round[2],
+            ];
+            export.push_slot(vertex(first + k), patch, &inputs);
+        }
+        export.pairs += (points.len() * self.terms.len()) as u64;
+        true
     }
 
     /// Evaluates the points `(s, [east, north])` of the group and calls `visit(k, sample)`

@@ -6,6 +6,7 @@ use super::tile::TileTerms;
 use crate::eval::cells::cells;
 use crate::eval::culling::cull_with;
 use crate::eval::online_sums::OnlineSums;
+use crate::eval::tile_export::TileExport;
 use crate::eval::tiling::{squares, Kernel, Stats, TILE};
 use crate::model::{sphere_point, sphere_tangents, Error, Sample, Topology};
 use core::mem::take;
@@ -92,7 +93,10 @@ impl Prepared {
     /// float64 or `tolerance` is 0. Returns the pairs summed and the tiles of each kernel.
     /// Tiles start at row 0 of `vs` and a tile keeps the same lines, in the same order,
     /// whatever else is evaluated, so bands cut at multiples of [`SPHERE_TILE`] rows give
-    /// exactly the values of the whole grid.
+    /// exactly the values of the whole grid. With `export`, the tiles the float32 kernel
+    /// takes are written there (as vertices `j us.len() + i`) instead, as far as it has room,
+    /// and `visit` gets only the others.
+    #[allow(clippy::too_many_arguments)]
     pub fn for_each_sample(
         &self,
         scratch: &mut Scratch,
@@ -101,6 +105,7 @@ impl Prepared {
         tolerance: f64,
         kernel: Kernel,
         mut visit: impl FnMut(usize, usize, Sample),
+        mut export: Option<&mut TileExport>,
     ) -> Stats {
         let slack = self.slack(tolerance);
         // The exact sum (tolerance 0) stays in float64.
@@ -136,10 +141,16 @@ impl Prepared {
             }
             scratch.supers.clear();
             scratch.supers.push(0..scratch.runs.len());
-            let block = self.evaluate_groups(scratch, slack, float32, |k, sample| {
+            let exporting = export.as_deref_mut().map(|export| Exporting {
+                export,
+                at: &at,
+                nu: us.len(),
+            });
+            let visit = |k: usize, sample| {
                 let (i, j) = at[k];
                 visit(i, j, sample)
-            });
+            };
+            let block = self.evaluate_groups(scratch, slack, float32, visit, exporting);
             stats += block;
         }
         scratch.at = at;
@@ -181,9 +192,13 @@ impl Prepared {
             .supers
             .extend((0..scratch.runs.len()).map(|r| r..r + 1));
         Ok(self
-            .evaluate_groups(scratch, slack, false, |k, sample| {
-                visit(cells.order[k] as usize, sample)
-            })
+            .evaluate_groups(
+                scratch,
+                slack,
+                false,
+                |k, sample| visit(cells.order[k] as usize, sample),
+                None,
+            )
             .pairs)
     }
 
@@ -214,6 +229,7 @@ impl Prepared {
         slack: f64,
         float32: bool,
         mut visit: impl FnMut(usize, Sample),
+        mut export: Option<Exporting<'_>>,
     ) -> Stats {
         let mut stats = Stats::default();
         let Scratch {
@@ -260,7 +276,7 @@ impl Prepared {
                     let best = self.cull(run_kept, *ball, slack, bounds, kept);
                     let span = points_of(tile);
                     if float32 && terms.build(&self.lines, kept, (ball.center, ball.radius), best) {
-                        float32_set(terms, points, span, &mut stats, &mut visit);
+                        float32_set(terms, points, span, &mut stats, &mut visit, &mut export);
                     } else if tile.len() == 1 {
                         self.float64_set(points, span, kept, &mut stats, &mut visit);
                     } else {
@@ -269,7 +285,14 @@ impl Prepared {
                             let ball = Ball::around(&points[quad.clone()]);
                             let at = (ball.center, ball.radius);
                             if float32 && terms.build_culling(&self.lines, kept, at, slack) {
-                                float32_set(terms, points, quad, &mut stats, &mut visit);
+                                float32_set(
+                                    terms,
+                                    points,
+                                    quad,
+                                    &mut stats,
+                                    &mut visit,
+                                    &mut export,
+                                );
                             } else {
                                 self.cull(kept, ball, slack, bounds, quad_kept);
                                 self.float64_set(points, quad, quad_kept, &mut stats, &mut visit);
@@ -321,15 +344,32 @@ impl Prepared {
     }
 }
 
-/// Evaluates the points `range` of `points` with the float32 terms just built for them.
+/// Where a grid's float32 tiles go instead of being evaluated: the export, the grid indices
+/// of the points, and the grid's width.
+struct Exporting<'a> {
+    export: &'a mut TileExport,
+    at: &'a [(usize, usize)],
+    nu: usize,
+}
+
+/// Evaluates the points `range` of `points` with the float32 terms just built for them, or
+/// writes them to `export` if it has room.
 fn float32_set(
     terms: &TileTerms,
     points: &[(DVec3, [DVec3; 2])],
     range: Range<usize>,
     stats: &mut Stats,
     visit: &mut impl FnMut(usize, Sample),
+    export: &mut Option<Exporting<'_>>,
 ) {
     stats.tiles_f32 += 1;
+    if let Some(Exporting { export, at, nu }) = export {
+        let vertex = |k: usize| at[k].1 * *nu + at[k].0;
+        if terms.export(&points[range.clone()], range.start, vertex, export) {
+            stats.tiles_exported += 1;
+            return;
+        }
+    }
     stats.pairs += (range.len() * terms.term_count()) as u64;
     let start = range.start;
     terms.evaluate(&points[range], |k, sample| visit(start + k, sample));

@@ -2,6 +2,7 @@
 //! Gaussian's images and the sphere engine, each against the exact reference.
 
 mod culling;
+mod export;
 mod gaussian;
 mod lanes;
 mod sphere;

@@ -21,7 +21,7 @@ tests! {
             let sphere = SphereKernel::new(&lines, smoothness).unwrap();
             let grid = |kernel| {
                 let mut samples = vec![None; nu * nv];
-                let stats = sphere.for_each_sample(&mut SphereScratch::default(), &us, &vs, raglines::DEFAULT_TOLERANCE, kernel, |i, j, s| samples[j * nu + i] = Some(s));
+                let stats = sphere.for_each_sample(&mut SphereScratch::default(), &us, &vs, raglines::DEFAULT_TOLERANCE, kernel, |i, j, s| samples[j * nu + i] = Some(s), None);
                 (samples.into_iter().map(Option::unwrap).collect::<Vec<_>>(), stats)
             };
             let ((fast, stats), (slow, _)) = (grid(Kernel::Auto), grid(Kernel::Float64));
@@ -64,7 +64,7 @@ tests! {
             let whole = surface.evaluate_grid(nu, nv).unwrap();
             let us: Vec<f64> = grid::axis(nu, true).collect();
             let vs: Vec<f64> = grid::axis(nv, false).collect();
-            let stats = SphereKernel::new(&lines, smoothness).unwrap().for_each_sample(&mut SphereScratch::default(), &us, &vs, raglines::DEFAULT_TOLERANCE, Kernel::Auto, |_, _, _| {});
+            let stats = SphereKernel::new(&lines, smoothness).unwrap().for_each_sample(&mut SphereScratch::default(), &us, &vs, raglines::DEFAULT_TOLERANCE, Kernel::Auto, |_, _, _| {}, None);
             let tiles = (nu.div_ceil(4) * nv.div_ceil(4)) as u64;
             assert_eq!(stats.tiles_f32 == tiles, whole_tiles, "sigma={sigma}: {stats:?} of {tiles} tiles");
             assert!(stats.tiles_f32 > 0, "sigma={sigma}: {stats:?}");

@@ -1,0 +1,349 @@
+// GpuSurface: a Surface whose float32 tiles are summed by WebGPU compute kernels.
+//
+//   import init, { GpuSurface } from "raglines/gpu.js";
+//   await init();
+//   const gpu = await GpuSurface.create({ p0, p1, uv0, uv1 }, { topology: "torus", sigma: 0.05 });
+//   let mesh = await gpu.evaluateGrid(256, 256);      // the Mesh of Surface.evaluateGrid
+//   gpu.sigma = 0.02;
+//   mesh = await gpu.evaluateGrid(256, 256, mesh);    // refills mesh's arrays
+//   gpu.free();
+//
+// Where each tile is computed: the wasm engine culls the lines for every tile and builds the
+// float32 terms of each tile its precision guard accepts, exactly as for the CPU kernel;
+// those tiles' samples are summed on the GPU (src/js/gpu_kernels.js). The tiles the guard
+// refuses (float32 not exact enough there), and any past the adapter's buffer limits, are
+// evaluated in wasm, in float64 where the CPU kernel would. So a grid keeps SPEC.md's
+// accuracy whatever sigma, and matches Surface.evaluateGrid within it.
+//
+// A lost device (or one destroyed) turns the object to the CPU: evaluateGrid goes on with
+// the wasm Surface it holds, `backend` says "cpu" and `fallbackReason` why.
+import init, { Surface, gridIndices } from "./raglines.js";
+import { number, reuse as reused } from "./guard.js";
+import { KERNELS, LAYOUT, WORKGROUP } from "./gpu_kernels.js";
+
+/** Storage buffers are made in multiples of this, grown by half again when they must grow. */
+const GRAIN = 1 << 16;
+
+const gpuOf = () => globalThis.navigator?.gpu;
+
+/** Why an error happened, as text. */
+const reason = (error) => String(error?.message ?? error);
+
+export class GpuSurface {
+  #surface;
+  #device;
+  #ownsDevice;
+  #pipelines;
+  #layout;
+  #params;
+  #buffers = {};
+  #indices = null;
+  #lost = null;
+  #queue = Promise.resolve();
+  #freed = false;
+  #last = null;
+  #adapterInfo;
+
+  /** Whether this environment has WebGPU (`navigator.gpu`); an adapter may still be refused. */
+  static supported() {
+    return typeof gpuOf()?.requestAdapter === "function";
+  }
+
+  /**
+   * A surface over `lines` with `options` as for `new Surface`, evaluated on `device` (a
+   * GPUDevice; by default one of its own, on the default adapter). Rejects with an Error
+   * naming the cause when the lines or options are refused or there is no usable GPU.
+   */
+  static async create(lines, options, { device } = {}) {
+    await init();
+    const surface = new Surface(lines, options);
+    try {
+      const gpu = new GpuSurface();
+      gpu.#surface = surface;
+      await gpu.#open(device);
+      return gpu;
+    } catch (error) {
+      surface.free();
+      throw error;
+    }
+  }
+
+  async #open(device) {
+    this.#ownsDevice = device === undefined;
+    if (device === undefined) {
+      if (!GpuSurface.supported()) {
+        throw new Error("GpuSurface.create: WebGPU is not available here (no navigator.gpu); use Surface or SurfaceWorkers");
+      }
+      let adapter;
+      try {
+        adapter = await gpuOf().requestAdapter();
+      } catch (error) {
+        throw new Error(`GpuSurface.create: requesting a WebGPU adapter failed: ${reason(error)}`, { cause: error });
+      }
+      if (!adapter) throw new Error("GpuSurface.create: no WebGPU adapter is available; use Surface or SurfaceWorkers");
+      const limits = adapter.limits;
+      try {
+        device = await adapter.requestDevice({
+          requiredLimits: {
+            maxStorageBufferBindingSize: limits.maxStorageBufferBindingSize,
+            maxBufferSize: limits.maxBufferSize,
+          },
+        });
+      } catch (error) {
+        throw new Error(`GpuSurface.create: the adapter refused a device: ${reason(error)}`, { cause: error });
+      }
+      this.#adapterInfo = adapter.info;
+    } else if (typeof device?.createComputePipelineAsync !== "function") {
+      throw new Error("GpuSurface.create: device: expected a GPUDevice");
+    } else {
+      this.#adapterInfo = device.adapterInfo;
+    }
+    this.#device = device;
+    device.lost.then((info) => {
+      this.#lost ??= `the GPU device was lost (${info.reason}: ${info.message || "no message"})`;
+    });
+    const module = device.createShaderModule({ code: KERNELS });
+    const entries = [{ binding: 0, visibility: GPUShaderStage.COMPUTE, buffer: { type: "uniform" } }];
+    for (let b = 1; b <= 3; b++) entries.push({ binding: b, visibility: GPUShaderStage.COMPUTE, buffer: { type: "read-only-storage" } });
+    for (let b = 4; b <= 5; b++) entries.push({ binding: b, visibility: GPUShaderStage.COMPUTE, buffer: { type: "storage" } });
+    this.#layout = device.createBindGroupLayout({ entries });
+    const layout = device.createPipelineLayout({ bindGroupLayouts: [this.#layout] });
+    try {
+      const [flat, sphere] = await Promise.all(["flat", "sphere"].map((entryPoint) =>
+        device.createComputePipelineAsync({ layout, compute: { module, entryPoint } })));
+      this.#pipelines = { flat, sphere };
+    } catch (error) {
+      const info = await module.getCompilationInfo?.().catch(() => null);
+      const errors = (info?.messages ?? []).filter((m) => m.type === "error")
+        .map((m) => `line ${m.lineNum}: ${m.message}`).join("; ");
+      if (this.#ownsDevice) device.destroy();
+      throw new Error(`GpuSurface.create: the GPU kernels did not compile: ${errors || reason(error)}`, { cause: error });
+    }
+    this.#params = device.createBuffer({ size: 16, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
+  }
+
+  #check(label) {
+    if (this.#freed) throw new Error(`GpuSurface: used after free() (${label})`);
+  }
+
+  /** "gpu", or "cpu" once the device is lost (see `fallbackReason`). */
+  get backend() {
+    return this.#lost === null ? "gpu" : "cpu";
+  }
+
+  /** Why evaluation went to the CPU, or null while the GPU serves. */
+  get fallbackReason() {
+    return this.#lost;
+  }
+
+  /** The adapter's GPUAdapterInfo (vendor, architecture, device, description), if known. */
+  get adapterInfo() {
+    return this.#adapterInfo;
+  }
+
+  /** The GPUDevice the kernels run on. */
+  get device() {
+    return this.#device;
+  }
+
+  /** The wasm Surface this one evaluates with: lines, smoothness, the CPU tiles. */
+  get surface() {
+    this.#check("surface");
+    return this.#surface;
+  }
+
+  get topology() { return this.surface.topology; }
+  get lineCount() { return this.surface.lineCount; }
+  get sigma() { return this.surface.sigma; }
+  set sigma(value) { this.surface.sigma = value; }
+  get stretch() { return this.surface.stretch; }
+  set stretch(value) { this.surface.stretch = value; }
+  get tolerance() { return this.surface.tolerance; }
+  set tolerance(value) { this.surface.tolerance = value; }
+  /** Sets sigma and stretch at once, as Surface.setSmoothness. */
+  setSmoothness(smoothness) { this.surface.setSmoothness(smoothness); }
+
+  /**
+   * What the last evaluation did: `{ backend, tilesGpu, tilesCpuFloat32, tilesFloat64,
+   * pairsGpu, pairsCpu }` (tiles the GPU summed, tiles wasm summed in float32 because the
+   * buffers were full, tiles wasm summed in float64, and the (sample, line) pairs of each).
+   */
+  get lastEvaluation() {
+    return this.#last;
+  }
+
+  /**
+   * The surface on an nu x nv grid, as Surface.evaluateGrid gives it (positions, analytic
+   * normals, triangle indices); into `reuse`'s arrays (an earlier mesh) where their lengths
+   * fit. Calls are served one after another.
+   */
+  evaluateGrid(nu, nv, reuse) {
+    return this.#serve("evaluateGrid", nu, nv, reuse, false);
+  }
+
+  /**
+   * The grid left on the GPU, for a WebGPU renderer: `{ positions, normals, indices, nu, nv,
+   * pairs }`, positions and normals GPUBuffers (STORAGE | VERTEX | COPY_SRC) of 3 float32 per
+   * vertex, owned by this object and refilled by its next evaluation, indices a Uint32Array.
+   * After the device is lost it rejects: there is no GPU to leave the grid on.
+   */
+  evaluateGridBuffers(nu, nv) {
+    return this.#serve("evaluateGridBuffers", nu, nv, undefined, true);
+  }
+
+  #serve(label, nu, nv, reuse, keep) {
+    const run = async () => {
+      this.#check(label);
+      number(nu, "nu");
+      number(nv, "nv");
+      const arrays = reused(reuse, "reuse");
+      if (this.#lost !== null) {
+        if (keep) throw new Error(`GpuSurface.${label}: ${this.#lost}`);
+        return this.#cpu(nu, nv, arrays);
+      }
+      try {
+        return await this.#gpu(nu, nv, arrays, keep);
+      } catch (error) {
+        // A device lost meanwhile: this grid from the CPU too, the next ones as well.
+        if (this.#lost === null && !this.#deviceGone(error)) throw error;
+        this.#lost ??= `the GPU device stopped: ${reason(error)}`;
+        if (keep) throw new Error(`GpuSurface.${label}: ${this.#lost}`, { cause: error });
+        return this.#cpu(nu, nv, arrays);
+      }
+    };
+    const done = this.#queue.then(run, run);
+    this.#queue = done.catch(() => {});
+    return done;
+  }
+
+  #deviceGone(error) {
+    return error?.name === "OperationError" || error?.name === "AbortError" || /lost|destroyed/i.test(reason(error));
+  }
+
+  #cpu(nu, nv, arrays) {
+    const mesh = this.#surface.evaluateGrid(nu, nv, arrays);
+    this.#last = { backend: "cpu", tilesGpu: 0, tilesCpuFloat32: null, tilesFloat64: null, pairsGpu: 0, pairsCpu: mesh.pairs };
+    return mesh;
+  }
+
+  async #gpu(nu, nv, arrays, keep) {
+    const device = this.#device;
+    const limit = Math.min(device.limits.maxStorageBufferBindingSize, device.limits.maxBufferSize);
+    if (12 * nu * nv > limit) {
+      // The grid's positions alone pass what one storage buffer of this adapter may hold.
+      if (keep) throw new Error(`GpuSurface.evaluateGridBuffers: ${nu} x ${nv} vertices need ${12 * nu * nv} bytes a buffer; this adapter binds at most ${limit}`);
+      return this.#cpu(nu, nv, arrays);
+    }
+    // The records are views of wasm memory: copied to the GPU before anything else runs.
+    const grid = this.#surface.exportGridTiles(nu, nv, limit);
+    const vertexBytes = grid.positions.byteLength;
+    const slotWords = LAYOUT[grid.kind].slot;
+    const slotCount = grid.slots.length / slotWords;
+    const b = this.#buffers;
+    const out = GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST | GPUBufferUsage.COPY_SRC | GPUBufferUsage.VERTEX;
+    const input = GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST;
+    this.#fit("positions", vertexBytes, out);
+    this.#fit("normals", vertexBytes, out);
+    this.#fit("patches", grid.patches.byteLength, input);
+    this.#fit("slots", grid.slots.byteLength, input);
+    this.#fit("terms", grid.terms.byteLength, input);
+    const queue = device.queue;
+    queue.writeBuffer(b.positions, 0, grid.positions);
+    queue.writeBuffer(b.normals, 0, grid.normals);
+    if (slotCount > 0) {
+      queue.writeBuffer(b.patches, 0, grid.patches);
+      queue.writeBuffer(b.slots, 0, grid.slots);
+      queue.writeBuffer(b.terms, 0, grid.terms);
+    }
+    this.#last = {
+      backend: "gpu",
+      tilesGpu: grid.tilesExported,
+      tilesCpuFloat32: grid.tilesF32,
+      tilesFloat64: grid.tilesF64,
+      pairsGpu: grid.pairsExported,
+      pairsCpu: grid.pairs,
+    };
+    const pairs = grid.pairs + grid.pairsExported;
+    const encoder = device.createCommandEncoder();
+    if (slotCount > 0) {
+      const groups = Math.ceil(slotCount / WORKGROUP);
+      const perDimension = device.limits.maxComputeWorkgroupsPerDimension;
+      const groupsX = Math.min(groups, perDimension);
+      const groupsY = Math.ceil(groups / groupsX);
+      if (groupsY > perDimension) throw new Error(`GpuSurface: ${slotCount} samples exceed this adapter's dispatch limits`);
+      queue.writeBuffer(this.#params, 0, new Uint32Array([slotCount, groupsX, 0, 0]));
+      const bindGroup = device.createBindGroup({
+        layout: this.#layout,
+        entries: [this.#params, b.patches, b.slots, b.terms, b.positions, b.normals]
+          .map((buffer, binding) => ({ binding, resource: { buffer } })),
+      });
+      const pass = encoder.beginComputePass();
+      pass.setPipeline(this.#pipelines[grid.kind]);
+      pass.setBindGroup(0, bindGroup);
+      pass.dispatchWorkgroups(groupsX, groupsY);
+      pass.end();
+    }
+    const indices = this.#gridIndices(nu, nv);
+    if (keep) {
+      queue.submit([encoder.finish()]);
+      await queue.onSubmittedWorkDone();
+      return { positions: b.positions, normals: b.normals, indices, nu, nv, pairs };
+    }
+    // Mapped ranges start at multiples of 8.
+    const normalsAt = Math.ceil(vertexBytes / 8) * 8;
+    this.#fit("readback", normalsAt + vertexBytes, GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST);
+    encoder.copyBufferToBuffer(b.positions, 0, b.readback, 0, vertexBytes);
+    encoder.copyBufferToBuffer(b.normals, 0, b.readback, normalsAt, vertexBytes);
+    queue.submit([encoder.finish()]);
+    await b.readback.mapAsync(GPUMapMode.READ, 0, normalsAt + vertexBytes);
+    const length = vertexBytes / 4;
+    const fill = (array, offset) => {
+      const from = new Float32Array(b.readback.getMappedRange(offset, vertexBytes));
+      const to = array && array.length === length ? array : new Float32Array(length);
+      to.set(from);
+      return to;
+    };
+    try {
+      const positions = fill(arrays?.positions, 0);
+      const normals = fill(arrays?.normals, normalsAt);
+      return { positions, normals, indices, nu, nv, pairs };
+    } finally {
+      b.readback.unmap();
+    }
+  }
+
+  #gridIndices(nu, nv) {
+    const cached = this.#indices;
+    if (cached && cached.nu === nu && cached.nv === nv && cached.indices.length > 0) return cached.indices;
+    const indices = gridIndices(nu, nv, this.#surface.topology);
+    this.#indices = { nu, nv, indices };
+    return indices;
+  }
+
+  /** Makes buffer `name` hold at least `bytes` (a multiple of 4), with `usage`. */
+  #fit(name, bytes, usage) {
+    const have = this.#buffers[name];
+    if (have && have.size >= bytes) return;
+    const size = Math.max(GRAIN, Math.ceil(Math.max(bytes, (have?.size ?? 0) * 1.5) / GRAIN) * GRAIN);
+    const limit = name === "readback" ? this.#device.limits.maxBufferSize
+      : Math.min(this.#device.limits.maxStorageBufferBindingSize, this.#device.limits.maxBufferSize);
+    have?.destroy();
+    this.#buffers[name] = this.#device.createBuffer({ size: Math.min(size, Math.max(limit, bytes)), usage });
+  }
+
+  /** Releases the GPU buffers, the wasm Surface and (if it made it) the device. Idempotent. */
+  free() {
+    if (this.#freed) return;
+    this.#freed = true;
+    for (const buffer of Object.values(this.#buffers)) buffer.destroy();
+    this.#buffers = {};
+    this.#params?.destroy();
+    this.#surface.free();
+    if (this.#ownsDevice) this.#device.destroy();
+  }
+
+  /** The number of GPU buffers this object holds (0 after free()). */
+  get bufferCount() {
+    return this.#freed ? 0 : Object.keys(this.#buffers).length + 1;
+  }
+}
