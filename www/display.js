@@ -152,6 +152,7 @@ export function createDisplay({ state, surface, drawing, services, canvas, defau
       "r-ms": mesh ? `${mesh.ms < 10 ? mesh.ms.toFixed(1) : Math.round(mesh.ms)} ms` : "–",
       "r-simd": pool?.relaxedSimd ? "relaxed" : pool?.simd ? "yes" : "no",
       "r-workers": pool ? String(pool.size) : "–",
+      "r-device": pool?.device ?? "–",
     };
     for (const [id, text] of Object.entries(cells)) $(id).textContent = text;
     // the vertex distance: RMS and max over the input mesh's vertices, relative to its diagonal

@@ -5,6 +5,7 @@
 //                 package's io.js; meshes and images in meshes.js, read in mesh-worker.js; the
 //                 figures in presets.js, the real-data samples in samples.js)
 //   scheduler.js  evaluations in the workers: one at a time, the newest request wins
+//   gpu-pool.js   the parametric grids on WebGPU where the browser has it
 //   distance.js   how close the surface comes to an input mesh's vertices
 //   display.js    what is on screen, the legend and the readout (WebGL2 drawing in the
 //                 package's render.js, which <raglines-surface> draws with too)
@@ -15,6 +16,7 @@
 //   test-hook.js  window.raglinesViewer, for the browser tests
 import init, * as raglines from "/pkg/raglines.js";
 import { SurfaceWorkers } from "/pkg/workers.js";
+import { openGpu, withGpu } from "./gpu-pool.js";
 import { createCamera } from "./camera.js";
 import { createControls } from "./controls.js";
 import { createDatasets } from "./datasets.js";
@@ -65,7 +67,8 @@ async function start() {
     await init();
     const module = raglines.wasmModule();
     const workers = Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2));
-    services.pool = await SurfaceWorkers.create({ workers, wasm: module });
+    // The parametric grids on the GPU where there is WebGPU; the workers hold the same lines.
+    services.pool = withGpu(await SurfaceWorkers.create({ workers, wasm: module }), await openGpu());
     services.meshes = await MeshInput.create(module);
   } catch (error) {
     messages.show(`Could not start the package: ${error.message}`);

@@ -26,7 +26,7 @@ struct Params {
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> patches: array<u32>;
 @group(0) @binding(2) var<storage, read> slots: array<u32>;
-@group(0) @binding(3) var<storage, read> terms: array<u32>;
+@group(0) @binding(3) var<storage, read> terms: array<vec4f>;
 @group(0) @binding(4) var<storage, read_write> positions: array<f32>;
 @group(0) @binding(5) var<storage, read_write> normals: array<f32>;
 
@@ -75,8 +75,9 @@ fn levels() -> Levels {
   return Levels(zero(), zero(), zero(), 0u, 0u);
 }
 
-fn counted(s: ptr<function, Levels>) {
-  (*s).n1 += 1u;
+// After terms were added to l1: the first level goes to the second when it holds 32, the
+// second to the third when it holds 32 of those.
+fn flush(s: ptr<function, Levels>) {
   if ((*s).n1 == 32u) {
     (*s).l2 = plus((*s).l2, (*s).l1);
     (*s).l1 = zero();
@@ -90,12 +91,8 @@ fn counted(s: ptr<function, Levels>) {
   }
 }
 
-fn f(i: u32) -> f32 {
-  return bitcast<f32>(terms[i]);
-}
-
-fn v3(i: u32) -> vec3f {
-  return vec3f(f(i), f(i + 1u), f(i + 2u));
+fn total(s: Levels) -> Sums {
+  return plus(plus(s.l3, s.l2), s.l1);
 }
 
 fn slot_f(i: u32) -> f32 {
@@ -106,41 +103,59 @@ fn slot_v3(i: u32) -> vec3f {
   return vec3f(slot_f(i), slot_f(i + 1u), slot_f(i + 2u));
 }
 
-// One flat term (tile_export.rs) at offset d from its centre (tile.rs, add_terms).
+// One flat term (tile_export.rs), read as five vec4s, at offset d from its centre (tile.rs,
+// add_terms).
 fn flat_term(s: ptr<function, Sums>, t: u32, d: vec2f) {
-  let b = t * ${LAYOUT.flat.term}u;
-  let a0 = f(b);
-  let g = vec2f(f(b + 1u), f(b + 2u));
-  let value0 = v3(b + 3u);
-  let quu = f(b + 6u);
-  let quv = f(b + 7u);
-  let qvv = f(b + 8u);
-  let dir = vec2f(f(b + 9u), f(b + 10u));
-  let slope = v3(b + 11u);
-  let value_u = v3(b + 14u);
-  let value_v = v3(b + 17u);
+  let b = t * ${LAYOUT.flat.term / 4}u;
+  let x0 = terms[b];      // a0, g, value0.x
+  let x1 = terms[b + 1u]; // value0.yz, quu, quv
+  let x2 = terms[b + 2u]; // qvv, dir, slope.x
+  let x3 = terms[b + 3u]; // slope.yz, value_u.xy
+  let x4 = terms[b + 4u]; // value_u.z, value_v
+  let a0 = x0.x;
+  let g = x0.yz;
+  let value0 = vec3f(x0.w, x1.xy);
+  let slope = vec3f(x2.w, x3.xy);
+  let value_u = vec3f(x3.zw, x4.x);
+  let value_v = x4.yzw;
   // The exponent's gradient at the sample, and the exponent from it:
   // a0 + g.d + d^T Q d / 2 = a0 + (d . (g + Q d) + d . g) / 2.
-  let eu = quu * d.x + (quv * d.y + g.x);
-  let ev = quv * d.x + (qvv * d.y + g.y);
+  let eu = x1.z * d.x + (x1.w * d.y + g.x);
+  let ev = x1.w * d.x + (x2.x * d.y + g.y);
   let e = 0.5 * (d.x * (eu + g.x) + d.y * (ev + g.y)) + a0;
   let w = exp2(-e);
-  let along = dir.x * d.x + dir.y * d.y;
+  let along = x2.y * d.x + x2.z * d.y;
   add(s, w, vec2f(eu, ev), slope * along + value0, w, value_u, w, value_v);
 }
 
-// One sphere term at a point with the slot's offset and tangents (sphere/tile.rs, sum).
+// The flat terms start..end at offset d, in runs that end where the first level is full.
+fn flat_terms(s: ptr<function, Levels>, start: u32, end: u32, d: vec2f) {
+  var t = start;
+  while (t < end) {
+    let stop = min(end, t + (32u - (*s).n1));
+    (*s).n1 += stop - t;
+    for (; t < stop; t++) {
+      flat_term(&(*s).l1, t, d);
+    }
+    flush(s);
+  }
+}
+
+// One sphere term, read as four vec4s, at a point with the slot's offset and tangents
+// (sphere/tile.rs, sum).
 fn sphere_term(s: ptr<function, Sums>, t: u32, x: vec3f, east: vec3f, north: vec3f, round: vec3f) {
-  let b = t * ${LAYOUT.sphere.term}u;
-  let e0 = f(b);
-  let grad = v3(b + 1u);
-  let dir = v3(b + 4u);
-  let bend = f(b + 7u);
-  let value0 = v3(b + 8u);
-  let slope = v3(b + 11u);
+  let b = t * ${LAYOUT.sphere.term / 4}u;
+  let x0 = terms[b];      // e0, grad
+  let x1 = terms[b + 1u]; // dir, bend
+  let x2 = terms[b + 2u]; // value0, slope.x
+  let x3 = terms[b + 3u]; // slope.yz, 0, 0
+  let grad = x0.yzw;
+  let dir = x1.xyz;
+  let value0 = x2.xyz;
+  let slope = vec3f(x2.w, x3.xy);
   let along = dot(dir, x);
-  let bent = bend * along;
-  let e = bent * along + (dot(grad, x) + (e0 + round.x));
+  let bent = x1.w * along;
+  let e = bent * along + (dot(grad, x) + (x0.x + round.x));
   let w = exp2(-e);
   let dir_east = dot(dir, east);
   let dir_north = dot(dir, north);
@@ -200,17 +215,9 @@ fn flat(@builtin(workgroup_id) group: vec3u, @builtin(local_invocation_index) lo
   let q = vec2f(slot_f(sb + 4u), slot_f(sb + 5u));
   let pb = owner * ${LAYOUT.owner}u;
   var sums = levels();
-  let main_end = patches[pb] + patches[pb + 1u];
-  for (var t = patches[pb]; t < main_end; t++) {
-    flat_term(&sums.l1, t, d);
-    counted(&sums);
-  }
-  let extra_end = patches[pb + 2u] + patches[pb + 3u];
-  for (var t = patches[pb + 2u]; t < extra_end; t++) {
-    flat_term(&sums.l1, t, q);
-    counted(&sums);
-  }
-  finish(vertex, owner, plus(plus(sums.l3, sums.l2), sums.l1));
+  flat_terms(&sums, patches[pb], patches[pb] + patches[pb + 1u], d);
+  flat_terms(&sums, patches[pb + 2u], patches[pb + 2u] + patches[pb + 3u], q);
+  finish(vertex, owner, total(sums));
 }
 
 @compute @workgroup_size(${WORKGROUP})
@@ -228,11 +235,16 @@ fn sphere(@builtin(workgroup_id) group: vec3u, @builtin(local_invocation_index) 
   let round = slot_v3(sb + 11u);
   let pb = owner * ${LAYOUT.owner}u;
   var sums = levels();
-  let end = patches[pb] + patches[pb + 1u];
-  for (var t = patches[pb]; t < end; t++) {
-    sphere_term(&sums.l1, t, x, east, north, round);
-    counted(&sums);
+  var t = patches[pb];
+  let end = t + patches[pb + 1u];
+  while (t < end) {
+    let stop = min(end, t + (32u - sums.n1));
+    sums.n1 += stop - t;
+    for (; t < stop; t++) {
+      sphere_term(&sums.l1, t, x, east, north, round);
+    }
+    flush(&sums);
   }
-  finish(vertex, owner, plus(plus(sums.l3, sums.l2), sums.l1));
+  finish(vertex, owner, total(sums));
 }
 `;

@@ -188,3 +188,30 @@ test("evaluateGridBuffers leaves the grid on the GPU, and free() releases every 
   assert.equal(result.nu, 20);
   assert.equal(result.indices, 20 * 11 * 6);
 });
+
+test("the viewer sums its parametric grids on the GPU and says so", async () => {
+  const { demoMounts } = await import("../../www/serve.mjs");
+  const { server: viewerServer, url: viewerUrl } = await serve(demoMounts);
+  const viewerPage = await browser.newPage({ viewport: { width: 900, height: 600 } });
+  const errors = [];
+  viewerPage.on("pageerror", (e) => errors.push(String(e)));
+  viewerPage.on("console", (m) => m.type() === "error" && errors.push(m.text()));
+  try {
+    await viewerPage.goto(viewerUrl);
+    await viewerPage.waitForFunction(() => document.body.dataset.ready, null, { timeout: 60000 });
+    await viewerPage.evaluate(() => window.raglinesViewer.idle());
+    const device = await viewerPage.textContent("#r-device");
+    assert.match(device, /^GPU · /);
+    // A height field goes to the workers, and says why.
+    await viewerPage.check('input[name="mode"][value="height"]');
+    await viewerPage.evaluate(() => window.raglinesViewer.idle());
+    assert.match(await viewerPage.textContent("#r-device"), /^CPU workers · height field/);
+    await viewerPage.check('input[name="mode"][value="parametric"]');
+    await viewerPage.evaluate(() => window.raglinesViewer.idle());
+    assert.match(await viewerPage.textContent("#r-device"), /^GPU · /);
+    assert.deepEqual(errors, []);
+  } finally {
+    await viewerPage.close();
+    viewerServer.close();
+  }
+});

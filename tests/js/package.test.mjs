@@ -55,7 +55,7 @@ test("the package manifest is complete and matches Cargo.toml", () => {
   assert.deepEqual([...files].sort(), [...manifest.files, "package.json"].sort());
   const entry = readFileSync(join(app, "node_modules", "raglines", "raglines.d.ts"), "utf8");
   assert.deepEqual(manifest.repository?.type, "git");
-  for (const entry of ["./inline", "./workers.js", "./worker.js", "./package.json"]) assert.ok(manifest.exports[entry], entry);
+  for (const entry of ["./inline", "./workers.js", "./worker.js", "./gpu.js", "./package.json"]) assert.ok(manifest.exports[entry], entry);
   for (const piece of ["Surface,", "} from \"./raglines_glue.js\"", "export let simd: boolean", "export let relaxedSimd: boolean", "export default function init"]) {
     assert.ok(entry.includes(piece), `raglines.d.ts lacks ${piece}`);
   }

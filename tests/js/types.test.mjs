@@ -42,6 +42,7 @@ import type {
 } from "raglines";
 import initInline from "raglines/inline";
 import { SurfaceWorkers } from "raglines/workers.js";
+import { GpuSurface, type GpuEvaluation, type GpuMesh } from "raglines/gpu.js";
 
 export async function all(bytes: Uint8Array, png: Uint8Array): Promise<number> {
   const exports: InstanceExports = await init();
@@ -86,6 +87,18 @@ export async function all(bytes: Uint8Array, png: Uint8Array): Promise<number> {
   await pool.setSurface(lines, options);
   const pooled: Mesh = await pool.evaluateGrid(16, 16, mesh);
   pool.terminate();
+  let onGpu = 0;
+  if (GpuSurface.supported()) {
+    const gpu = await GpuSurface.create(lines, options);
+    gpu.sigma = 0.04;
+    gpu.setSmoothness({ stretch: 0.1 });
+    const drawn: Mesh = await gpu.evaluateGrid(16, 16, mesh);
+    const buffers: GpuMesh = await gpu.evaluateGridBuffers(16, 16);
+    const last: GpuEvaluation | null = gpu.lastEvaluation;
+    const backend: "gpu" | "cpu" = gpu.backend;
+    onGpu = drawn.nu + buffers.positions.size + (last?.pairsGpu ?? 0) + backend.length;
+    gpu.free();
+  }
   // @ts-expect-error: sigma is required
   new Surface(lines, {});
   // @ts-expect-error: not a topology
@@ -98,7 +111,7 @@ export async function all(bytes: Uint8Array, png: Uint8Array): Promise<number> {
   restartModule();
   return buffer.byteLength + String(url).length + (module ? 1 : 0) + flags.length + rows.nu + at.length +
     heights.length + grid.dx! + sharp.lineCount + topology.components.length + distance.rms + kept.length +
-    found.lineCount + more.lineCount + status.restarts + pooled.nu + wrong;
+    found.lineCount + more.lineCount + status.restarts + pooled.nu + wrong + onGpu;
 }
 `;
 

@@ -489,3 +489,35 @@ fn evaluations_refill_the_arrays_they_are_given_back() {
     assert!(js_sys::Object::is(&refilled, &old_positions));
     assert_eq!(refilled.to_vec(), fresh);
 }
+
+#[wasm_bindgen_test::wasm_bindgen_test]
+fn exported_grid_tiles_are_records_of_the_documented_sizes() {
+    let a = table4();
+    let surface = JsSurface::new(lines_js(&a, plain), torus_options(0.05)).unwrap();
+    let grid = surface.export_grid_tiles(24.0, 16.0, 1e8).unwrap();
+    assert_eq!(get(&grid, "kind").as_string().unwrap(), "flat");
+    let length = |key: &str| {
+        get(&grid, key)
+            .dyn_into::<js_sys::Object>()
+            .map(|o| {
+                Reflect::get(&o, &"length".into())
+                    .unwrap()
+                    .as_f64()
+                    .unwrap()
+            })
+            .unwrap()
+    };
+    assert_eq!(length("positions"), (3 * 24 * 16) as f64);
+    let slots = length("slots");
+    let exported = get(&grid, "tilesExported").as_f64().unwrap();
+    assert!(
+        exported > 0.0 && slots > 0.0 && slots % 6.0 == 0.0,
+        "{exported} tiles, {slots} slot words"
+    );
+    assert_eq!(length("terms") % 20.0, 0.0);
+    assert_eq!(length("patches") % 12.0, 0.0);
+    // The records' (sample, term) pairs: what the GPU sums.
+    assert!(get(&grid, "pairsExported").as_f64().unwrap() >= slots / 6.0);
+    assert_error(surface.export_grid_tiles(24.0, 16.0, -1.0), &["limitBytes"]);
+    assert_error(surface.export_grid_tiles(2.0, 16.0, 1e8), &["nu"]);
+}
