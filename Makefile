@@ -20,7 +20,7 @@ SIMD := RUSTFLAGS="-C target-feature=+simd128"
 RELAXED := RUSTFLAGS="-C target-feature=+simd128,+relaxed-simd"
 
 .PHONY: test demo bench pkg tools browser js-deps lint native-test wasm-test js-test clean \
-  lint-native lint-wasm release-baseline release-simd release-relaxed \
+  lint-native lint-wasm lint-benches release-baseline release-simd release-relaxed \
   packaging-deps part-baseline part-simd part-relaxed
 
 # The builds side by side, each in a target directory of its own (cargo locks a directory
@@ -60,10 +60,14 @@ tests/js/node_modules/.installed: tests/js/package.json tests/js/package-lock.js
 
 lint: tools
 	cargo fmt --check
-	+$(MAKE) --no-print-directory lint-native lint-wasm
+	+$(MAKE) --no-print-directory lint-native lint-wasm lint-benches
 
+# The crate's lint, which `make test` runs; the benches package (criterion's build) only in
+# `make lint`.
 lint-native: tools
-	+cargo clippy --workspace --all-targets -- -D warnings
+	+cargo clippy --all-targets -- -D warnings
+lint-benches: tools
+	+cargo clippy -p raglines-benches --all-targets -- -D warnings
 
 # The relaxed build compiles every cfg the other two do (the lanes' simd128 paths included);
 # the scalar paths are the native build's.
@@ -134,9 +138,11 @@ js-test: pkg js-deps browser
 
 # Benchmarks, measured and never asserted: the scenarios in headless Chromium, then the same
 # natively with criterion; prints one table (also in target/bench/table.md, for BENCHMARKS.md).
+# benches/gpu.mjs prints the GpuSurface table (on this machine's SwiftShader).
 bench: pkg js-deps browser
 	cargo bench -p raglines-benches --bench profile -- json
 	node benches/browser.mjs
+	node benches/gpu.mjs
 	cargo bench -p raglines-benches --bench evaluate
 	node benches/report.mjs
 

@@ -26,10 +26,11 @@ if (process.argv.includes("--serve")) {
   server.close();
   if (error) throw new Error(`benches/gpu.html: ${error}`);
   writeFileSync(join(top, "target", "bench", "gpu.json"), JSON.stringify({ browser: version, ...results }, null, 1));
-  console.log(`| scenario | sigma | GpuSurface ms | wasm part ms | Surface, 1 core ms | GPU pairs | wasm pairs | GPU M pairs/s | wasm M pairs/s |`);
-  console.log(`|---|---|---|---|---|---|---|---|---|`);
+  const workers = results.results[0]?.workers;
+  console.log(`| scenario | sigma | GpuSurface ms | with ${workers} workers ms | wasm part ms | Surface, 1 core ms | GPU pairs | wasm pairs | GPU M pairs/s | wasm M pairs/s |`);
+  console.log(`|---|---|---|---|---|---|---|---|---|---|`);
   for (const r of results.results) {
-    console.log(`| ${r.scenario} | ${r.sigma.toPrecision(3)} | ${r.gpuMs.toFixed(1)} | ${r.exportMs.toFixed(1)} | ${r.wasmMs.toFixed(1)} | ${r.pairsGpu.toExponential(2)} | ${r.pairsCpu.toExponential(2)} | ${(r.gpuPairsPerSecond / 1e6).toFixed(0)} | ${(r.wasmPairsPerSecond / 1e6).toFixed(0)} |`);
+    console.log(`| ${r.scenario} | ${r.sigma.toPrecision(3)} | ${r.gpuMs.toFixed(1)} | ${r.pooledMs.toFixed(1)} | ${r.exportMs.toFixed(1)} | ${r.wasmMs.toFixed(1)} | ${r.pairsGpu.toExponential(2)} | ${r.pairsCpu.toExponential(2)} | ${(r.gpuPairsPerSecond / 1e6).toFixed(0)} | ${(r.wasmPairsPerSecond / 1e6).toFixed(0)} |`);
   }
   console.log(`adapter: ${results.adapter}`);
 }

@@ -1,15 +1,18 @@
-// Grids on the GPU where the browser has WebGPU: the parametric surface's grids go to a
-// GpuSurface (its float32 tiles summed by WebGPU compute, the rest in wasm on this thread),
-// everything else to the worker pool, which holds the same lines (height fields, distances,
-// and the grids whenever the GPU cannot serve). The readout says which, and why.
+// Grids on the GPU where the browser has a hardware WebGPU adapter: the parametric surface's
+// grids go to a GpuSurface (its float32 tiles summed by WebGPU compute, the rest in wasm in
+// the worker pool, a band of rows each), everything else to the pool, which holds the same
+// lines (height fields, distances, and the grids whenever the GPU cannot serve). The readout
+// says which, and why. A software adapter (SwiftShader) is slower than the workers: it is
+// used only when the page's address asks for it (`?gpu=software`).
 import { GpuSurface } from "/pkg/gpu.js";
 
 /** A WebGPU device for the viewer, or why there is none: `{ device, name }` or `{ reason }`. */
-export async function openGpu() {
+export async function openGpu({ software = false } = {}) {
   if (!GpuSurface.supported()) return { reason: "no WebGPU in this browser" };
   try {
     const adapter = await navigator.gpu.requestAdapter();
     if (!adapter) return { reason: "no WebGPU adapter" };
+    if (adapter.info?.isFallbackAdapter && !software) return { reason: "the WebGPU adapter is a software one" };
     const limits = adapter.limits;
     const device = await adapter.requestDevice({
       requiredLimits: { maxStorageBufferBindingSize: limits.maxStorageBufferBindingSize, maxBufferSize: limits.maxBufferSize },
@@ -37,17 +40,18 @@ export function withGpu(pool, gpu) {
       return `CPU workers · ${surface?.fallbackReason ?? reason ?? "height field"}`;
     },
     async setSurface(lines, options) {
-      const count = await pool.setSurface(lines, options);
       surface?.free();
       surface = null;
       if (gpu.device) {
         try {
-          surface = await GpuSurface.create(lines, options, { device: gpu.device });
+          // It sets the pool to its surface, and leaves the wasm part of each grid to it.
+          surface = await GpuSurface.create(lines, options, { device: gpu.device, workers: pool });
+          return surface.lineCount;
         } catch (error) {
-          reason = error.message; // the workers hold the lines: they serve instead
+          reason = error.message; // the workers serve instead
         }
       }
-      return count;
+      return pool.setSurface(lines, options);
     },
     async setHeightField(lines, options) {
       surface?.free();
@@ -55,8 +59,9 @@ export function withGpu(pool, gpu) {
       return pool.setHeightField(lines, options);
     },
     async setSmoothness(smoothness) {
-      await pool.setSmoothness(smoothness);
-      surface?.setSmoothness(smoothness);
+      // The GpuSurface passes it on to the pool; resolved once the pool holds it.
+      if (surface) await surface.setSmoothness(smoothness);
+      else await pool.setSmoothness(smoothness);
     },
     evaluateGrid(nu, nv, reuse) {
       return serving() ? surface.evaluateGrid(nu, nv, reuse) : pool.evaluateGrid(nu, nv, reuse);

@@ -68,7 +68,8 @@ async function start() {
     const module = raglines.wasmModule();
     const workers = Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2));
     // The parametric grids on the GPU where there is WebGPU; the workers hold the same lines.
-    services.pool = withGpu(await SurfaceWorkers.create({ workers, wasm: module }), await openGpu());
+    const software = new URLSearchParams(location.search).get("gpu") === "software";
+    services.pool = withGpu(await SurfaceWorkers.create({ workers, wasm: module }), await openGpu({ software }));
     services.meshes = await MeshInput.create(module);
   } catch (error) {
     messages.show(`Could not start the package: ${error.message}`);

@@ -352,15 +352,16 @@ impl Surface {
         Ok(())
     }
 
-    /// The whole `nu x nv` grid of [`Surface::evaluate_grid`] into `out`, except the tiles
-    /// the float32 kernel takes, which go to `export` as records (as far as each of its
-    /// arrays stays within `limit_bytes`) for another processor to sum: their vertices in
-    /// `out` are left as they were. What an evaluation did is returned; on error `out` and
-    /// `export` are left as they were. (Used by the wasm bindings and the tests.)
+    /// Rows `rows` of the `nu x nv` grid of [`Surface::evaluate_rows`] into `out`, except the
+    /// tiles the float32 kernel takes, which go to `export` as records (as far as each of its
+    /// arrays stays within `limit_bytes`) for another processor to sum, their vertices counted
+    /// from `rows.start` as in `out`, whose vertices of them are left as they were. What the
+    /// evaluation did is returned; on error `out` and `export` are left as they were. (Used by
+    /// the wasm bindings and the tests.)
     #[cfg_attr(not(any(test, target_arch = "wasm32")), allow(dead_code))]
-    pub(crate) fn export_grid(
+    pub(crate) fn export_rows(
         &self,
-        (nu, nv): (usize, usize),
+        (nu, nv, rows): (usize, usize, Range<usize>),
         out: &mut GridRows,
         export: &mut TileExport,
         limit_bytes: usize,
@@ -368,12 +369,13 @@ impl Surface {
         let topology = self.lines.topology();
         let nu = grid_layout::resolution("nu", nu as f64, topology.periodic_u())?;
         let nv = grid_layout::resolution("nv", nv as f64, topology.periodic_v())?;
-        out.resize(nu * nv)?;
+        grid_layout::check_rows(&rows, nv)?;
+        out.resize(nu * rows.len())?;
         export.begin(limit_bytes);
         let us = grid_layout::axis(nu, topology.periodic_u());
         let vs = grid_layout::axis(nv, topology.periodic_v());
         let writer = RowsWriter { out, nu };
-        let stats = self.for_each_grid_sample(us, vs, 0..nv, writer, Some(export));
+        let stats = self.for_each_grid_sample(us, vs, rows, writer, Some(export));
         out.pairs = stats.pairs + export.pairs;
         Ok(stats)
     }

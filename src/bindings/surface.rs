@@ -163,9 +163,10 @@ impl JsSurface {
 
 #[wasm_bindgen(js_class = Surface)]
 impl JsSurface {
-    /// For the package's `gpu.js`: the nu x nv grid of evaluateGrid, with the tiles the
-    /// float32 kernel takes written out as records for the GPU kernels (as far as each array
-    /// stays within `limitBytes`) and the rest evaluated here. Returns `{ kind, positions,
+    /// For the package's `gpu.js`: rows rowStart..rowEnd of the nu x nv grid of
+    /// evaluateGridRows, with the tiles the float32 kernel takes written out as records for
+    /// the GPU kernels (as far as each array stays within `limitBytes`; their vertices
+    /// counted from rowStart) and the rest evaluated here. Returns `{ kind, positions,
     /// normals, patches, slots, terms, tilesExported, tilesF32, tilesF64, pairs,
     /// pairsExported }`, the arrays views of wasm memory, valid until the next call into
     /// the module: the caller copies them at once (to GPU buffers). The vertices of exported
@@ -175,9 +176,12 @@ impl JsSurface {
         &self,
         nu: f64,
         nv: f64,
+        row_start: f64,
+        row_end: f64,
         limit_bytes: f64,
     ) -> Result<JsValue, JsError> {
         let (nu, nv) = self.resolutions(nu, nv)?;
+        let rows = row_range(row_start, row_end)?;
         if limit_bytes.is_nan() || limit_bytes < 0.0 {
             return Err(JsError::new(&format!(
                 "limitBytes: {limit_bytes}; expected a number of bytes, 0 or more"
@@ -187,7 +191,7 @@ impl JsSurface {
         let (mut out, mut export) = (self.output.take(), self.export.take());
         let done = self
             .inner
-            .export_grid((nu, nv), &mut out, &mut export, limit);
+            .export_rows((nu, nv, rows), &mut out, &mut export, limit);
         let object = done.map_err(js_error).map(|stats| {
             let object = Object::new();
             let set = |key: &str, value: JsValue| {

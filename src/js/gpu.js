@@ -15,14 +15,22 @@
 // evaluated in wasm, in float64 where the CPU kernel would. So a grid keeps SPEC.md's
 // accuracy whatever sigma, and matches Surface.evaluateGrid within it.
 //
+// With `{ workers }` the wasm part runs in SurfaceWorkers, each worker a band of rows, and
+// the GPU sums every band's tiles: the main thread only uploads and reads back.
+//
 // A lost device (or one destroyed) turns the object to the CPU: evaluateGrid goes on with
-// the wasm Surface it holds, `backend` says "cpu" and `fallbackReason` why.
+// the wasm Surface it holds (or the workers), `backend` says "cpu" and `fallbackReason` why.
 import init, { Surface, gridIndices } from "./raglines.js";
-import { number, reuse as reused } from "./guard.js";
+import { number, plain, readLines, reuse as reused } from "./guard.js";
 import { KERNELS, LAYOUT, WORKGROUP } from "./gpu_kernels.js";
+import { SurfaceWorkers } from "./workers.js";
 
 /** Storage buffers are made in multiples of this, grown by half again when they must grow. */
 const GRAIN = 1 << 16;
+/** Bands' records and parameters sit at multiples of this in the shared buffers (WebGPU's
+ * default minStorageBufferOffsetAlignment and minUniformBufferOffsetAlignment). */
+const ALIGN = 256;
+const aligned = (bytes) => Math.ceil(bytes / ALIGN) * ALIGN;
 
 const gpuOf = () => globalThis.navigator?.gpu;
 
@@ -35,7 +43,6 @@ export class GpuSurface {
   #ownsDevice;
   #pipelines;
   #layout;
-  #params;
   #buffers = {};
   #indices = null;
   #lost = null;
@@ -43,6 +50,13 @@ export class GpuSurface {
   #freed = false;
   #last = null;
   #adapterInfo;
+  /** The workers that do the wasm part, if any; whether this object made them. */
+  #pool = null;
+  #ownsPool = false;
+  /** The lines and options the pool was given, for a tolerance change (sent again). */
+  #held = null;
+  /** Settles when the pool holds this object's smoothness and tolerance. */
+  #synced = Promise.resolve();
 
   /** Whether this environment has WebGPU (`navigator.gpu`); an adapter may still be refused. */
   static supported() {
@@ -51,19 +65,31 @@ export class GpuSurface {
 
   /**
    * A surface over `lines` with `options` as for `new Surface`, evaluated on `device` (a
-   * GPUDevice; by default one of its own, on the default adapter). Rejects with an Error
-   * naming the cause when the lines or options are refused or there is no usable GPU.
+   * GPUDevice; by default one of its own, on the default adapter). `workers`: the wasm part
+   * in that many workers of its own, or in a SurfaceWorkers given (which this object then
+   * sets to its surface); by default on this thread. Rejects with an Error naming the cause
+   * when the lines or options are refused or there is no usable GPU.
    */
-  static async create(lines, options, { device } = {}) {
+  static async create(lines, options, { device, workers } = {}) {
     await init();
     const surface = new Surface(lines, options);
+    const gpu = new GpuSurface();
+    gpu.#surface = surface;
     try {
-      const gpu = new GpuSurface();
-      gpu.#surface = surface;
       await gpu.#open(device);
+      if (workers instanceof SurfaceWorkers) {
+        gpu.#pool = workers;
+      } else if (workers !== undefined && workers !== 0) {
+        gpu.#pool = await SurfaceWorkers.create({ workers });
+        gpu.#ownsPool = true;
+      }
+      if (gpu.#pool) {
+        gpu.#held = { lines: readLines(lines, "lines"), options: plain(options, "options") };
+        await gpu.#pool.setSurface(gpu.#held.lines, gpu.#held.options);
+      }
       return gpu;
     } catch (error) {
-      surface.free();
+      gpu.free();
       throw error;
     }
   }
@@ -119,7 +145,6 @@ export class GpuSurface {
       if (this.#ownsDevice) device.destroy();
       throw new Error(`GpuSurface.create: the GPU kernels did not compile: ${errors || reason(error)}`, { cause: error });
     }
-    this.#params = device.createBuffer({ size: 16, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
   }
 
   #check(label) {
@@ -152,16 +177,45 @@ export class GpuSurface {
     return this.#surface;
   }
 
+  /** The SurfaceWorkers doing the wasm part, or null where this thread does it. */
+  get workers() {
+    return this.#pool;
+  }
+
   get topology() { return this.surface.topology; }
   get lineCount() { return this.surface.lineCount; }
   get sigma() { return this.surface.sigma; }
-  set sigma(value) { this.surface.sigma = value; }
+  set sigma(value) { this.setSmoothness({ sigma: value }); }
   get stretch() { return this.surface.stretch; }
-  set stretch(value) { this.surface.stretch = value; }
+  set stretch(value) { this.setSmoothness({ stretch: value }); }
   get tolerance() { return this.surface.tolerance; }
-  set tolerance(value) { this.surface.tolerance = value; }
-  /** Sets sigma and stretch at once, as Surface.setSmoothness. */
-  setSmoothness(smoothness) { this.surface.setSmoothness(smoothness); }
+  set tolerance(value) {
+    this.surface.tolerance = value; // checked here first: a refused value changes nothing
+    if (this.#pool) {
+      const { sigma, stretch } = this.#surface;
+      this.#held.options = { ...this.#held.options, sigma, stretch, tolerance: value };
+      this.#follow(() => this.#pool.setSurface(this.#held.lines, this.#held.options));
+    }
+  }
+
+  /**
+   * Sets sigma and stretch at once, as Surface.setSmoothness (a refused pair throws and
+   * changes nothing); resolves once the workers, if any, hold it too (evaluations wait).
+   */
+  setSmoothness(smoothness) {
+    this.surface.setSmoothness(smoothness);
+    if (!this.#pool) return Promise.resolve();
+    const { sigma, stretch } = this.#surface;
+    this.#held.options = { ...this.#held.options, sigma, stretch };
+    return this.#follow(() => this.#pool.setSmoothness({ sigma, stretch }));
+  }
+
+  /** Runs `change` on the pool after the changes before it; evaluations wait for it. */
+  #follow(change) {
+    const done = this.#synced.then(change);
+    this.#synced = done.catch(() => {});
+    return done;
+  }
 
   /**
    * What the last evaluation did: `{ backend, tilesGpu, tilesCpuFloat32, tilesFloat64,
@@ -220,8 +274,14 @@ export class GpuSurface {
     return error?.name === "OperationError" || error?.name === "AbortError" || /lost|destroyed/i.test(reason(error));
   }
 
-  #cpu(nu, nv, arrays) {
-    const mesh = this.#surface.evaluateGrid(nu, nv, arrays);
+  async #cpu(nu, nv, arrays) {
+    let mesh;
+    if (this.#pool) {
+      await this.#synced;
+      mesh = await this.#pool.evaluateGrid(nu, nv, arrays);
+    } else {
+      mesh = this.#surface.evaluateGrid(nu, nv, arrays);
+    }
     this.#last = { backend: "cpu", tilesGpu: 0, tilesCpuFloat32: null, tilesFloat64: null, pairsGpu: 0, pairsCpu: mesh.pairs };
     return mesh;
   }
@@ -234,55 +294,69 @@ export class GpuSurface {
       if (keep) throw new Error(`GpuSurface.evaluateGridBuffers: ${nu} x ${nv} vertices need ${12 * nu * nv} bytes a buffer; this adapter binds at most ${limit}`);
       return this.#cpu(nu, nv, arrays);
     }
-    // The records are views of wasm memory: copied to the GPU before anything else runs.
-    const grid = this.#surface.exportGridTiles(nu, nv, limit);
-    const vertexBytes = grid.positions.byteLength;
-    const slotWords = LAYOUT[grid.kind].slot;
-    const slotCount = grid.slots.length / slotWords;
+    // The bands of rows and their records: from the workers, or (views of wasm memory,
+    // copied to the GPU before anything else runs here) from this thread.
+    await this.#synced;
+    const bands = this.#pool
+      ? await this.#pool.exportGridTiles(nu, nv, limit - ALIGN * this.#pool.size) // room to align
+      : [{ start: 0, end: nv, ...this.#surface.exportGridTiles(nu, nv, 0, nv, limit) }];
+    const vertexBytes = 12 * nu * nv;
+    // Where each band's records go in the shared buffers.
+    const at = { patches: 0, slots: 0, terms: 0 };
+    const places = bands.map((band) => {
+      const place = { ...at };
+      for (const key of Object.keys(at)) at[key] += aligned(band[key].byteLength);
+      return place;
+    });
     const b = this.#buffers;
     const out = GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST | GPUBufferUsage.COPY_SRC | GPUBufferUsage.VERTEX;
     const input = GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST;
     this.#fit("positions", vertexBytes, out);
     this.#fit("normals", vertexBytes, out);
-    this.#fit("patches", grid.patches.byteLength, input);
-    this.#fit("slots", grid.slots.byteLength, input);
-    this.#fit("terms", grid.terms.byteLength, input);
+    for (const key of Object.keys(at)) this.#fit(key, at[key], input);
+    this.#fit("params", ALIGN * bands.length, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
     const queue = device.queue;
-    queue.writeBuffer(b.positions, 0, grid.positions);
-    queue.writeBuffer(b.normals, 0, grid.normals);
-    if (slotCount > 0) {
-      queue.writeBuffer(b.patches, 0, grid.patches);
-      queue.writeBuffer(b.slots, 0, grid.slots);
-      queue.writeBuffer(b.terms, 0, grid.terms);
-    }
-    this.#last = {
-      backend: "gpu",
-      tilesGpu: grid.tilesExported,
-      tilesCpuFloat32: grid.tilesF32,
-      tilesFloat64: grid.tilesF64,
-      pairsGpu: grid.pairsExported,
-      pairsCpu: grid.pairs,
-    };
-    const pairs = grid.pairs + grid.pairsExported;
     const encoder = device.createCommandEncoder();
-    if (slotCount > 0) {
+    const last = { backend: "gpu", tilesGpu: 0, tilesCpuFloat32: 0, tilesFloat64: 0, pairsGpu: 0, pairsCpu: 0 };
+    const perDimension = device.limits.maxComputeWorkgroupsPerDimension;
+    bands.forEach((band, k) => {
+      const first = 3 * nu * band.start;
+      queue.writeBuffer(b.positions, 4 * first, band.positions);
+      queue.writeBuffer(b.normals, 4 * first, band.normals);
+      last.tilesGpu += band.tilesExported;
+      last.tilesCpuFloat32 += band.tilesF32;
+      last.tilesFloat64 += band.tilesF64;
+      last.pairsGpu += band.pairsExported;
+      last.pairsCpu += band.pairs;
+      const slotCount = band.slots.length / LAYOUT[band.kind].slot;
+      if (slotCount === 0) return;
+      const place = places[k];
+      for (const key of Object.keys(at)) queue.writeBuffer(b[key], place[key], band[key]);
       const groups = Math.ceil(slotCount / WORKGROUP);
-      const perDimension = device.limits.maxComputeWorkgroupsPerDimension;
       const groupsX = Math.min(groups, perDimension);
       const groupsY = Math.ceil(groups / groupsX);
       if (groupsY > perDimension) throw new Error(`GpuSurface: ${slotCount} samples exceed this adapter's dispatch limits`);
-      queue.writeBuffer(this.#params, 0, new Uint32Array([slotCount, groupsX, 0, 0]));
+      queue.writeBuffer(b.params, ALIGN * k, new Uint32Array([slotCount, groupsX, nu * band.start, 0]));
+      const range = (buffer, offset, size) => ({ buffer, offset, size });
+      const resources = [
+        range(b.params, ALIGN * k, 16),
+        range(b.patches, place.patches, band.patches.byteLength),
+        range(b.slots, place.slots, band.slots.byteLength),
+        range(b.terms, place.terms, band.terms.byteLength),
+        { buffer: b.positions }, { buffer: b.normals },
+      ];
       const bindGroup = device.createBindGroup({
         layout: this.#layout,
-        entries: [this.#params, b.patches, b.slots, b.terms, b.positions, b.normals]
-          .map((buffer, binding) => ({ binding, resource: { buffer } })),
+        entries: resources.map((resource, binding) => ({ binding, resource })),
       });
       const pass = encoder.beginComputePass();
-      pass.setPipeline(this.#pipelines[grid.kind]);
+      pass.setPipeline(this.#pipelines[band.kind]);
       pass.setBindGroup(0, bindGroup);
       pass.dispatchWorkgroups(groupsX, groupsY);
       pass.end();
-    }
+    });
+    this.#last = last;
+    const pairs = last.pairsGpu + last.pairsCpu;
     const indices = this.#gridIndices(nu, nv);
     if (keep) {
       queue.submit([encoder.finish()]);
@@ -337,13 +411,13 @@ export class GpuSurface {
     this.#freed = true;
     for (const buffer of Object.values(this.#buffers)) buffer.destroy();
     this.#buffers = {};
-    this.#params?.destroy();
-    this.#surface.free();
-    if (this.#ownsDevice) this.#device.destroy();
+    this.#surface?.free();
+    if (this.#ownsDevice) this.#device?.destroy();
+    if (this.#ownsPool) this.#pool?.terminate();
   }
 
   /** The number of GPU buffers this object holds (0 after free()). */
   get bufferCount() {
-    return this.#freed ? 0 : Object.keys(this.#buffers).length + 1;
+    return this.#freed ? 0 : Object.keys(this.#buffers).length;
   }
 }

@@ -19,8 +19,9 @@ struct Params {
   slots: u32,
   // Workgroups along x of the dispatch (the rest go along y: at most 65535 a dimension).
   groups_x: u32,
-  pad0: u32,
-  pad1: u32,
+  // Added to the slots' vertices: the first vertex of the band of rows they were made for.
+  vertex_offset: u32,
+  pad: u32,
 }
 
 @group(0) @binding(0) var<uniform> params: Params;
@@ -189,7 +190,7 @@ fn finish(vertex: u32, owner: u32, s: Sums) {
   let low = vec3f(bitcast<f32>(patches[pb + 7u]), bitcast<f32>(patches[pb + 8u]), bitcast<f32>(patches[pb + 9u]));
   // The reference in two parts, the small one first.
   let position = (p + low) + high;
-  let k = 3u * vertex;
+  let k = 3u * (vertex + params.vertex_offset);
   positions[k] = position.x;
   positions[k + 1u] = position.y;
   positions[k + 2u] = position.z;

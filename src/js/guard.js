@@ -205,7 +205,7 @@ export const ARGUMENTS = {
     evaluateGridRows: [...numbers("nu", "nv", "rowStart", "rowEnd"), reused],
     distanceToPoints: [coordinates("positions"), coordinates("uv")],
     setSmoothness: [smoothness],
-    exportGridTiles: numbers("nu", "nv", "limitBytes"),
+    exportGridTiles: numbers("nu", "nv", "rowStart", "rowEnd", "limitBytes"),
   },
   HeightField: {
     constructor: [lines, options()],

@@ -29,6 +29,16 @@ const handlers = {
       : model.evaluateGridRows(grid.nu, grid.nv, start, end, reuse);
     return { positions: part.positions, normals: part.normals, pairs: part.pairs };
   },
+  tiles({ grid, start, end, limit }) {
+    // For GpuSurface: this band's float32 tiles as records, the rest evaluated here. The
+    // arrays are views of wasm memory: copied (and the copies transferred) before anything
+    // else runs here.
+    if (!model.exportGridTiles) throw new Error("exportGridTiles: the workers hold a HeightField, not a Surface");
+    const t = model.exportGridTiles(grid.nu, grid.nv, start, end, limit);
+    const { kind, tilesExported, tilesF32, tilesF64, pairs, pairsExported } = t;
+    const [positions, normals, patches, slots, terms] = [t.positions, t.normals, t.patches, t.slots, t.terms].map((a) => a.slice());
+    return { kind, positions, normals, patches, slots, terms, tilesExported, tilesF32, tilesF64, pairs, pairsExported };
+  },
   distance({ positions, uv }) {
     if (!model.distanceToPoints) throw new Error("distanceToPoints: the workers hold a HeightField, not a Surface");
     return model.distanceToPoints(positions, uv);

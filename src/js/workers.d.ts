@@ -1,5 +1,23 @@
 import type { LineArrays, SurfaceOptions, HeightFieldOptions, Mesh, DistanceReport, Coordinates, WasmModule, WebUrl } from "./raglines.js";
 
+/** A band of rows of a grid as GpuSurface's kernels take it (records of 32-bit words). */
+export interface TileBand {
+  readonly start: number;
+  readonly end: number;
+  readonly kind: "flat" | "sphere";
+  /** The band's vertices; those of exported tiles are to be written by the GPU. */
+  readonly positions: Float32Array;
+  readonly normals: Float32Array;
+  readonly patches: Uint32Array;
+  readonly slots: Uint32Array;
+  readonly terms: Uint32Array;
+  readonly tilesExported: number;
+  readonly tilesF32: number;
+  readonly tilesF64: number;
+  readonly pairs: number;
+  readonly pairsExported: number;
+}
+
 /** Evaluates raglines grids across Web Workers, split by rows. */
 export class SurfaceWorkers {
   /** Starts `workers` module workers (default: one per core, at most 8) and loads the wasm in
@@ -25,6 +43,12 @@ export class SurfaceWorkers {
   evaluateGrid(nu: number, nv: number, reuse?: Pick<Mesh, "positions" | "normals"> | null): Promise<Mesh>;
   /** The height field's mesh, equal to HeightField.evaluateMesh(...); `reuse` as above. */
   evaluateMesh(xmin: number, xmax: number, ymin: number, ymax: number, nx: number, ny: number, reuse?: Pick<Mesh, "positions" | "normals"> | null): Promise<Mesh>;
+  /**
+   * For GpuSurface: each worker's band of rows of the surface's nu x nv grid, with its
+   * float32 tiles as records for the GPU kernels (within `limitBytes` an array; layouts in
+   * gpu_kernels.js) and its other tiles evaluated.
+   */
+  exportGridTiles(nu: number, nv: number, limitBytes: number): Promise<TileBand[]>;
   /** Surface.distanceToPoints(positions, uv) on the workers' surface (one worker computes it). */
   distanceToPoints(positions: Coordinates, uv: Coordinates): Promise<DistanceReport>;
   /** Stops the workers; pending promises reject. */

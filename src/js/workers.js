@@ -136,6 +136,21 @@ export class SurfaceWorkers {
   }
 
   /**
+   * For GpuSurface: each worker's band of rows of the nu x nv grid, with its float32 tiles
+   * as records for the GPU kernels (within `limitBytes` an array) and the rest evaluated;
+   * resolves to `[{ start, end, kind, positions, normals, patches, slots, terms, ... }]`.
+   */
+  async exportGridTiles(nu, nv, limitBytes) {
+    this.#holds("surface", "exportGridTiles");
+    numbers({ nu, nv, limitBytes });
+    const bands = this.#bands(nv);
+    const limit = Math.floor(limitBytes / bands.length / 4) * 4;
+    const parts = await Promise.all(bands.map(([k, start, end]) =>
+      this.#call(k, { type: "tiles", grid: { nu, nv }, start, end, limit })));
+    return parts.map((part, b) => ({ start: bands[b][1], end: bands[b][2], ...part }));
+  }
+
+  /**
    * How far the surface is from data points (a mesh's vertexPositions and vertexUv), as
    * `Surface.distanceToPoints` reports it; one worker computes it, on the surface it holds.
    */
@@ -173,14 +188,7 @@ export class SurfaceWorkers {
     numbers(kind === "surface" ? { nu: grid.nu, nv: grid.nv } : { nx: grid.nu, ny: grid.nv });
     const { nu, nv } = grid;
     reuse = reused(reuse, "reuse"); // its arrays, checked as the one-thread API checks them
-    const n = this.#workers.length;
-    // Contiguous bands of rows, one per worker, cut at whole culling tiles so the result is
-    // exactly that of one Surface. Every worker validates the grid, so a bad resolution
-    // rejects even when its band is empty.
-    const rows = Number.isInteger(nv) && nv > 0 ? nv : 0;
-    const tiles = Math.ceil(rows / this.#tileRows);
-    const cut = (k) => Math.min(rows, Math.floor((k * tiles) / n) * this.#tileRows);
-    const bands = this.#workers.map((_, k) => [k, cut(k), cut(k + 1)]);
+    const bands = this.#bands(nv);
     const key = `${nu}x${nv}:${this.#topology}`;
     const indices = this.#indices.get(key) ?? this.#call(0, { type: "indices", nu, nv, topology: this.#topology })
       .then((r) => r.indices);
@@ -205,6 +213,19 @@ export class SurfaceWorkers {
     });
     const pairs = parts.reduce((sum, part) => sum + part.pairs, 0);
     return { positions, normals, indices: triangles, nu, nv, pairs };
+  }
+
+  /**
+   * Contiguous bands of rows `[worker, start, end]`, one per worker, cut at whole culling
+   * tiles so the result is exactly that of one Surface. Every worker validates the grid, so
+   * a bad resolution rejects even when its band is empty.
+   */
+  #bands(nv) {
+    const n = this.#workers.length;
+    const rows = Number.isInteger(nv) && nv > 0 ? nv : 0;
+    const tiles = Math.ceil(rows / this.#tileRows);
+    const cut = (k) => Math.min(rows, Math.floor((k * tiles) / n) * this.#tileRows);
+    return this.#workers.map((_, k) => [k, cut(k), cut(k + 1)]);
   }
 
   #call(k, message, transfer = []) {

@@ -75,6 +75,35 @@ test("the paper's Table 1 lines on the GPU hold the contract", async () => {
   assertContract("table 1", rows);
 });
 
+test("with workers doing the wasm part by bands, the grids are those of one thread, bit for bit", async () => {
+  const result = await page.evaluate(async () => {
+    const out = [];
+    for (const topology of ["torus", "sphere"]) {
+      const lines = randomLines(11, 120, topology);
+      const one = await GpuSurface.create(lines, { topology, sigma: 0.02 });
+      const pooled = await GpuSurface.create(lines, { topology, sigma: 0.02 }, { workers: 2 });
+      for (const change of [{}, { sigma: 0.005 }, { stretch: 0.3 }, { tolerance: 1e-6 }]) {
+        if (change.tolerance) one.tolerance = pooled.tolerance = change.tolerance;
+        else {
+          one.setSmoothness(change);
+          await pooled.setSmoothness(change);
+        }
+        const a = await one.evaluateGrid(45, 43), b = await pooled.evaluateGrid(45, 43);
+        const same = a.positions.every((x, k) => Object.is(x, b.positions[k])) && a.normals.every((x, k) => Object.is(x, b.normals[k]));
+        out.push({ topology, change: JSON.stringify(change), same, gpu: pooled.lastEvaluation.tilesGpu, workers: pooled.workers?.size });
+      }
+      one.free();
+      pooled.free();
+    }
+    return out;
+  });
+  for (const r of result) {
+    assert.ok(r.same, `${r.topology} after ${r.change}: the bands differ from one thread`);
+    assert.equal(r.workers, 2);
+    assert.ok(r.gpu > 0, `${r.topology} after ${r.change}: no tile on the GPU`);
+  }
+});
+
 test("bad input gives Errors naming the argument, and the object keeps working", async () => {
   const result = await page.evaluate(async () => {
     const messages = [];
@@ -197,7 +226,8 @@ test("the viewer sums its parametric grids on the GPU and says so", async () => 
   viewerPage.on("pageerror", (e) => errors.push(String(e)));
   viewerPage.on("console", (m) => m.type() === "error" && errors.push(m.text()));
   try {
-    await viewerPage.goto(viewerUrl);
+    // SwiftShader is a software adapter, which the viewer uses only when asked.
+    await viewerPage.goto(`${viewerUrl}?gpu=software`);
     await viewerPage.waitForFunction(() => document.body.dataset.ready, null, { timeout: 60000 });
     await viewerPage.evaluate(() => window.raglinesViewer.idle());
     const device = await viewerPage.textContent("#r-device");
@@ -209,6 +239,11 @@ test("the viewer sums its parametric grids on the GPU and says so", async () => 
     await viewerPage.check('input[name="mode"][value="parametric"]');
     await viewerPage.evaluate(() => window.raglinesViewer.idle());
     assert.match(await viewerPage.textContent("#r-device"), /^GPU · /);
+    // Without ?gpu=software, the workers.
+    await viewerPage.goto(viewerUrl);
+    await viewerPage.waitForFunction(() => document.body.dataset.ready, null, { timeout: 60000 });
+    await viewerPage.evaluate(() => window.raglinesViewer.idle());
+    assert.equal(await viewerPage.textContent("#r-device"), "CPU workers · the WebGPU adapter is a software one");
     assert.deepEqual(errors, []);
   } finally {
     await viewerPage.close();

@@ -494,7 +494,9 @@ fn evaluations_refill_the_arrays_they_are_given_back() {
 fn exported_grid_tiles_are_records_of_the_documented_sizes() {
     let a = table4();
     let surface = JsSurface::new(lines_js(&a, plain), torus_options(0.05)).unwrap();
-    let grid = surface.export_grid_tiles(24.0, 16.0, 1e8).unwrap();
+    let grid = surface
+        .export_grid_tiles(24.0, 16.0, 0.0, 16.0, 1e8)
+        .unwrap();
     assert_eq!(get(&grid, "kind").as_string().unwrap(), "flat");
     let length = |key: &str| {
         get(&grid, key)
@@ -518,6 +520,12 @@ fn exported_grid_tiles_are_records_of_the_documented_sizes() {
     assert_eq!(length("patches") % 12.0, 0.0);
     // The records' (sample, term) pairs: what the GPU sums.
     assert!(get(&grid, "pairsExported").as_f64().unwrap() >= slots / 6.0);
-    assert_error(surface.export_grid_tiles(24.0, 16.0, -1.0), &["limitBytes"]);
-    assert_error(surface.export_grid_tiles(2.0, 16.0, 1e8), &["nu"]);
+    assert_error(
+        surface.export_grid_tiles(24.0, 16.0, 0.0, 16.0, -1.0),
+        &["limitBytes"],
+    );
+    assert_error(
+        surface.export_grid_tiles(2.0, 16.0, 0.0, 16.0, 1e8),
+        &["nu"],
+    );
 }

@@ -218,7 +218,7 @@ fn check_export(
     let cpu = surface.evaluate_grid(nu, nv).unwrap();
     let (mut out, mut export) = (GridRows::default(), TileExport::default());
     let stats = surface
-        .export_grid((nu, nv), &mut out, &mut export, 1 << 28)
+        .export_rows((nu, nv, 0..nv), &mut out, &mut export, 1 << 28)
         .unwrap();
     let exported = run_kernels(&export, topology == Topology::Sphere, &mut out);
     // Each vertex once: exported, or evaluated here exactly as evaluate_grid does.
@@ -314,6 +314,28 @@ tests! {
         check_sweep(Topology::Sphere);
     }
 
+    fn bands_of_rows_export_what_the_whole_grid_does() {
+        let mut rng = Rng::new(46);
+        for topology in [Topology::Torus, Topology::Sphere] {
+            let lines = random_lines(&mut rng, 50, topology, 0.2);
+            let surface = Surface::new(lines, Smoothness::new(0.03).unwrap()).unwrap();
+            let sphere = topology == Topology::Sphere;
+            let (nu, nv) = (27, 21);
+            let (mut whole, mut export) = (GridRows::default(), TileExport::default());
+            surface.export_rows((nu, nv, 0..nv), &mut whole, &mut export, 1 << 28).unwrap();
+            run_kernels(&export, sphere, &mut whole);
+            for rows in [0..8, 8..16, 16..21, 8..21] {
+                let mut band = GridRows::default();
+                surface.export_rows((nu, nv, rows.clone()), &mut band, &mut export, 1 << 28).unwrap();
+                assert!(!export.slots().is_empty(), "{topology:?} {rows:?}: nothing exported");
+                run_kernels(&export, sphere, &mut band);
+                let range = 3 * nu * rows.start..3 * nu * rows.end;
+                assert_eq!(band.positions, whole.positions[range.clone()], "{topology:?} {rows:?}");
+                assert_eq!(band.normals, whole.normals[range], "{topology:?} {rows:?}");
+            }
+        }
+    }
+
     fn an_export_with_no_room_leaves_every_tile_to_the_cpu() {
         let mut rng = Rng::new(45);
         for topology in [Topology::Plane, Topology::Sphere] {
@@ -323,7 +345,7 @@ tests! {
             let (mut out, mut export) = (GridRows::default(), TileExport::default());
             // Room for a few tiles' records, not all.
             for limit in [0, 4096] {
-                let stats = surface.export_grid((30, 17), &mut out, &mut export, limit).unwrap();
+                let stats = surface.export_rows((30, 17, 0..17), &mut out, &mut export, limit).unwrap();
                 assert!(export.slots().len() * 4 <= limit && export.terms().len() * 4 <= limit);
                 assert!(stats.tiles_f32 > stats.tiles_exported, "{topology:?}, limit {limit}");
                 assert_eq!(limit == 0, stats.tiles_exported == 0, "{topology:?}, limit {limit}");
