@@ -1,4 +1,5 @@
 import type { LineArrays, SurfaceOptions, Mesh, Surface } from "./raglines.js";
+import type { SurfaceWorkers } from "./workers.js";
 
 /** What the last evaluation of a GpuSurface did. */
 export interface GpuEvaluation {
@@ -43,10 +44,13 @@ export class GpuSurface {
   static supported(): boolean;
   /**
    * The surface over `lines`, options as for `new Surface`, on `gpu.device` (default: a
-   * device of its own on the default adapter). Calls init() if needed. Rejects with an Error
-   * naming the cause: refused lines or options, no WebGPU, no adapter, no device.
+   * device of its own on the default adapter). `gpu.workers`: the wasm part (culling, the
+   * terms, the float64 tiles) in that many workers of its own, a band of rows each, or in a
+   * SurfaceWorkers given, which it sets to this surface; default: on this thread. Calls
+   * init() if needed. Rejects with an Error naming the cause: refused lines or options, no
+   * WebGPU, no adapter, no device.
    */
-  static create(lines: LineArrays, options?: SurfaceOptions, gpu?: { device?: GpuDevice }): Promise<GpuSurface>;
+  static create(lines: LineArrays, options?: SurfaceOptions, gpu?: { device?: GpuDevice; workers?: number | SurfaceWorkers }): Promise<GpuSurface>;
   /** "gpu", or "cpu" once the device is lost or destroyed (evaluation then goes on in wasm). */
   readonly backend: "gpu" | "cpu";
   /** Why evaluation went to the CPU; null while the GPU serves. */
@@ -55,12 +59,15 @@ export class GpuSurface {
   readonly device: GpuDevice;
   /** The wasm Surface it evaluates with (freed with this object). */
   readonly surface: Surface;
+  /** The workers doing the wasm part; null where this thread does it. */
+  readonly workers: SurfaceWorkers | null;
   readonly topology: string;
   readonly lineCount: number;
   sigma: number;
   stretch: number;
   tolerance: number;
-  setSmoothness(smoothness: { sigma?: number; stretch?: number }): void;
+  /** As Surface.setSmoothness (a refused pair throws); resolves once the workers hold it. */
+  setSmoothness(smoothness: { sigma?: number; stretch?: number }): Promise<void>;
   /** What the last evaluation did; null before the first. */
   readonly lastEvaluation: GpuEvaluation | null;
   /** The Mesh of Surface.evaluateGrid(nu, nv); into `reuse`'s arrays where their lengths fit. */
