@@ -380,6 +380,16 @@ impl Surface {
         Ok(stats)
     }
 
+    /// The table of lines the terms of [`Surface::export_rows`] refer to, at this smoothness,
+    /// into `out` (layout in [`crate::eval::tile_export`]).
+    #[cfg_attr(not(any(test, target_arch = "wasm32")), allow(dead_code))]
+    pub(crate) fn export_line_table(&self, out: &mut Vec<u32>) {
+        match &self.prepared {
+            Evaluator::Flat(prepared) => prepared.line_table(out),
+            Evaluator::Sphere(prepared) => prepared.line_table(out),
+        }
+    }
+
     /// Evaluates the grid `us x vs[rows]` tile by tile, with this surface's tolerance and
     /// kernel and its reused buffers, giving `visit` sample `(i, j)` (`j` counted from
     /// `rows.start`); with `export`, the float32 tiles go there instead, as far as it has

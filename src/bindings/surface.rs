@@ -26,6 +26,8 @@ pub struct JsSurface {
     output: RefCell<GridRows>,
     /// The tiles the last `exportGridTiles` wrote out, kept for the next grid.
     export: RefCell<TileExport>,
+    /// The table of lines of the last `exportLineTable`.
+    line_table: RefCell<Vec<u32>>,
 }
 
 #[wasm_bindgen(js_class = Surface)]
@@ -70,6 +72,7 @@ impl JsSurface {
             indices: SharedIndices::default(),
             output: RefCell::default(),
             export: RefCell::default(),
+            line_table: RefCell::default(),
         })
     }
 
@@ -226,6 +229,22 @@ impl JsSurface {
         self.output.replace(out);
         self.export.replace(export);
         object
+    }
+}
+
+#[wasm_bindgen(js_class = Surface)]
+impl JsSurface {
+    /// For the package's `gpu.js`: the table of lines the terms of exportGridTiles refer to,
+    /// at the current smoothness (a Uint32Array view of wasm memory, valid until the next
+    /// call into the module).
+    #[wasm_bindgen(js_name = exportLineTable, skip_typescript)]
+    pub fn export_line_table(&self) -> Uint32Array {
+        let mut table = self.line_table.take();
+        self.inner.export_line_table(&mut table);
+        // SAFETY: a view of a buffer this object keeps; the caller copies it at once.
+        let view = unsafe { Uint32Array::view(&table) };
+        self.line_table.replace(table);
+        view
     }
 }
 

@@ -20,10 +20,15 @@
 //!   mesh, the inputs its offsets (formed in float64, then rounded, as the CPU lanes do):
 //!   flat `[du, dv, qu, qv]` ([`FLAT_SLOT_WORDS`]); sphere `[offset.xyz, east.xyz,
 //!   north.xyz, round, round_east, round_north]` ([`SPHERE_SLOT_WORDS`]).
-//! - a **term** is one line (or periodic image) on one patch, its float32 coefficients
-//!   inline: flat `[a0, gu, gv, value.xyz, quu, quv, qvv, dir.uv, slope.xyz, value_u.xyz,
-//!   value_v.xyz]` ([`FLAT_TERM_WORDS`]); sphere `[e0, grad.xyz, dir.xyz, bend, value.xyz,
-//!   slope.xyz, 0, 0]` ([`SPHERE_TERM_WORDS`]).
+//! - a **term** is one line (or periodic image) on one patch: the float32 coefficients that
+//!   depend on the tile, and the line's index (an integer) into the table of lines: flat
+//!   `[a0, gu, gv, value.xyz, line, 0]` ([`FLAT_TERM_WORDS`]); sphere `[e0, grad.xyz,
+//!   value.xyz, line]` ([`SPHERE_TERM_WORDS`]).
+//!
+//! The **table of lines** holds what is the same on every tile, once per line and smoothness
+//! (`line_table` of the flat and sphere engines): flat `[quu, quv, qvv, dir.uv, slope.xyz,
+//! value_u.xyz, value_v.xyz, 0, 0]` ([`FLAT_LINE_WORDS`]); sphere `[dir.xyz, bend, slope.xyz,
+//! 0]` ([`SPHERE_LINE_WORDS`]).
 
 use core::ops::Range;
 use glam::DVec3;
@@ -35,9 +40,13 @@ pub const FLAT_SLOT_WORDS: usize = 6;
 /// Words per slot record on the sphere.
 pub const SPHERE_SLOT_WORDS: usize = 14;
 /// Words per term record on the flat domains.
-pub const FLAT_TERM_WORDS: usize = 20;
+pub const FLAT_TERM_WORDS: usize = 8;
 /// Words per term record on the sphere.
-pub const SPHERE_TERM_WORDS: usize = 16;
+pub const SPHERE_TERM_WORDS: usize = 8;
+/// Words per line of the flat domains' table of lines.
+pub const FLAT_LINE_WORDS: usize = 16;
+/// Words per line of the sphere's table of lines.
+pub const SPHERE_LINE_WORDS: usize = 8;
 
 /// The records of one grid's exported tiles, reused from grid to grid.
 #[derive(Debug, Default)]

@@ -57,6 +57,8 @@ export class GpuSurface {
   #held = null;
   /** Settles when the pool holds this object's smoothness and tolerance. */
   #synced = Promise.resolve();
+  /** The smoothness whose table of lines the GPU holds ("" for none yet). */
+  #tableFor = "";
 
   /** Whether this environment has WebGPU (`navigator.gpu`); an adapter may still be refused. */
   static supported() {
@@ -132,6 +134,7 @@ export class GpuSurface {
     const entries = [{ binding: 0, visibility: GPUShaderStage.COMPUTE, buffer: { type: "uniform" } }];
     for (let b = 1; b <= 3; b++) entries.push({ binding: b, visibility: GPUShaderStage.COMPUTE, buffer: { type: "read-only-storage" } });
     for (let b = 4; b <= 5; b++) entries.push({ binding: b, visibility: GPUShaderStage.COMPUTE, buffer: { type: "storage" } });
+    entries.push({ binding: 6, visibility: GPUShaderStage.COMPUTE, buffer: { type: "read-only-storage" } });
     this.#layout = device.createBindGroupLayout({ entries });
     const layout = device.createPipelineLayout({ bindGroupLayouts: [this.#layout] });
     try {
@@ -294,9 +297,18 @@ export class GpuSurface {
       if (keep) throw new Error(`GpuSurface.evaluateGridBuffers: ${nu} x ${nv} vertices need ${12 * nu * nv} bytes a buffer; this adapter binds at most ${limit}`);
       return this.#cpu(nu, nv, arrays);
     }
+    await this.#synced;
+    // The table of lines at this smoothness, which the terms refer to: this thread's
+    // Surface has the smoothness the workers have. (A view of wasm memory, copied at once.)
+    const smoothness = `${this.#surface.sigma} ${this.#surface.stretch}`;
+    if (this.#tableFor !== smoothness) {
+      const table = this.#surface.exportLineTable();
+      this.#fit("lines", table.byteLength, GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST);
+      device.queue.writeBuffer(this.#buffers.lines, 0, table);
+      this.#tableFor = smoothness;
+    }
     // The bands of rows and their records: from the workers, or (views of wasm memory,
     // copied to the GPU before anything else runs here) from this thread.
-    await this.#synced;
     const bands = this.#pool
       ? await this.#pool.exportGridTiles(nu, nv, limit - ALIGN * this.#pool.size) // room to align
       : [{ start: 0, end: nv, ...this.#surface.exportGridTiles(nu, nv, 0, nv, limit) }];
@@ -343,7 +355,7 @@ export class GpuSurface {
         range(b.patches, place.patches, band.patches.byteLength),
         range(b.slots, place.slots, band.slots.byteLength),
         range(b.terms, place.terms, band.terms.byteLength),
-        { buffer: b.positions }, { buffer: b.normals },
+        { buffer: b.positions }, { buffer: b.normals }, { buffer: b.lines },
       ];
       const bindGroup = device.createBindGroup({
         layout: this.#layout,

@@ -7,8 +7,8 @@
 /** Words per record, as in src/eval/tile_export.rs. */
 export const LAYOUT = {
   owner: 12,
-  flat: { slot: 6, term: 20 },
-  sphere: { slot: 14, term: 16 },
+  flat: { slot: 6, term: 8, line: 16 },
+  sphere: { slot: 14, term: 8, line: 8 },
 };
 
 /** Threads per workgroup: one a sample. */
@@ -27,9 +27,12 @@ struct Params {
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> patches: array<u32>;
 @group(0) @binding(2) var<storage, read> slots: array<u32>;
-@group(0) @binding(3) var<storage, read> terms: array<vec4f>;
+// Terms hold an integer (the line), so they are read as words and the floats bitcast.
+@group(0) @binding(3) var<storage, read> terms: array<vec4u>;
 @group(0) @binding(4) var<storage, read_write> positions: array<f32>;
 @group(0) @binding(5) var<storage, read_write> normals: array<f32>;
+// The table of lines: what is the same on every tile, once per line and smoothness.
+@group(0) @binding(6) var<storage, read> lines: array<vec4f>;
 
 // Float32 sums of one sample: weights, weighted values, and what the analytic derivatives
 // need, exponents in units of ln 2 (tile_sums.rs, Partial).
@@ -104,28 +107,31 @@ fn slot_v3(i: u32) -> vec3f {
   return vec3f(slot_f(i), slot_f(i + 1u), slot_f(i + 2u));
 }
 
-// One flat term (tile_export.rs), read as five vec4s, at offset d from its centre (tile.rs,
+// One flat term (tile_export.rs) and its line, at offset d from its centre (tile.rs,
 // add_terms).
 fn flat_term(s: ptr<function, Sums>, t: u32, d: vec2f) {
   let b = t * ${LAYOUT.flat.term / 4}u;
-  let x0 = terms[b];      // a0, g, value0.x
-  let x1 = terms[b + 1u]; // value0.yz, quu, quv
-  let x2 = terms[b + 2u]; // qvv, dir, slope.x
-  let x3 = terms[b + 3u]; // slope.yz, value_u.xy
-  let x4 = terms[b + 4u]; // value_u.z, value_v
+  let x0 = bitcast<vec4f>(terms[b]); // a0, g, value0.x
+  let r1 = terms[b + 1u];            // value0.yz, line, 0
+  let x1 = bitcast<vec4f>(r1);
+  let l = r1.z * ${LAYOUT.flat.line / 4}u;
+  let y0 = lines[l];      // quu, quv, qvv, dir.u
+  let y1 = lines[l + 1u]; // dir.v, slope
+  let y2 = lines[l + 2u]; // value_u, value_v.x
+  let y3 = lines[l + 3u]; // value_v.yz, 0, 0
   let a0 = x0.x;
   let g = x0.yz;
   let value0 = vec3f(x0.w, x1.xy);
-  let slope = vec3f(x2.w, x3.xy);
-  let value_u = vec3f(x3.zw, x4.x);
-  let value_v = x4.yzw;
+  let slope = y1.yzw;
+  let value_u = y2.xyz;
+  let value_v = vec3f(y2.w, y3.xy);
   // The exponent's gradient at the sample, and the exponent from it:
   // a0 + g.d + d^T Q d / 2 = a0 + (d . (g + Q d) + d . g) / 2.
-  let eu = x1.z * d.x + (x1.w * d.y + g.x);
-  let ev = x1.w * d.x + (x2.x * d.y + g.y);
+  let eu = y0.x * d.x + (y0.y * d.y + g.x);
+  let ev = y0.y * d.x + (y0.z * d.y + g.y);
   let e = 0.5 * (d.x * (eu + g.x) + d.y * (ev + g.y)) + a0;
   let w = exp2(-e);
-  let along = x2.y * d.x + x2.z * d.y;
+  let along = y0.w * d.x + y1.x * d.y;
   add(s, w, vec2f(eu, ev), slope * along + value0, w, value_u, w, value_v);
 }
 
@@ -142,20 +148,21 @@ fn flat_terms(s: ptr<function, Levels>, start: u32, end: u32, d: vec2f) {
   }
 }
 
-// One sphere term, read as four vec4s, at a point with the slot's offset and tangents
+// One sphere term and its line, at a point with the slot's offset and tangents
 // (sphere/tile.rs, sum).
 fn sphere_term(s: ptr<function, Sums>, t: u32, x: vec3f, east: vec3f, north: vec3f, round: vec3f) {
   let b = t * ${LAYOUT.sphere.term / 4}u;
-  let x0 = terms[b];      // e0, grad
-  let x1 = terms[b + 1u]; // dir, bend
-  let x2 = terms[b + 2u]; // value0, slope.x
-  let x3 = terms[b + 3u]; // slope.yz, 0, 0
+  let x0 = bitcast<vec4f>(terms[b]); // e0, grad
+  let r1 = terms[b + 1u];            // value0, line
+  let l = r1.w * ${LAYOUT.sphere.line / 4}u;
+  let y0 = lines[l];      // dir, bend
+  let y1 = lines[l + 1u]; // slope, 0
   let grad = x0.yzw;
-  let dir = x1.xyz;
-  let value0 = x2.xyz;
-  let slope = vec3f(x2.w, x3.xy);
+  let value0 = bitcast<vec4f>(r1).xyz;
+  let dir = y0.xyz;
+  let slope = y1.xyz;
   let along = dot(dir, x);
-  let bent = x1.w * along;
+  let bent = y0.w * along;
   let e = bent * along + (dot(grad, x) + (x0.x + round.x));
   let w = exp2(-e);
   let dir_east = dot(dir, east);

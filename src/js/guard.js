@@ -206,6 +206,7 @@ export const ARGUMENTS = {
     distanceToPoints: [coordinates("positions"), coordinates("uv")],
     setSmoothness: [smoothness],
     exportGridTiles: numbers("nu", "nv", "rowStart", "rowEnd", "limitBytes"),
+    exportLineTable: [],
   },
   HeightField: {
     constructor: [lines, options()],

@@ -11,6 +11,7 @@
 use crate::eval::culling::CullLine;
 use crate::eval::gaussian::{for_each_image, least_image_exponent, nearest_offset, Exponent};
 use crate::eval::online_sums::{OnlineSums, Term};
+use crate::eval::tile_export::FLAT_LINE_WORDS;
 use crate::model::error::reserve;
 use crate::model::smoothness::inverse_square;
 use crate::model::{Error, LineSet, Sample, Smoothness, Topology};
@@ -107,6 +108,22 @@ impl Prepared {
 
     pub(crate) fn lines(&self) -> &[PreparedLine] {
         &self.lines
+    }
+
+    /// The GPU's table of lines ([`crate::eval::tile_export::TileExport`]): per line
+    /// `[quu, quv, qvv, dir.uv, slope.xyz, value_u.xyz, value_v.xyz, 0, 0]`, as the float32
+    /// kernel's [`LineTerm`]s hold them.
+    pub(crate) fn line_table(&self, out: &mut Vec<u32>) {
+        out.clear();
+        out.extend(self.line_terms.iter().flat_map(|l| {
+            let [s, vu, vv] = [l.slope, l.value_u, l.value_v];
+            let words: [u32; FLAT_LINE_WORDS] = [
+                l.quu, l.quv, l.qvv, l.dir[0], l.dir[1], s[0], s[1], s[2], vu[0], vu[1], vu[2],
+                vv[0], vv[1], vv[2], 0.0, 0.0,
+            ]
+            .map(f32::to_bits);
+            words
+        }));
     }
 
     /// The float32 kernel's per-line coefficients of line `i`.

@@ -66,6 +66,8 @@ struct Term {
     value: [f32; 3],
     /// The rest, the same on every tile.
     line: LineTerm,
+    /// The line's index, for the GPU's table of lines ([`TileExport`]).
+    index: u32,
 }
 
 impl Term {
@@ -88,18 +90,15 @@ impl Term {
             gv: (g.y * LOG2_E) as f32,
             value: value.as_vec3().to_array(),
             line: prepared.line_term(i),
+            index: i as u32,
         }
     }
 
     /// The term's record for [`TileExport`] (its layout is documented there).
     fn words(&self) -> [u32; FLAT_TERM_WORDS] {
-        let l = &self.line;
-        let [v, s, vu, vv] = [self.value, l.slope, l.value_u, l.value_v];
-        [
-            self.a0, self.gu, self.gv, v[0], v[1], v[2], l.quu, l.quv, l.qvv, l.dir[0], l.dir[1],
-            s[0], s[1], s[2], vu[0], vu[1], vu[2], vv[0], vv[1], vv[2],
-        ]
-        .map(f32::to_bits)
+        let v = self.value;
+        let [a, b, c, d, e, f] = [self.a0, self.gu, self.gv, v[0], v[1], v[2]].map(f32::to_bits);
+        [a, b, c, d, e, f, self.index, 0]
     }
 }
 

@@ -12,7 +12,9 @@
 
 use super::line::PreparedLine;
 use crate::eval::lanes::F32x4;
-use crate::eval::tile_export::{TileExport, SPHERE_SLOT_WORDS, SPHERE_TERM_WORDS};
+use crate::eval::tile_export::{
+    TileExport, SPHERE_LINE_WORDS, SPHERE_SLOT_WORDS, SPHERE_TERM_WORDS,
+};
 use crate::eval::tile_sums::{sum_in_chunks, too_coarse, Partial, MAX_WIDTH};
 use crate::model::Sample;
 use core::f64::consts::LOG2_E;
@@ -33,17 +35,16 @@ struct SphereTerm {
     value: [f32; 3],
     /// Value per unit of offset along the chord.
     slope: [f32; 3],
+    /// The line's index, for the GPU's table of lines ([`TileExport`]).
+    index: u32,
 }
 
 impl SphereTerm {
     /// The term's record for [`TileExport`] (its layout is documented there).
     fn words(&self) -> [u32; SPHERE_TERM_WORDS] {
-        let [g, d, v, s] = [self.grad, self.dir, self.value, self.slope];
-        [
-            self.e0, g[0], g[1], g[2], d[0], d[1], d[2], self.bend, v[0], v[1], v[2], s[0], s[1],
-            s[2], 0.0, 0.0,
-        ]
-        .map(f32::to_bits)
+        let [g, v] = [self.grad, self.value];
+        let [a, b, c, d, e, f, h] = [self.e0, g[0], g[1], g[2], v[0], v[1], v[2]].map(f32::to_bits);
+        [a, b, c, d, e, f, h, self.index]
     }
 }
 
@@ -94,7 +95,7 @@ impl TileTerms {
         self.start(best, center);
         for &i in kept {
             let line = &lines[i as usize];
-            if !self.push(line, range(line, center, radius), best_upper) {
+            if !self.push((line, i), range(line, center, radius), best_upper) {
                 return false;
             }
         }
@@ -137,7 +138,8 @@ impl TileTerms {
         let cutoff = best_upper + slack;
         for (k, &i) in candidates.iter().enumerate() {
             let range = self.ranges[k];
-            if range.0 - range.1 <= cutoff && !self.push(&lines[i as usize], range, best_upper) {
+            if range.0 - range.1 <= cutoff && !self.push((&lines[i as usize], i), range, best_upper)
+            {
                 return false;
             }
         }
@@ -157,7 +159,7 @@ impl TileTerms {
     /// `variation` over the ball, with gradient `grad`; false if float32 is too coarse for it.
     fn push(
         &mut self,
-        line: &PreparedLine,
+        (line, index): (&PreparedLine, u32),
         (exponent, variation, grad): (f64, f64, DVec3),
         best_upper: f64,
     ) -> bool {
@@ -173,6 +175,7 @@ impl TileTerms {
                 .as_vec3()
                 .to_array(),
             slope: line.slope.as_vec3().to_array(),
+            index,
         });
         true
     }
@@ -253,6 +256,19 @@ impl TileTerms {
             }
         }
     }
+}
+
+/// The GPU's table of lines ([`TileExport`]): per line `[dir.xyz, bend, slope.xyz, 0]`, as
+/// the terms of [`TileTerms::build`] hold them.
+pub(crate) fn line_table(lines: &[PreparedLine], out: &mut Vec<u32>) {
+    out.clear();
+    out.extend(lines.iter().flat_map(|line| {
+        let (d, s) = (line.dir.as_vec3(), line.slope.as_vec3());
+        let bend = ((line.along - line.across) * LOG2_E) as f32;
+        let words: [u32; SPHERE_LINE_WORDS] =
+            [d.x, d.y, d.z, bend, s.x, s.y, s.z, 0.0].map(f32::to_bits);
+        words
+    }));
 }
 
 /// Whether a ball of `radius` is wider than the float32 kernel takes (all lines share sigma).

@@ -86,6 +86,11 @@ impl Ball {
 }
 
 impl Prepared {
+    /// The GPU's table of lines for [`TileExport`]'s terms, into `out`.
+    pub(crate) fn line_table(&self, out: &mut Vec<u32>) {
+        super::tile::line_table(&self.lines, out);
+    }
+
     /// Evaluates the grid `us x vs` (longitudes and latitudes) tile by tile, each tile of
     /// [`SPHERE_TILE`]² samples summing only the lines whose weight can reach `tolerance` of
     /// the best line's there (0: every line), and calls `visit(i, j, sample)`. Tiles take the

@@ -78,16 +78,17 @@ fn v3(words: &[u32], i: usize) -> Vec3 {
     Vec3::new(f(words, i), f(words, i + 1), f(words, i + 2))
 }
 
-fn flat_term(s: &mut Sums, terms: &[u32], t: usize, d: Vec2) {
+fn flat_term(s: &mut Sums, (terms, lines): (&[u32], &[u32]), t: usize, d: Vec2) {
     let b = t * FLAT_TERM_WORDS;
     let (a0, g, value0) = (
         f(terms, b),
         Vec2::new(f(terms, b + 1), f(terms, b + 2)),
         v3(terms, b + 3),
     );
-    let (quu, quv, qvv) = (f(terms, b + 6), f(terms, b + 7), f(terms, b + 8));
-    let dir = Vec2::new(f(terms, b + 9), f(terms, b + 10));
-    let (slope, value_u, value_v) = (v3(terms, b + 11), v3(terms, b + 14), v3(terms, b + 17));
+    let l = terms[b + 6] as usize * FLAT_LINE_WORDS;
+    let (quu, quv, qvv) = (f(lines, l), f(lines, l + 1), f(lines, l + 2));
+    let dir = Vec2::new(f(lines, l + 3), f(lines, l + 4));
+    let (slope, value_u, value_v) = (v3(lines, l + 5), v3(lines, l + 8), v3(lines, l + 11));
     let eu = quu * d.x + (quv * d.y + g.x);
     let ev = quv * d.x + (qvv * d.y + g.y);
     let e = 0.5 * (d.x * (eu + g.x) + d.y * (ev + g.y)) + a0;
@@ -106,21 +107,15 @@ fn flat_term(s: &mut Sums, terms: &[u32], t: usize, d: Vec2) {
 
 fn sphere_term(
     s: &mut Sums,
-    terms: &[u32],
+    (terms, lines): (&[u32], &[u32]),
     t: usize,
     x: Vec3,
-    east: Vec3,
-    north: Vec3,
-    round: Vec3,
+    [east, north, round]: [Vec3; 3],
 ) {
     let b = t * SPHERE_TERM_WORDS;
-    let (e0, grad, dir, bend) = (
-        f(terms, b),
-        v3(terms, b + 1),
-        v3(terms, b + 4),
-        f(terms, b + 7),
-    );
-    let (value0, slope) = (v3(terms, b + 8), v3(terms, b + 11));
+    let (e0, grad, value0) = (f(terms, b), v3(terms, b + 1), v3(terms, b + 4));
+    let l = terms[b + 7] as usize * SPHERE_LINE_WORDS;
+    let (dir, bend, slope) = (v3(lines, l), f(lines, l + 3), v3(lines, l + 4));
     let along = dir.dot(x);
     let bent = bend * along;
     let e = bent * along + (grad.dot(x) + (e0 + round.x));
@@ -165,9 +160,11 @@ fn finish(patches: &[u32], patch: usize, s: Sums) -> (Vec3, Vec3) {
     (p + v3(patches, pb + 7) + v3(patches, pb + 4), normal)
 }
 
-/// Writes every exported slot into `out` as the GPU kernels would; returns the vertices.
-fn run_kernels(export: &TileExport, sphere: bool, out: &mut GridRows) -> Vec<usize> {
+/// Writes every exported slot into `out` as the GPU kernels would, with the table of lines
+/// `lines`; returns the vertices.
+fn run_kernels(export: &TileExport, lines: &[u32], sphere: bool, out: &mut GridRows) -> Vec<usize> {
     let (patches, slots, terms) = (export.patches(), export.slots(), export.terms());
+    let tables = (terms, lines);
     let stride = if sphere {
         SPHERE_SLOT_WORDS
     } else {
@@ -183,18 +180,18 @@ fn run_kernels(export: &TileExport, sphere: bool, out: &mut GridRows) -> Vec<usi
         if sphere {
             let [x, east, north, round] = [2, 5, 8, 11].map(|i| v3(slot, i));
             for t in range(0) {
-                sphere_term(&mut sums.l1, terms, t, x, east, north, round);
+                sphere_term(&mut sums.l1, tables, t, x, [east, north, round]);
                 sums.counted();
             }
         } else {
             let d = Vec2::new(f(slot, 2), f(slot, 3));
             let q = Vec2::new(f(slot, 4), f(slot, 5));
             for t in range(0) {
-                flat_term(&mut sums.l1, terms, t, d);
+                flat_term(&mut sums.l1, tables, t, d);
                 sums.counted();
             }
             for t in range(2) {
-                flat_term(&mut sums.l1, terms, t, q);
+                flat_term(&mut sums.l1, tables, t, q);
                 sums.counted();
             }
         }
@@ -220,7 +217,9 @@ fn check_export(
     let stats = surface
         .export_rows((nu, nv, 0..nv), &mut out, &mut export, 1 << 28)
         .unwrap();
-    let exported = run_kernels(&export, topology == Topology::Sphere, &mut out);
+    let mut table = Vec::new();
+    surface.export_line_table(&mut table);
+    let exported = run_kernels(&export, &table, topology == Topology::Sphere, &mut out);
     // Each vertex once: exported, or evaluated here exactly as evaluate_grid does.
     let mut seen = vec![false; nu * nv];
     for &k in &exported {
@@ -323,12 +322,14 @@ tests! {
             let (nu, nv) = (27, 21);
             let (mut whole, mut export) = (GridRows::default(), TileExport::default());
             surface.export_rows((nu, nv, 0..nv), &mut whole, &mut export, 1 << 28).unwrap();
-            run_kernels(&export, sphere, &mut whole);
+            let mut lines = Vec::new();
+            surface.export_line_table(&mut lines);
+            run_kernels(&export, &lines, sphere, &mut whole);
             for rows in [0..8, 8..16, 16..21, 8..21] {
                 let mut band = GridRows::default();
                 surface.export_rows((nu, nv, rows.clone()), &mut band, &mut export, 1 << 28).unwrap();
                 assert!(!export.slots().is_empty(), "{topology:?} {rows:?}: nothing exported");
-                run_kernels(&export, sphere, &mut band);
+                run_kernels(&export, &lines, sphere, &mut band);
                 let range = 3 * nu * rows.start..3 * nu * rows.end;
                 assert_eq!(band.positions, whole.positions[range.clone()], "{topology:?} {rows:?}");
                 assert_eq!(band.normals, whole.normals[range], "{topology:?} {rows:?}");
@@ -349,7 +350,9 @@ tests! {
                 assert!(export.slots().len() * 4 <= limit && export.terms().len() * 4 <= limit);
                 assert!(stats.tiles_f32 > stats.tiles_exported, "{topology:?}, limit {limit}");
                 assert_eq!(limit == 0, stats.tiles_exported == 0, "{topology:?}, limit {limit}");
-                let exported = run_kernels(&export, topology == Topology::Sphere, &mut out);
+                let mut lines = Vec::new();
+                surface.export_line_table(&mut lines);
+                let exported = run_kernels(&export, &lines, topology == Topology::Sphere, &mut out);
                 if limit == 0 {
                     assert!(exported.is_empty());
                     assert_eq!((&out.positions, &out.normals), (&cpu.positions, &cpu.normals));
