@@ -57,6 +57,7 @@ export class GpuSurface {
   #held = null;
   /** Settles when the pool holds this object's smoothness and tolerance. */
   #synced = Promise.resolve();
+  #poolFailure = null;
   /** The smoothness whose table of lines the GPU holds ("" for none yet). */
   #tableFor = "";
 
@@ -188,16 +189,17 @@ export class GpuSurface {
   get topology() { return this.surface.topology; }
   get lineCount() { return this.surface.lineCount; }
   get sigma() { return this.surface.sigma; }
-  set sigma(value) { this.setSmoothness({ sigma: value }); }
+  // A setter cannot return the workers' promise: a failure there goes to the next grid.
+  set sigma(value) { this.setSmoothness({ sigma: value }).catch(() => {}); }
   get stretch() { return this.surface.stretch; }
-  set stretch(value) { this.setSmoothness({ stretch: value }); }
+  set stretch(value) { this.setSmoothness({ stretch: value }).catch(() => {}); }
   get tolerance() { return this.surface.tolerance; }
   set tolerance(value) {
     this.surface.tolerance = value; // checked here first: a refused value changes nothing
     if (this.#pool) {
       const { sigma, stretch } = this.#surface;
       this.#held.options = { ...this.#held.options, sigma, stretch, tolerance: value };
-      this.#follow(() => this.#pool.setSurface(this.#held.lines, this.#held.options));
+      this.#follow(() => this.#pool.setSurface(this.#held.lines, this.#held.options)).catch(() => {});
     }
   }
 
@@ -213,11 +215,34 @@ export class GpuSurface {
     return this.#follow(() => this.#pool.setSmoothness({ sigma, stretch }));
   }
 
-  /** Runs `change` on the pool after the changes before it; evaluations wait for it. */
+  /**
+   * Runs `change` on the pool after the changes before it; evaluations wait for it, and the
+   * next one rejects with its error if it failed.
+   */
   #follow(change) {
     const done = this.#synced.then(change);
-    this.#synced = done.catch(() => {});
+    this.#synced = done.catch((error) => {
+      this.#poolFailure = error;
+    });
     return done;
+  }
+
+  /**
+   * Waits for the pool to hold this object's state. If a change failed there (a worker
+   * replaced meanwhile, say), the whole state is sent again, as the workers' bands must be
+   * at this thread's smoothness; if that fails too, the error is thrown.
+   */
+  async #poolReady() {
+    await this.#synced;
+    if (!this.#poolFailure) return;
+    const failure = this.#poolFailure;
+    this.#poolFailure = null;
+    try {
+      await this.#pool.setSurface(this.#held.lines, this.#held.options);
+    } catch (error) {
+      this.#poolFailure = failure;
+      throw new Error(`GpuSurface: the workers did not take a change: ${reason(failure)}`, { cause: error });
+    }
   }
 
   /**
@@ -280,7 +305,7 @@ export class GpuSurface {
   async #cpu(nu, nv, arrays) {
     let mesh;
     if (this.#pool) {
-      await this.#synced;
+      await this.#poolReady();
       mesh = await this.#pool.evaluateGrid(nu, nv, arrays);
     } else {
       mesh = this.#surface.evaluateGrid(nu, nv, arrays);
@@ -297,7 +322,7 @@ export class GpuSurface {
       if (keep) throw new Error(`GpuSurface.evaluateGridBuffers: ${nu} x ${nv} vertices need ${12 * nu * nv} bytes a buffer; this adapter binds at most ${limit}`);
       return this.#cpu(nu, nv, arrays);
     }
-    await this.#synced;
+    await this.#poolReady();
     // The table of lines at this smoothness, which the terms refer to: this thread's
     // Surface has the smoothness the workers have. (A view of wasm memory, copied at once.)
     const smoothness = `${this.#surface.sigma} ${this.#surface.stretch}`;
