@@ -512,14 +512,25 @@ fn exported_grid_tiles_are_records_of_the_documented_sizes() {
     assert_eq!(length("positions"), (3 * 24 * 16) as f64);
     let slots = length("slots");
     let exported = get(&grid, "tilesExported").as_f64().unwrap();
+    use crate::eval::tile_export::{
+        FLAT_LINE_WORDS, FLAT_SLOT_WORDS, FLAT_TERM_WORDS, PATCH_WORDS,
+    };
+    let words = |n: usize| n as f64;
     assert!(
-        exported > 0.0 && slots > 0.0 && slots % 6.0 == 0.0,
+        exported > 0.0 && slots > 0.0 && slots % words(FLAT_SLOT_WORDS) == 0.0,
         "{exported} tiles, {slots} slot words"
     );
-    assert_eq!(length("terms") % 20.0, 0.0);
-    assert_eq!(length("patches") % 12.0, 0.0);
+    assert_eq!(length("terms") % words(FLAT_TERM_WORDS), 0.0);
+    assert_eq!(length("patches") % words(PATCH_WORDS), 0.0);
     // The records' (sample, term) pairs: what the GPU sums.
-    assert!(get(&grid, "pairsExported").as_f64().unwrap() >= slots / 6.0);
+    let pairs = get(&grid, "pairsExported").as_f64().unwrap();
+    assert!(pairs >= slots / words(FLAT_SLOT_WORDS));
+    // The table of lines: one record a line.
+    let lines = a[0].len() / 3;
+    assert_eq!(
+        surface.export_line_table().length() as usize,
+        lines * FLAT_LINE_WORDS
+    );
     assert_error(
         surface.export_grid_tiles(24.0, 16.0, 0.0, 16.0, -1.0),
         &["limitBytes"],
