@@ -40,16 +40,19 @@ export function withGpu(pool, gpu) {
       return `CPU workers · ${surface?.fallbackReason ?? reason ?? "height field"}`;
     },
     async setSurface(lines, options) {
-      surface?.free();
-      surface = null;
       if (gpu.device) {
+        let next;
         try {
           // It sets the pool to its surface, and leaves the wasm part of each grid to it.
-          surface = await GpuSurface.create(lines, options, { device: gpu.device, workers: pool });
-          return surface.lineCount;
+          next = await GpuSurface.create(lines, options, { device: gpu.device, workers: pool });
         } catch (error) {
-          reason = error.message; // the workers serve instead
+          // Refused lines or options: the old surface stays (the caller restores it).
+          if (!/^GpuSurface\.create: /.test(error.message)) throw error;
+          reason = error.message; // no GPU for these lines: the workers serve instead
         }
+        surface?.free();
+        surface = next ?? null;
+        if (surface) return surface.lineCount;
       }
       return pool.setSurface(lines, options);
     },
@@ -64,7 +67,8 @@ export function withGpu(pool, gpu) {
       else await pool.setSmoothness(smoothness);
     },
     evaluateGrid(nu, nv, reuse) {
-      return serving() ? surface.evaluateGrid(nu, nv, reuse) : pool.evaluateGrid(nu, nv, reuse);
+      // A GpuSurface whose device was lost evaluates on the pool itself, keeping it in step.
+      return surface ? surface.evaluateGrid(nu, nv, reuse) : pool.evaluateGrid(nu, nv, reuse);
     },
     evaluateMesh(...args) { return pool.evaluateMesh(...args); },
     distanceToPoints(...args) { return pool.distanceToPoints(...args); },

@@ -381,13 +381,26 @@ impl Surface {
     }
 
     /// The table of lines the terms of [`Surface::export_rows`] refer to, at this smoothness,
-    /// into `out` (layout in [`crate::eval::tile_export`]).
+    /// into `out` (layout in [`crate::eval::tile_export`]); [`Error::OutOfMemory`], and `out`
+    /// empty, if its memory cannot be had.
     #[cfg_attr(not(any(test, target_arch = "wasm32")), allow(dead_code))]
-    pub(crate) fn export_line_table(&self, out: &mut Vec<u32>) {
+    pub(crate) fn export_line_table(&self, out: &mut Vec<u32>) -> Result<(), Error> {
+        use crate::eval::tile_export::{FLAT_LINE_WORDS, SPHERE_LINE_WORDS};
+        let words = match &self.prepared {
+            Evaluator::Flat(_) => FLAT_LINE_WORDS,
+            Evaluator::Sphere(_) => SPHERE_LINE_WORDS,
+        };
+        out.clear();
+        reserve(
+            out,
+            self.lines.len().saturating_mul(words),
+            "the GPU's table of lines",
+        )?;
         match &self.prepared {
             Evaluator::Flat(prepared) => prepared.line_table(out),
             Evaluator::Sphere(prepared) => prepared.line_table(out),
         }
+        Ok(())
     }
 
     /// Evaluates the grid `us x vs[rows]` tile by tile, with this surface's tolerance and

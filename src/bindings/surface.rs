@@ -238,11 +238,11 @@ impl JsSurface {
     /// at the current smoothness (a Uint32Array view of wasm memory, valid until the next
     /// call into the module).
     #[wasm_bindgen(js_name = exportLineTable, skip_typescript)]
-    pub fn export_line_table(&self) -> Uint32Array {
+    pub fn export_line_table(&self) -> Result<Uint32Array, JsError> {
         let mut table = self.line_table.take();
-        self.inner.export_line_table(&mut table);
+        let done = self.inner.export_line_table(&mut table).map_err(js_error);
         // SAFETY: a view of a buffer this object keeps; the caller copies it at once.
-        let view = unsafe { Uint32Array::view(&table) };
+        let view = done.map(|()| unsafe { Uint32Array::view(&table) });
         self.line_table.replace(table);
         view
     }

@@ -19,7 +19,7 @@ export interface GpuEvaluation {
 
 /** A grid left on the GPU: positions and normals as GPU buffers of 3 float32 per vertex. */
 export interface GpuMesh {
-  /** STORAGE | VERTEX | COPY_SRC; owned by the GpuSurface, refilled by its next evaluation. */
+  /** STORAGE | VERTEX | COPY_SRC; owned by the GpuSurface, valid until its next evaluation. */
   readonly positions: GpuBuffer;
   readonly normals: GpuBuffer;
   readonly indices: Uint32Array;

@@ -37,6 +37,9 @@ const gpuOf = () => globalThis.navigator?.gpu;
 /** Why an error happened, as text. */
 const reason = (error) => String(error?.message ?? error);
 
+/** Thrown inside an evaluation when this grid, not the device, cannot be done on the GPU. */
+class CpuInstead extends Error {}
+
 export class GpuSurface {
   #surface;
   #device;
@@ -266,7 +269,8 @@ export class GpuSurface {
   /**
    * The grid left on the GPU, for a WebGPU renderer: `{ positions, normals, indices, nu, nv,
    * pairs }`, positions and normals GPUBuffers (STORAGE | VERTEX | COPY_SRC) of 3 float32 per
-   * vertex, owned by this object and refilled by its next evaluation, indices a Uint32Array.
+   * vertex, owned by this object and valid until its next evaluation (which refills or replaces
+   * them), indices a Uint32Array.
    * After the device is lost it rejects: there is no GPU to leave the grid on.
    */
   evaluateGridBuffers(nu, nv) {
@@ -286,6 +290,12 @@ export class GpuSurface {
       try {
         return await this.#gpu(nu, nv, arrays, keep);
       } catch (error) {
+        this.#check(label); // freed meanwhile
+        if (error instanceof CpuInstead) {
+          // This grid is past what the adapter takes: the CPU evaluates it, the GPU stays.
+          if (keep) throw new Error(`GpuSurface.${label}: ${error.message}`, { cause: error });
+          return this.#cpu(nu, nv, arrays, error.message);
+        }
         // A device lost meanwhile: this grid from the CPU too, the next ones as well.
         if (this.#lost === null && !this.#deviceGone(error)) throw error;
         this.#lost ??= `the GPU device stopped: ${reason(error)}`;
@@ -302,7 +312,7 @@ export class GpuSurface {
     return error?.name === "OperationError" || error?.name === "AbortError" || /lost|destroyed/i.test(reason(error));
   }
 
-  async #cpu(nu, nv, arrays) {
+  async #cpu(nu, nv, arrays, why = this.#lost) {
     let mesh;
     if (this.#pool) {
       await this.#poolReady();
@@ -310,103 +320,120 @@ export class GpuSurface {
     } else {
       mesh = this.#surface.evaluateGrid(nu, nv, arrays);
     }
-    this.#last = { backend: "cpu", tilesGpu: 0, tilesCpuFloat32: null, tilesFloat64: null, pairsGpu: 0, pairsCpu: mesh.pairs };
+    this.#last = { backend: "cpu", reason: why, tilesGpu: 0, tilesCpuFloat32: null, tilesFloat64: null, pairsGpu: 0, pairsCpu: mesh.pairs };
     return mesh;
   }
 
   async #gpu(nu, nv, arrays, keep) {
     const device = this.#device;
     const limit = Math.min(device.limits.maxStorageBufferBindingSize, device.limits.maxBufferSize);
-    if (12 * nu * nv > limit) {
-      // The grid's positions alone pass what one storage buffer of this adapter may hold.
-      if (keep) throw new Error(`GpuSurface.evaluateGridBuffers: ${nu} x ${nv} vertices need ${12 * nu * nv} bytes a buffer; this adapter binds at most ${limit}`);
-      return this.#cpu(nu, nv, arrays);
+    const vertexBytes = 12 * nu * nv;
+    // Mapped ranges start at multiples of 8.
+    const normalsAt = Math.ceil(vertexBytes / 8) * 8;
+    if (vertexBytes > limit || (!keep && normalsAt + vertexBytes > device.limits.maxBufferSize)) {
+      throw new CpuInstead(`${nu} x ${nv} vertices need ${vertexBytes} bytes a buffer (twice that to read back); this adapter takes ${limit} (${device.limits.maxBufferSize} to read back)`);
     }
     await this.#poolReady();
+    this.#check("evaluateGrid");
     // The table of lines at this smoothness, which the terms refer to: this thread's
     // Surface has the smoothness the workers have. (A view of wasm memory, copied at once.)
     const smoothness = `${this.#surface.sigma} ${this.#surface.stretch}`;
     if (this.#tableFor !== smoothness) {
       const table = this.#surface.exportLineTable();
+      if (table.byteLength > limit) throw new CpuInstead(`the table of lines needs ${table.byteLength} bytes; this adapter binds at most ${limit}`);
       this.#fit("lines", table.byteLength, GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST);
       device.queue.writeBuffer(this.#buffers.lines, 0, table);
       this.#tableFor = smoothness;
     }
     // The bands of rows and their records: from the workers, or (views of wasm memory,
     // copied to the GPU before anything else runs here) from this thread.
-    const bands = this.#pool
-      ? await this.#pool.exportGridTiles(nu, nv, limit - ALIGN * this.#pool.size) // room to align
-      : [{ start: 0, end: nv, ...this.#surface.exportGridTiles(nu, nv, 0, nv, limit) }];
-    const vertexBytes = 12 * nu * nv;
-    // Where each band's records go in the shared buffers.
-    const at = { patches: 0, slots: 0, terms: 0 };
-    const places = bands.map((band) => {
-      const place = { ...at };
-      for (const key of Object.keys(at)) at[key] += aligned(band[key].byteLength);
-      return place;
-    });
-    const b = this.#buffers;
-    const out = GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST | GPUBufferUsage.COPY_SRC | GPUBufferUsage.VERTEX;
-    const input = GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST;
-    this.#fit("positions", vertexBytes, out);
-    this.#fit("normals", vertexBytes, out);
-    for (const key of Object.keys(at)) this.#fit(key, at[key], input);
-    this.#fit("params", ALIGN * bands.length, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
-    const queue = device.queue;
-    const encoder = device.createCommandEncoder();
-    const last = { backend: "gpu", tilesGpu: 0, tilesCpuFloat32: 0, tilesFloat64: 0, pairsGpu: 0, pairsCpu: 0 };
-    const perDimension = device.limits.maxComputeWorkgroupsPerDimension;
-    bands.forEach((band, k) => {
-      const first = 3 * nu * band.start;
-      queue.writeBuffer(b.positions, 4 * first, band.positions);
-      queue.writeBuffer(b.normals, 4 * first, band.normals);
-      last.tilesGpu += band.tilesExported;
-      last.tilesCpuFloat32 += band.tilesF32;
-      last.tilesFloat64 += band.tilesF64;
-      last.pairsGpu += band.pairsExported;
-      last.pairsCpu += band.pairs;
-      const slotCount = band.slots.length / LAYOUT[band.kind].slot;
-      if (slotCount === 0) return;
-      const place = places[k];
-      for (const key of Object.keys(at)) queue.writeBuffer(b[key], place[key], band[key]);
-      const groups = Math.ceil(slotCount / WORKGROUP);
-      const groupsX = Math.min(groups, perDimension);
-      const groupsY = Math.ceil(groups / groupsX);
-      if (groupsY > perDimension) throw new Error(`GpuSurface: ${slotCount} samples exceed this adapter's dispatch limits`);
-      queue.writeBuffer(b.params, ALIGN * k, new Uint32Array([slotCount, groupsX, nu * band.start, 0]));
-      const range = (buffer, offset, size) => ({ buffer, offset, size });
-      const resources = [
-        range(b.params, ALIGN * k, 16),
-        range(b.patches, place.patches, band.patches.byteLength),
-        range(b.slots, place.slots, band.slots.byteLength),
-        range(b.terms, place.terms, band.terms.byteLength),
-        { buffer: b.positions }, { buffer: b.normals }, { buffer: b.lines },
-      ];
-      const bindGroup = device.createBindGroup({
-        layout: this.#layout,
-        entries: resources.map((resource, binding) => ({ binding, resource })),
+    // Validation and memory errors of this grid's GPU work (a binding past a limit, say)
+    // are caught here, not left to give a grid of zeros.
+    device.pushErrorScope("out-of-memory");
+    device.pushErrorScope("validation");
+    const scopes = () => Promise.all([device.popErrorScope(), device.popErrorScope()]);
+    try {
+      const bands = this.#pool
+        ? await this.#pool.exportGridTiles(nu, nv, limit - ALIGN * this.#pool.size) // room to align
+        : [{ start: 0, end: nv, ...this.#surface.exportGridTiles(nu, nv, 0, nv, limit - ALIGN) }];
+      this.#check("evaluateGrid");
+      // Where each band's records go in the shared buffers.
+      const at = { patches: 0, slots: 0, terms: 0 };
+      const places = bands.map((band) => {
+        const place = { ...at };
+        for (const key of Object.keys(at)) at[key] += aligned(band[key].byteLength);
+        return place;
       });
-      const pass = encoder.beginComputePass();
-      pass.setPipeline(this.#pipelines[band.kind]);
-      pass.setBindGroup(0, bindGroup);
-      pass.dispatchWorkgroups(groupsX, groupsY);
-      pass.end();
-    });
-    this.#last = last;
-    const pairs = last.pairsGpu + last.pairsCpu;
-    const indices = this.#gridIndices(nu, nv);
-    if (keep) {
+      const b = this.#buffers;
+      const out = GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST | GPUBufferUsage.COPY_SRC | GPUBufferUsage.VERTEX;
+      const input = GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST;
+      this.#fit("positions", vertexBytes, out);
+      this.#fit("normals", vertexBytes, out);
+      for (const key of Object.keys(at)) this.#fit(key, at[key], input);
+      this.#fit("params", ALIGN * bands.length, GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST);
+      const queue = device.queue;
+      const encoder = device.createCommandEncoder();
+      const last = { backend: "gpu", tilesGpu: 0, tilesCpuFloat32: 0, tilesFloat64: 0, pairsGpu: 0, pairsCpu: 0 };
+      const perDimension = device.limits.maxComputeWorkgroupsPerDimension;
+      bands.forEach((band, k) => {
+        const first = 3 * nu * band.start;
+        queue.writeBuffer(b.positions, 4 * first, band.positions);
+        queue.writeBuffer(b.normals, 4 * first, band.normals);
+        last.tilesGpu += band.tilesExported;
+        last.tilesCpuFloat32 += band.tilesF32;
+        last.tilesFloat64 += band.tilesF64;
+        last.pairsGpu += band.pairsExported;
+        last.pairsCpu += band.pairs;
+        const slotCount = band.slots.length / LAYOUT[band.kind].slot;
+        if (slotCount === 0) return;
+        const place = places[k];
+        for (const key of Object.keys(at)) queue.writeBuffer(b[key], place[key], band[key]);
+        const groups = Math.ceil(slotCount / WORKGROUP);
+        const groupsX = Math.min(groups, perDimension);
+        const groupsY = Math.ceil(groups / groupsX);
+        if (groupsY > perDimension) throw new Error(`GpuSurface: ${slotCount} samples exceed this adapter's dispatch limits`);
+        queue.writeBuffer(b.params, ALIGN * k, new Uint32Array([slotCount, groupsX, nu * band.start, 0]));
+        const range = (buffer, offset, size) => ({ buffer, offset, size });
+        const resources = [
+          range(b.params, ALIGN * k, 16),
+          range(b.patches, place.patches, band.patches.byteLength),
+          range(b.slots, place.slots, band.slots.byteLength),
+          range(b.terms, place.terms, band.terms.byteLength),
+          { buffer: b.positions }, { buffer: b.normals }, { buffer: b.lines },
+        ];
+        const bindGroup = device.createBindGroup({
+          layout: this.#layout,
+          entries: resources.map((resource, binding) => ({ binding, resource })),
+        });
+        const pass = encoder.beginComputePass();
+        pass.setPipeline(this.#pipelines[band.kind]);
+        pass.setBindGroup(0, bindGroup);
+        pass.dispatchWorkgroups(groupsX, groupsY);
+        pass.end();
+      });
+      this.#last = last;
+      if (!keep) {
+        this.#fit("readback", normalsAt + vertexBytes, GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST);
+        encoder.copyBufferToBuffer(b.positions, 0, b.readback, 0, vertexBytes);
+        encoder.copyBufferToBuffer(b.normals, 0, b.readback, normalsAt, vertexBytes);
+      }
       queue.submit([encoder.finish()]);
-      await queue.onSubmittedWorkDone();
+    } catch (error) {
+      await scopes();
+      throw error;
+    }
+    const pairs = this.#last.pairsGpu + this.#last.pairsCpu;
+    const indices = this.#gridIndices(nu, nv);
+    const b = this.#buffers;
+    const failed = (await scopes()).find((e) => e !== null);
+    if (failed) throw new CpuInstead(`the GPU refused this grid's work: ${failed.message}`);
+    if (keep) {
+      await device.queue.onSubmittedWorkDone();
+      this.#check("evaluateGridBuffers");
       return { positions: b.positions, normals: b.normals, indices, nu, nv, pairs };
     }
-    // Mapped ranges start at multiples of 8.
-    const normalsAt = Math.ceil(vertexBytes / 8) * 8;
-    this.#fit("readback", normalsAt + vertexBytes, GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST);
-    encoder.copyBufferToBuffer(b.positions, 0, b.readback, 0, vertexBytes);
-    encoder.copyBufferToBuffer(b.normals, 0, b.readback, normalsAt, vertexBytes);
-    queue.submit([encoder.finish()]);
     await b.readback.mapAsync(GPUMapMode.READ, 0, normalsAt + vertexBytes);
+    this.#check("evaluateGrid");
     const length = vertexBytes / 4;
     const fill = (array, offset) => {
       const from = new Float32Array(b.readback.getMappedRange(offset, vertexBytes));

@@ -528,7 +528,7 @@ fn exported_grid_tiles_are_records_of_the_documented_sizes() {
     // The table of lines: one record a line.
     let lines = a[0].len() / 3;
     assert_eq!(
-        surface.export_line_table().length() as usize,
+        surface.export_line_table().unwrap().length() as usize,
         lines * FLAT_LINE_WORDS
     );
     assert_error(

@@ -218,7 +218,7 @@ fn check_export(
         .export_rows((nu, nv, 0..nv), &mut out, &mut export, 1 << 28)
         .unwrap();
     let mut table = Vec::new();
-    surface.export_line_table(&mut table);
+    surface.export_line_table(&mut table).unwrap();
     let exported = run_kernels(&export, &table, topology == Topology::Sphere, &mut out);
     // Each vertex once: exported, or evaluated here exactly as evaluate_grid does.
     let mut seen = vec![false; nu * nv];
@@ -323,7 +323,7 @@ tests! {
             let (mut whole, mut export) = (GridRows::default(), TileExport::default());
             surface.export_rows((nu, nv, 0..nv), &mut whole, &mut export, 1 << 28).unwrap();
             let mut lines = Vec::new();
-            surface.export_line_table(&mut lines);
+            surface.export_line_table(&mut lines).unwrap();
             run_kernels(&export, &lines, sphere, &mut whole);
             for rows in [0..8, 8..16, 16..21, 8..21] {
                 let mut band = GridRows::default();
@@ -351,7 +351,7 @@ tests! {
                 assert!(stats.tiles_f32 > stats.tiles_exported, "{topology:?}, limit {limit}");
                 assert_eq!(limit == 0, stats.tiles_exported == 0, "{topology:?}, limit {limit}");
                 let mut lines = Vec::new();
-                surface.export_line_table(&mut lines);
+                surface.export_line_table(&mut lines).unwrap();
                 let exported = run_kernels(&export, &lines, topology == Topology::Sphere, &mut out);
                 if limit == 0 {
                     assert!(exported.is_empty());
