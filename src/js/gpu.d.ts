@@ -3,8 +3,11 @@ import type { SurfaceWorkers } from "./workers.js";
 
 /** What the last evaluation of a GpuSurface did. */
 export interface GpuEvaluation {
-  /** Where the grid was summed: "gpu", or "cpu" once the device is lost. */
+  /** Where the grid was summed: "gpu", or "cpu" (the device lost, or this grid past the
+   * adapter's limits). */
   readonly backend: "gpu" | "cpu";
+  /** On the CPU path, why. */
+  readonly reason?: string | null;
   /** Tiles whose samples the GPU summed. */
   readonly tilesGpu: number;
   /** Tiles wasm summed in float32 because the GPU buffers were full (null on the CPU path). */

@@ -251,7 +251,8 @@ export class GpuSurface {
   /**
    * What the last evaluation did: `{ backend, tilesGpu, tilesCpuFloat32, tilesFloat64,
    * pairsGpu, pairsCpu }` (tiles the GPU summed, tiles wasm summed in float32 because the
-   * buffers were full, tiles wasm summed in float64, and the (sample, line) pairs of each).
+   * buffers were full, tiles wasm summed in float64, and the (sample, line) pairs of each),
+   * with `reason` where the grid went to the CPU.
    */
   get lastEvaluation() {
     return this.#last;
