@@ -467,7 +467,9 @@ export class GpuSurface {
     const limit = name === "readback" ? this.#device.limits.maxBufferSize
       : Math.min(this.#device.limits.maxStorageBufferBindingSize, this.#device.limits.maxBufferSize);
     have?.destroy();
-    this.#buffers[name] = this.#device.createBuffer({ size: Math.min(size, Math.max(limit, bytes)), usage });
+    // Growth stops at the limit, never below what is asked (past the limit, the error scope
+    // of the grid catches it).
+    this.#buffers[name] = this.#device.createBuffer({ size: Math.max(bytes, Math.min(size, limit)), usage });
   }
 
   /** Releases the GPU buffers, the wasm Surface and (if it made it) the device. Idempotent. */

@@ -6,7 +6,7 @@
 
 /** Words per record, as in src/eval/tile_export.rs. */
 export const LAYOUT = {
-  owner: 12,
+  patch: 12,
   flat: { slot: 6, term: 8, line: 16 },
   sphere: { slot: 14, term: 8, line: 8 },
 };
@@ -175,7 +175,7 @@ fn sphere_term(s: ptr<function, Sums>, t: u32, x: vec3f, east: vec3f, north: vec
 
 // Positions and unit normals from the sums, as the CPU's float32 lanes form them
 // (tile_sums.rs, Partial::finish; normal_writer.rs, positions_normals).
-fn finish(vertex: u32, owner: u32, s: Sums) {
+fn finish(vertex: u32, patch_index: u32, s: Sums) {
   let inverse = 1.0 / s.w;
   let p = s.v * inverse;
   let scale = inverse * 0.6931471805599453;
@@ -192,7 +192,7 @@ fn finish(vertex: u32, owner: u32, s: Sums) {
   if (threshold < length) {
     normal = n / length;
   }
-  let pb = owner * ${LAYOUT.owner}u;
+  let pb = patch_index * ${LAYOUT.patch}u;
   let high = vec3f(bitcast<f32>(patches[pb + 4u]), bitcast<f32>(patches[pb + 5u]), bitcast<f32>(patches[pb + 6u]));
   let low = vec3f(bitcast<f32>(patches[pb + 7u]), bitcast<f32>(patches[pb + 8u]), bitcast<f32>(patches[pb + 9u]));
   // The reference in two parts, the small one first.
@@ -218,14 +218,15 @@ fn flat(@builtin(workgroup_id) group: vec3u, @builtin(local_invocation_index) lo
   }
   let sb = slot * ${LAYOUT.flat.slot}u;
   let vertex = slots[sb];
-  let owner = slots[sb + 1u];
+  // (patch is a reserved word in WGSL.)
+  let patch_index = slots[sb + 1u];
   let d = vec2f(slot_f(sb + 2u), slot_f(sb + 3u));
   let q = vec2f(slot_f(sb + 4u), slot_f(sb + 5u));
-  let pb = owner * ${LAYOUT.owner}u;
+  let pb = patch_index * ${LAYOUT.patch}u;
   var sums = levels();
   flat_terms(&sums, patches[pb], patches[pb] + patches[pb + 1u], d);
   flat_terms(&sums, patches[pb + 2u], patches[pb + 2u] + patches[pb + 3u], q);
-  finish(vertex, owner, total(sums));
+  finish(vertex, patch_index, total(sums));
 }
 
 @compute @workgroup_size(${WORKGROUP})
@@ -236,12 +237,13 @@ fn sphere(@builtin(workgroup_id) group: vec3u, @builtin(local_invocation_index) 
   }
   let sb = slot * ${LAYOUT.sphere.slot}u;
   let vertex = slots[sb];
-  let owner = slots[sb + 1u];
+  // (patch is a reserved word in WGSL.)
+  let patch_index = slots[sb + 1u];
   let x = slot_v3(sb + 2u);
   let east = slot_v3(sb + 5u);
   let north = slot_v3(sb + 8u);
   let round = slot_v3(sb + 11u);
-  let pb = owner * ${LAYOUT.owner}u;
+  let pb = patch_index * ${LAYOUT.patch}u;
   var sums = levels();
   var t = patches[pb];
   let end = t + patches[pb + 1u];
@@ -253,6 +255,6 @@ fn sphere(@builtin(workgroup_id) group: vec3u, @builtin(local_invocation_index) 
     }
     flush(&sums);
   }
-  finish(vertex, owner, total(sums));
+  finish(vertex, patch_index, total(sums));
 }
 `;
