@@ -17,22 +17,30 @@ export WASM_BINDGEN_TEST_TIMEOUT ?= 600
 # The package's two vector builds: wasm simd128, and simd128 with relaxed SIMD (fused
 # multiply-adds). Each build has its own target directories.
 SIMD := RUSTFLAGS="-C target-feature=+simd128"
-RELAXED := RUSTFLAGS="-C target-feature=+simd128,+relaxed-simd"
+RELAXED_FEATURES := -C target-feature=+simd128,+relaxed-simd
+RELAXED := RUSTFLAGS="$(RELAXED_FEATURES)"
+# The test builds are compiled by clippy-driver, which lints the crate's own code (the
+# workspace members) as it compiles it: `make test`'s lint costs no second compile of the
+# crate. Its lints are rustc's warnings, which -D warnings makes errors; the dependencies'
+# warnings are capped by cargo as always. No incremental caches: a build from a clean tree
+# (CI's) writes them and never reads them, 12% of its compile time.
+LINTED := RUSTC_WORKSPACE_WRAPPER=clippy-driver CARGO_INCREMENTAL=0
 
 .PHONY: test demo bench pkg tools browser js-deps lint native-test wasm-test js-test clean \
   lint-native lint-wasm lint-benches release-baseline release-simd release-relaxed \
   packaging-deps part-baseline part-simd part-relaxed
 
 # The builds side by side, each in a target directory of its own (cargo locks a directory
-# while it builds; no two profiles share artifacts anyway): the native clippy and tests, the
-# relaxed build's clippy and wasm tests, and the three releases with their bindings. The `+`
-# lines hand cargo make's job slots, so the run keeps to two jobs on two cores, and a build's
-# single-threaded link or a browser test run leaves its slot to another. The package tests
-# come last, alone, as the viewer's tests time the page.
+# while it builds; no two profiles share artifacts anyway): the native tests and the relaxed
+# build's wasm tests, both linted as they compile, and the three releases with their
+# bindings. The `+` lines hand cargo make's job slots, so the run keeps to two jobs on two
+# cores, and a build's single-threaded link or a browser test run leaves its slot to another.
+# The package tests come last, alone, as the viewer's tests time the page.
 test: tools browser js-deps packaging-deps
 	cargo fmt --check
 	@# Made first: two cargos creating target/ and a directory in it at once race.
-	mkdir -p target/relaxed target/release-baseline target/release-simd target/release-relaxed
+	mkdir -p target/native-test target/wasm-test target/release-baseline target/release-simd \
+	  target/release-relaxed
 	+$(MAKE) --no-print-directory -j2 --output-sync=target native-test wasm-test \
 	  part-relaxed part-simd part-baseline
 	+$(MAKE) --no-print-directory js-test
@@ -62,8 +70,8 @@ lint: tools
 	cargo fmt --check
 	+$(MAKE) --no-print-directory lint-native lint-wasm lint-benches
 
-# The crate's lint, which `make test` runs; the benches package (criterion's build) only in
-# `make lint`.
+# Clippy alone, quicker than a test build (`make test` lints as it builds the tests); the
+# benches package (criterion's build) is linted only here.
 lint-native: tools
 	+cargo clippy --all-targets -- -D warnings
 lint-benches: tools
@@ -72,16 +80,17 @@ lint-benches: tools
 # The relaxed build compiles every cfg the other two do (the lanes' simd128 paths included);
 # the scalar paths are the native build's.
 lint-wasm: tools
-	+$(RELAXED) cargo clippy --target $(TARGET) --lib --tests --target-dir target/relaxed -- -D warnings
+	+$(RELAXED) cargo clippy --target $(TARGET) --lib --tests --target-dir target/lint-wasm -- -D warnings
 
-native-test: lint-native
-	+cargo test
+native-test: tools
+	+$(LINTED) RUSTFLAGS="-D warnings" cargo test --target-dir target/native-test
 
 # The math tests in the browser, on the relaxed build (what Chromium, Firefox and Node 22
 # load): every test. The SIMD and baseline builds, whose code differs only in the kernels'
 # lanes, are held to the same accuracy by tests/js/builds.test.mjs, on the package itself.
-wasm-test: tools browser lint-wasm
-	+$(RELAXED) cargo test --target $(TARGET) --target-dir target/relaxed
+wasm-test: tools browser
+	+$(LINTED) RUSTFLAGS="$(RELAXED_FEATURES) -D warnings" cargo test --target $(TARGET) \
+	  --target-dir target/wasm-test
 
 release-baseline: tools
 	+cargo build --release --target $(TARGET) --lib --target-dir target/release-baseline
@@ -92,10 +101,11 @@ release-relaxed: tools
 
 # One build's part of the package: the release, its bindings (wasm-bindgen's web target, with a
 # function that replaces a stopped instance, see guard.js), then wasm-opt from the current
-# binaryen (npm's; Debian's is old) without the name section. -O2 measured smaller than -O3
-# here, in less time; floats are left as they are, so results do not change.
+# binaryen (npm's; Debian's is old) without the name section. -O1: -O2 made the module 1.3%
+# smaller (0.3% gzipped) in three times as long, 19 s a build (BENCHMARKS.md); floats are
+# left as they are, so results do not change.
 BINDGEN_FLAGS := --target web --experimental-reset-state-function
-WASM_OPT := packaging/node_modules/.bin/wasm-opt -O2 --strip-debug --strip-producers --strip-target-features
+WASM_OPT := packaging/node_modules/.bin/wasm-opt -O1 --strip-debug --strip-producers --strip-target-features
 part-baseline: release-baseline packaging-deps
 	+@$(MAKE) --no-print-directory target/parts/baseline/raglines_bg.wasm
 part-simd: release-simd packaging-deps
