@@ -15,8 +15,7 @@ export CHROMEDRIVER ?= /usr/bin/chromedriver
 export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER := wasm-bindgen-test-runner
 export WASM_BINDGEN_TEST_TIMEOUT ?= 600
 # The package's two vector builds: wasm simd128, and simd128 with relaxed SIMD (fused
-# multiply-adds). Each build has its own target directories.
-SIMD := RUSTFLAGS="-C target-feature=+simd128"
+# multiply-adds).
 RELAXED_FEATURES := -C target-feature=+simd128,+relaxed-simd
 RELAXED := RUSTFLAGS="$(RELAXED_FEATURES)"
 # The test builds are compiled by clippy-driver, which lints the crate's own code (the
@@ -27,7 +26,7 @@ RELAXED := RUSTFLAGS="$(RELAXED_FEATURES)"
 LINTED := RUSTC_WORKSPACE_WRAPPER=clippy-driver CARGO_INCREMENTAL=0
 
 .PHONY: test demo bench pkg tools browser js-deps lint native-test wasm-test js-test clean \
-  lint-native lint-wasm lint-benches release-baseline release-simd release-relaxed \
+  lint-native lint-wasm lint-benches \
   packaging-deps part-baseline part-simd part-relaxed
 
 # The builds side by side, each in a target directory of its own (cargo locks a directory
@@ -39,8 +38,7 @@ LINTED := RUSTC_WORKSPACE_WRAPPER=clippy-driver CARGO_INCREMENTAL=0
 test: tools browser js-deps packaging-deps
 	cargo fmt --check
 	@# Made first: two cargos creating target/ and a directory in it at once race.
-	mkdir -p target/native-test target/wasm-test target/release-baseline target/release-simd \
-	  target/release-relaxed
+	mkdir -p target/native-test target/wasm-test target/wasm-release
 	+$(MAKE) --no-print-directory -j2 --output-sync=target native-test wasm-test \
 	  part-relaxed part-simd part-baseline
 	+$(MAKE) --no-print-directory js-test
@@ -92,12 +90,22 @@ wasm-test: tools browser
 	+$(LINTED) RUSTFLAGS="$(RELAXED_FEATURES) -D warnings" cargo test --target $(TARGET) \
 	  --target-dir target/wasm-test
 
-release-baseline: tools
-	+cargo build --release --target $(TARGET) --lib --target-dir target/release-baseline
-release-simd: tools
-	+$(SIMD) cargo build --release --target $(TARGET) --lib --target-dir target/release-simd
-release-relaxed: tools
-	+$(RELAXED) cargo build --release --target $(TARGET) --lib --target-dir target/release-relaxed
+# The three releases differ only in the crate's own target features, which `cargo rustc` hands
+# to the crate alone. Its dependencies are compiled once for the three, without them, as the
+# standard library is: none has SIMD the crate uses (glam's is in Vec3A, Vec4 and the like,
+# which it does not use; simd-adler32's only checksums PNG data). That saves two builds of
+# them, 90 core-seconds. One target directory, so one build at a time (the order-only
+# prerequisites); each is remade when the crate's sources change.
+FEATURES_relaxed := $(RELAXED_FEATURES)
+FEATURES_simd := -C target-feature=+simd128
+FEATURES_baseline :=
+CRATE_SOURCES := Cargo.toml Cargo.lock $(shell find src -type f -not -path 'src/js/*')
+target/releases/%.wasm: $(CRATE_SOURCES) | tools
+	+cargo rustc --release --target $(TARGET) --lib --target-dir target/wasm-release -- $(FEATURES_$*)
+	mkdir -p target/releases
+	cp target/wasm-release/$(TARGET)/release/raglines.wasm $@
+target/releases/simd.wasm: | target/releases/relaxed.wasm
+target/releases/baseline.wasm: | target/releases/simd.wasm
 
 # One build's part of the package: the release, its bindings (wasm-bindgen's web target, with a
 # function that replaces a stopped instance, see guard.js), then wasm-opt from the current
@@ -106,13 +114,8 @@ release-relaxed: tools
 # left as they are, so results do not change.
 BINDGEN_FLAGS := --target web --experimental-reset-state-function
 WASM_OPT := packaging/node_modules/.bin/wasm-opt -O1 --strip-debug --strip-producers --strip-target-features
-part-baseline: release-baseline packaging-deps
-	+@$(MAKE) --no-print-directory target/parts/baseline/raglines_bg.wasm
-part-simd: release-simd packaging-deps
-	+@$(MAKE) --no-print-directory target/parts/simd/raglines_bg.wasm
-part-relaxed: release-relaxed packaging-deps
-	+@$(MAKE) --no-print-directory target/parts/relaxed/raglines_bg.wasm
-target/parts/%/raglines_bg.wasm: target/release-%/$(TARGET)/release/raglines.wasm
+part-baseline part-simd part-relaxed: part-%: target/parts/%/raglines_bg.wasm
+target/parts/%/raglines_bg.wasm: target/releases/%.wasm | packaging/node_modules/.installed
 	rm -rf target/parts/$*
 	wasm-bindgen $(BINDGEN_FLAGS) --out-dir target/parts/$* --out-name raglines_glue $<
 	$(WASM_OPT) target/parts/$*/raglines_glue_bg.wasm -o $@

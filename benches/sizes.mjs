@@ -3,7 +3,7 @@
 // alike to within a few percent). `node benches/sizes.mjs [file.wasm]`; prints a Markdown table.
 import { readFileSync } from "node:fs";
 
-const file = process.argv[2] ?? "target/release-relaxed/wasm32-unknown-unknown/release/raglines.wasm";
+const file = process.argv[2] ?? "target/releases/relaxed.wasm";
 const bytes = readFileSync(file);
 let at = 8;
 
