@@ -30,17 +30,17 @@ LINTED := RUSTC_WORKSPACE_WRAPPER=clippy-driver CARGO_INCREMENTAL=0
   packaging-deps part-baseline part-simd part-relaxed
 
 # The builds side by side, each in a target directory of its own (cargo locks a directory
-# while it builds; no two profiles share artifacts anyway): the native tests and the relaxed
-# build's wasm tests, both linted as they compile, and the three releases with their
-# bindings. The `+` lines hand cargo make's job slots, so the run keeps to two jobs on two
-# cores, and a build's single-threaded link or a browser test run leaves its slot to another.
-# The package tests come last, alone, as the viewer's tests time the page.
+# while it builds): the three releases with their bindings, one after the other and so
+# started first, and beside them the native tests and the relaxed build's wasm tests, both
+# linted as they compile. The `+` lines hand cargo make's job slots, so the run keeps to two
+# jobs on two cores, and a build's single-threaded link or a browser test run leaves its slot
+# to another. The package tests come last, alone, as the viewer's tests time the page.
 test: tools browser js-deps packaging-deps
 	cargo fmt --check
 	@# Made first: two cargos creating target/ and a directory in it at once race.
 	mkdir -p target/native-test target/wasm-test target/wasm-release
-	+$(MAKE) --no-print-directory -j2 --output-sync=target native-test wasm-test \
-	  part-relaxed part-simd part-baseline
+	+$(MAKE) --no-print-directory -j2 --output-sync=target part-relaxed part-simd part-baseline \
+	  native-test wasm-test
 	+$(MAKE) --no-print-directory js-test
 
 demo: pkg

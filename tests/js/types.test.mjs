@@ -3,29 +3,50 @@
 // the DOM, misuse is an error (the types are not `any`), and every JavaScript snippet of the
 // README and docs/ type-checks against them.
 import assert from "node:assert/strict";
-import { execFileSync } from "node:child_process";
 import { readdirSync, readFileSync, writeFileSync } from "node:fs";
 import { join } from "node:path";
 import { test } from "node:test";
+import ts from "typescript";
 import { installPackage, top } from "./helpers.mjs";
 
 const { app } = installPackage();
-const tsc = join(top, "tests", "js", "node_modules", "typescript", "bin", "tsc");
 const typeRoots = [join(top, "tests", "js", "node_modules", "@types")];
 
-/** Runs tsc on `files` in the app with these options; returns its diagnostics ("" if none). */
+// The checks below are tsc's own program, diagnostics and messages, run in this process: the
+// declaration files that every check reads (TypeScript's libs, the DOM's, Node's and three's
+// types, the package's) are parsed once for all of them rather than by seven tsc processes.
+// What is checked is the test's files and the package's declarations (skipLibCheck false for
+// them); the other libraries' declarations are read, and checking them is their own business.
+const parsed = new Map();
+const formatHost = { getCanonicalFileName: (f) => f, getCurrentDirectory: () => app, getNewLine: () => "\n" };
+
+/** tsc -p on a config of `files` in the app with these options; its diagnostics ("" if none). */
 function check(name, files, options) {
   const config = join(app, `tsconfig.${name}.json`);
   writeFileSync(config, JSON.stringify({
     compilerOptions: { strict: true, noEmit: true, target: "ES2022", skipLibCheck: false, typeRoots, ...options },
     files,
   }));
-  try {
-    execFileSync(process.execPath, [tsc, "-p", config], { cwd: app, encoding: "utf8", stdio: "pipe" });
-    return "";
-  } catch (error) {
-    return `${error.stdout}${error.stderr}`;
-  }
+  const parseHost = { ...ts.sys, onUnRecoverableConfigFileDiagnostic: (d) => assert.fail(ts.formatDiagnostic(d, formatHost)) };
+  const command = ts.getParsedCommandLineOfConfigFile(config, {}, parseHost);
+  const host = ts.createCompilerHost(command.options);
+  const read = host.getSourceFile;
+  // A file's parse depends on its language version and module format: both are in the key.
+  // The app's own files are written anew by each test, so they are read each time.
+  host.getSourceFile = (file, version, ...rest) => {
+    if (file.startsWith(app) && !file.includes("node_modules")) return read.call(host, file, version, ...rest);
+    const key = `${file}\0${JSON.stringify(version)}`;
+    if (!parsed.has(key)) parsed.set(key, read.call(host, file, version, ...rest));
+    return parsed.get(key);
+  };
+  const program = ts.createProgram({ rootNames: command.fileNames, options: command.options, host });
+  const ours = program.getSourceFiles().filter((f) => !f.fileName.includes("/node_modules/") || f.fileName.includes("/node_modules/raglines/"));
+  assert.ok(ours.some((f) => f.fileName.endsWith(".d.ts")), "the package's declarations are among the checked files");
+  const diagnostics = [
+    ...command.errors, ...program.getOptionsDiagnostics(), ...program.getGlobalDiagnostics(),
+    ...ours.flatMap((f) => [...program.getSyntacticDiagnostics(f), ...program.getSemanticDiagnostics(f)]),
+  ];
+  return ts.formatDiagnostics(diagnostics, formatHost);
 }
 
 // Every public name, used as the docs say, with the optional arguments left out; the lines
