@@ -72,14 +72,16 @@ export function referencePlane({ p0, p1, uv0, uv1 }, sigma, stretch, u, v) {
  * Launches Debian's Chromium headless through playwright-core (no browser download). With
  * `webgl: true` it renders WebGL2 on SwiftShader (CPU) instead of disabling the GPU; with
  * `webgpu: true` it also runs WebGPU there (Vulkan on SwiftShader; pages from http://127.0.0.1,
- * a secure context, get `navigator.gpu`). The page itself is composited in software: the
- * canvases still draw on SwiftShader, but compositing each frame there cost a page about a
- * core-second more (BENCHMARKS.md, "make test").
+ * a secure context, get `navigator.gpu`). The pages are composited in software, as compositing
+ * each frame on SwiftShader cost a page about a core-second more (BENCHMARKS.md, "make test");
+ * `gpuCompositing: true` composites on SwiftShader, as a browser with a GPU composites. That
+ * is for timing a page: composited in software, Chromium copies a WebGL canvas back to the
+ * page's main thread, which then waits while SwiftShader compiles a pipeline at its first draw.
  */
-export async function launchChromium({ webgl = false, webgpu = false } = {}) {
+export async function launchChromium({ webgl = false, webgpu = false, gpuCompositing = false } = {}) {
   const { chromium } = await import("playwright-core");
   const swiftshader = ["--enable-unsafe-swiftshader", "--use-angle=swiftshader", "--enable-webgl", "--ignore-gpu-blocklist",
-    "--disable-gpu-compositing"];
+    ...(gpuCompositing ? [] : ["--disable-gpu-compositing"])];
   const gpu = webgpu
     ? [...swiftshader, "--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-vulkan=swiftshader", "--use-webgpu-adapter=swiftshader"]
     : webgl ? swiftshader : ["--disable-gpu"];

@@ -24,8 +24,8 @@ after(async () => {
 });
 
 /** A fresh page on the viewer at `hash`, ready and idle; collects console errors. */
-async function openViewer(hash = "", { deviceScaleFactor = 1 } = {}) {
-  const page = await browser.newPage({ viewport: { width: 1100, height: 720 }, deviceScaleFactor, acceptDownloads: true });
+async function openViewer(hash = "", { deviceScaleFactor = 1, on = browser } = {}) {
+  const page = await on.newPage({ viewport: { width: 1100, height: 720 }, deviceScaleFactor, acceptDownloads: true });
   const errors = [];
   page.on("console", (m) => m.type() === "error" && errors.push(m.text()));
   page.on("pageerror", (e) => errors.push(String(e)));
@@ -800,7 +800,9 @@ test("a 50,000-edge mesh loads in stages with a progress indication while the pa
   const tube = kneeTube({ around: 125, rows: 134, noise, seed: 3 });
   const bytes = toObj(tube);
   assert.equal(edgeKeys(tube.faces).size, 50000);
-  const { page, errors } = await openViewer("preset=table1&res=64");
+  // Its own browser, composited on SwiftShader as on a GPU: this test times the page.
+  const timed = await launchChromium({ webgl: true, gpuCompositing: true });
+  const { page, errors } = await openViewer("preset=table1&res=64", { on: timed });
   try {
     await page.evaluate(() => {
       // what a person would see: every progress text shown, frames and a click handled meanwhile
@@ -809,7 +811,11 @@ test("a 50,000-edge mesh loads in stages with a progress indication while the pa
       new MutationObserver(() => {
         if (!el.hidden && seen.at(-1) !== el.textContent) seen.push(el.textContent);
       }).observe(el, { attributes: true, childList: true, subtree: true, characterData: true });
-      // frames drawn, and how late a 20 ms timer fires: the main thread's longest stall
+      // frames drawn, and how late a 20 ms timer fires: the main thread's longest stall.
+      // Counted from the file's change event: before it, in the same task, Playwright decodes
+      // the 2 MB file it hands the page (about 180 ms here), which is the harness's work, not
+      // the viewer's.
+      document.getElementById("file").addEventListener("change", () => (window.changedAt = performance.now()), { capture: true, once: true });
       window.frames = [];
       const tick = (t) => {
         window.frames.push(t);
@@ -852,10 +858,11 @@ test("a 50,000-edge mesh loads in stages with a progress indication while the pa
       const within = (t) => t >= start && t <= start + window.raglinesViewer.loads[0].fullMs;
       return {
         frames: window.frames.filter(within).length,
-        stall: Math.max(...window.lateness.filter(([t]) => within(t)).map(([, late]) => late)),
+        probes: window.lateness.filter(([t, late]) => within(t) && t - late >= window.changedAt).map(([, late]) => late),
         clicks: window.clicks.map((c) => c - start),
       };
     }, start);
+    probe.stall = Math.max(...probe.probes);
     t.diagnostic(`50k edges: read ${load.readMs.toFixed(0)} ms, parse ${load.parseMs.toFixed(0)} ms, lines ${load.linesMs.toFixed(0)} ms, ` +
       `first (coarse) surface at ${load.firstSurfaceMs.toFixed(0)} ms, full grid at ${load.fullMs.toFixed(0)} ms, vertex distance ${load.distanceMs?.toFixed(0)} ms ` +
       `(${v.distance.count} of ${v.distance.vertexCount} vertices, RMS ${v.distance.rms.toFixed(4)}); ${probe.frames} frames, longest main-thread stall ${probe.stall.toFixed(0)} ms, click handled at ${probe.clicks[0]?.toFixed(0)} ms`);
@@ -867,6 +874,7 @@ test("a 50,000-edge mesh loads in stages with a progress indication while the pa
     // The load's work is in workers; on the main thread it would stall for seconds. The
     // bound leaves room for a 2-core machine busy with another build, whose scheduler alone
     // delays a timer by 300 ms at times.
+    assert.ok(probe.probes.length >= 10, `${probe.probes.length} timer probes during the load`);
     assert.ok(probe.stall < 600, `the main thread stalled for ${probe.stall.toFixed(0)} ms`);
     // the surface follows the tube: the sampled vertices are within a few noise deviations
     assert.ok(v.distance.rms < 3 * noise, `vertex distance RMS ${v.distance.rms}`);
@@ -875,7 +883,7 @@ test("a 50,000-edge mesh loads in stages with a progress indication while the pa
     assert.match(await page.textContent("#r-distance"), new RegExp(`^RMS ≈ [\\d.]+% · max ≥ [\\d.]+% of diagonal \\(${v.distance.count} of 16750 vertices\\)$`));
     assert.deepEqual(errors, []);
   } finally {
-    await page.close();
+    await timed.close();
   }
 });
 
