@@ -34,7 +34,7 @@ LINTED := RUSTC_WORKSPACE_WRAPPER=clippy-driver CARGO_INCREMENTAL=0
 # started first, and beside them the native tests and the relaxed build's wasm tests, both
 # linted as they compile. The `+` lines hand cargo make's job slots, so the run keeps to two
 # jobs on two cores, and a build's single-threaded link or a browser test run leaves its slot
-# to another. The package tests come last, alone, as the viewer's tests time the page.
+# to another. The package tests come last, alone, as one of the viewer's tests times the page.
 test: tools browser js-deps packaging-deps
 	cargo fmt --check
 	@# Made first: two cargos creating target/ and a directory in it at once race.
@@ -143,11 +143,12 @@ pkg: part-baseline part-simd part-relaxed
 	cp $(addprefix src/js/,$(PKG_FILES)) README.md LICENSE-MIT LICENSE-APACHE pkg/
 	node packaging/finish.mjs
 
-# Two test files at a time, but the viewer's alone: it measures how long the page stalls.
-JS_TESTS := $(filter-out tests/js/viewer.test.mjs,$(wildcard tests/js/*.test.mjs))
+# The package's and the viewer's tests two files at a time, the longest (the viewer's) first;
+# then the viewer's timed test alone, as it measures how long the page stalls.
+JS_TESTS := tests/js/viewer.test.mjs $(filter-out tests/js/viewer%,$(sort $(wildcard tests/js/*.test.mjs)))
 js-test: pkg js-deps browser
 	node --test --test-concurrency=2 $(JS_TESTS)
-	node --test tests/js/viewer.test.mjs
+	node --test tests/js/viewer-timing.test.mjs
 
 # Benchmarks, measured and never asserted: the scenarios in headless Chromium, then the same
 # natively with criterion; prints one table (also in target/bench/table.md, for BENCHMARKS.md).

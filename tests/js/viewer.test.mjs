@@ -1,5 +1,6 @@
 // The viewer in www/, end to end in headless Chromium with WebGL2 on SwiftShader: the page as
 // `make demo` serves it, driven with the mouse and file inputs, pixels read back from the canvas.
+// The one test that times the page is viewer-timing.test.mjs, which make runs alone.
 import assert from "node:assert/strict";
 import { mkdirSync, readFileSync } from "node:fs";
 import { join } from "node:path";
@@ -9,6 +10,7 @@ import { formatNumber, parseLineFile } from "../../src/js/io.js";
 import { bumpySphere, edgeKeys, gridEdgeCount, kneeTube, ridgeHeights, samples, toObj, toOff, toPly, toStl } from "../../www/samples/make-samples.mjs";
 import { demoMounts, serve } from "../../www/serve.mjs";
 import { fixture, launchChromium, top } from "./helpers.mjs";
+import { idle, openViewerOn, viewer } from "./viewer-page.mjs";
 
 let browser, server, url;
 
@@ -24,23 +26,7 @@ after(async () => {
 });
 
 /** A fresh page on the viewer at `hash`, ready and idle; collects console errors. */
-async function openViewer(hash = "", { deviceScaleFactor = 1, on = browser } = {}) {
-  const page = await on.newPage({ viewport: { width: 1100, height: 720 }, deviceScaleFactor, acceptDownloads: true });
-  const errors = [];
-  page.on("console", (m) => m.type() === "error" && errors.push(m.text()));
-  page.on("pageerror", (e) => errors.push(String(e)));
-  await page.goto(url + (hash ? `#${hash}` : ""));
-  await page.waitForFunction(() => document.body.dataset.ready, null, { timeout: 60000 });
-  assert.equal(await page.evaluate(() => document.body.dataset.ready), "true", await page.textContent("#message"));
-  await idle(page);
-  return { page, errors };
-}
-
-const idle = (page) => page.evaluate(() => window.raglinesViewer.idle());
-const viewer = (page) => page.evaluate(() => {
-  const v = window.raglinesViewer;
-  return { ...v, state: v.state };
-});
+const openViewer = (hash = "", options = {}) => openViewerOn(browser, url, hash, options);
 
 /**
  * The canvas read back through its WebGL2 context (it keeps its drawing buffer): how many
@@ -792,108 +778,6 @@ test("the parametrization and edge controls re-derive the lines", async () => {
   }
 });
 
-test("a 50,000-edge mesh loads in stages with a progress indication while the page keeps answering", async (t) => {
-  // a tube of 125 x 134 vertices: 125 * 134 rings + 2 * 125 * 133 along and diagonal = 50,000 edges;
-  // noise 0.02, two thirds of the ring spacing, as in the sample: the axis is found from the
-  // vertices where the noisy face normals cannot find it
-  const noise = 0.02;
-  const tube = kneeTube({ around: 125, rows: 134, noise, seed: 3 });
-  const bytes = toObj(tube);
-  assert.equal(edgeKeys(tube.faces).size, 50000);
-  // Its own browser, composited on SwiftShader as on a GPU: this test times the page.
-  const timed = await launchChromium({ webgl: true, gpuCompositing: true });
-  const { page, errors } = await openViewer("preset=table1&res=64", { on: timed });
-  try {
-    await page.evaluate(() => {
-      // what a person would see: every progress text shown, frames and a click handled meanwhile
-      const seen = (window.progressSeen = []);
-      const el = document.getElementById("progress");
-      new MutationObserver(() => {
-        if (!el.hidden && seen.at(-1) !== el.textContent) seen.push(el.textContent);
-      }).observe(el, { attributes: true, childList: true, subtree: true, characterData: true });
-      // frames drawn, and how late a 20 ms timer fires: the main thread's longest stall.
-      // Counted from the file's change event: before it, in the same task, Playwright decodes
-      // the 2 MB file it hands the page (about 180 ms here), which is the harness's work, not
-      // the viewer's.
-      document.getElementById("file").addEventListener("change", () => (window.changedAt = performance.now()), { capture: true, once: true });
-      window.frames = [];
-      const tick = (t) => {
-        window.frames.push(t);
-        requestAnimationFrame(tick);
-      };
-      requestAnimationFrame(tick);
-      window.lateness = [];
-      let due = performance.now() + 20;
-      const probe = () => {
-        const now = performance.now();
-        window.lateness.push([now, now - due]);
-        due = now + 20;
-        setTimeout(probe, 20);
-      };
-      setTimeout(probe, 20);
-      window.clicks = [];
-      document.getElementById("wireframe").addEventListener("click", () => window.clicks.push(performance.now()));
-    });
-    const start = await page.evaluate(() => performance.now());
-    await page.setInputFiles("#file", { name: "big-tube.obj", mimeType: "model/obj", buffer: bytes });
-    // input while the surface is still being made: the wireframe key, which clicks the
-    // checkbox (one input event; page.click waits for the controls to stop moving as the
-    // mesh's rows appear, which on a loaded machine outlasts the load)
-    await page.waitForFunction(() => window.progressSeen.length > 0);
-    await page.keyboard.press("w");
-    await page.waitForFunction(() => window.raglinesViewer.loads.length > 0 || window.raglinesViewer.error, null, { timeout: 60000 });
-    await idle(page);
-    const v = await viewer(page);
-    assert.equal(v.error, null);
-    assert.equal(v.lineCount, 50000);
-    assert.equal(v.parametrization, "cylindrical");
-    assert.equal(v.state.lines, false, "50,000 edges would hide the surface: they open hidden");
-    const seen = await page.evaluate(() => window.progressSeen);
-    for (const stage of ["parsing", "lines", "first surface"]) {
-      assert.ok(seen.includes(`big-tube.obj: ${stage}…`), `the progress showed ${stage}: ${JSON.stringify(seen)}`);
-    }
-    assert.equal(await page.locator("#progress").isHidden(), true, "the progress is gone once the surface is there");
-    const [load] = v.loads;
-    const probe = await page.evaluate((start) => {
-      const within = (t) => t >= start && t <= start + window.raglinesViewer.loads[0].fullMs;
-      return {
-        frames: window.frames.filter(within).length,
-        probes: window.lateness.filter(([t, late]) => within(t) && t - late >= window.changedAt).map(([, late]) => late),
-        clicks: window.clicks.map((c) => c - start),
-      };
-    }, start);
-    probe.stall = Math.max(...probe.probes);
-    t.diagnostic(`50k edges: read ${load.readMs.toFixed(0)} ms, parse ${load.parseMs.toFixed(0)} ms, lines ${load.linesMs.toFixed(0)} ms, ` +
-      `first (coarse) surface at ${load.firstSurfaceMs.toFixed(0)} ms, full grid at ${load.fullMs.toFixed(0)} ms, vertex distance ${load.distanceMs?.toFixed(0)} ms ` +
-      `(${v.distance.count} of ${v.distance.vertexCount} vertices, RMS ${v.distance.rms.toFixed(4)}); ${probe.frames} frames, longest main-thread stall ${probe.stall.toFixed(0)} ms, click handled at ${probe.clicks[0]?.toFixed(0)} ms`);
-    assert.equal(probe.clicks.length, 1, "the click was handled");
-    assert.ok(probe.clicks[0] < load.firstSurfaceMs, "the click was handled before the first surface was there");
-    assert.equal(v.state.wireframe, true, "the click took effect");
-    assert.ok(load.parseMs > 0 && load.linesMs > 0 && load.firstSurfaceMs < load.fullMs, "a coarse grid first, then the full one");
-    assert.ok(probe.frames >= 10, `${probe.frames} frames during the load`);
-    // The load's work is in workers; on the main thread it would stall for seconds. The
-    // bound leaves room for a 2-core machine busy with another build, whose scheduler alone
-    // delays a timer by 300 ms at times.
-    assert.ok(probe.probes.length >= 10, `${probe.probes.length} timer probes during the load`);
-    assert.ok(probe.stall < 600, `the main thread stalled for ${probe.stall.toFixed(0)} ms`);
-    // the surface follows the tube: the sampled vertices are within a few noise deviations
-    assert.ok(v.distance.rms < 3 * noise, `vertex distance RMS ${v.distance.rms}`);
-    // a large mesh's distance is measured on an even sample of its vertices, and says so
-    assert.ok(v.distance.sampled && v.distance.count >= 256 && v.distance.vertexCount === 125 * 134);
-    assert.match(await page.textContent("#r-distance"), new RegExp(`^RMS ≈ [\\d.]+% · max ≥ [\\d.]+% of diagonal \\(${v.distance.count} of 16750 vertices\\)$`));
-    assert.deepEqual(errors, []);
-  } finally {
-    await timed.close();
-  }
-});
-
-// ---- a mesh's own map, its quality, and the surface trimmed to the data --------------------
-
-/**
- * A cap of the unit sphere from the pole (+z) to `degrees` from it: a pole vertex and `rings`
- * rings of `around` vertices. Past 90 degrees it overhangs, so it is a height field over no
- * plane: one boundary loop, which auto maps as a disk.
- */
 function sphericalCap({ degrees = 120, rings = 12, around = 32 } = {}) {
   const positions = [0, 0, 1], faces = [];
   for (let k = 1; k <= rings; k++) {
