@@ -34,7 +34,8 @@ LINTED := RUSTC_WORKSPACE_WRAPPER=clippy-driver CARGO_INCREMENTAL=0
 # started first, and beside them the native tests and the relaxed build's wasm tests, both
 # linted as they compile. The `+` lines hand cargo make's job slots, so the run keeps to two
 # jobs on two cores, and a build's single-threaded link or a browser test run leaves its slot
-# to another. The package tests come last, alone, as one of the viewer's tests times the page.
+# to another. The package's tests come after the builds, and the one that times the viewer's
+# page last of all, alone.
 test: tools browser js-deps packaging-deps
 	cargo fmt --check
 	@# Made first: two cargos creating target/ and a directory in it at once race.
