@@ -113,11 +113,3 @@ test("a 50,000-edge mesh loads in stages with a progress indication while the pa
     await page.close();
   }
 });
-
-// ---- a mesh's own map, its quality, and the surface trimmed to the data --------------------
-
-/**
- * A cap of the unit sphere from the pole (+z) to `degrees` from it: a pole vertex and `rings`
- * rings of `around` vertices. Past 90 degrees it overhangs, so it is a height field over no
- * plane: one boundary loop, which auto maps as a disk.
- */

@@ -778,6 +778,13 @@ test("the parametrization and edge controls re-derive the lines", async () => {
   }
 });
 
+// ---- a mesh's own map, its quality, and the surface trimmed to the data --------------------
+
+/**
+ * A cap of the unit sphere from the pole (+z) to `degrees` from it: a pole vertex and `rings`
+ * rings of `around` vertices. Past 90 degrees it overhangs, so it is a height field over no
+ * plane: one boundary loop, which auto maps as a disk.
+ */
 function sphericalCap({ degrees = 120, rings = 12, around = 32 } = {}) {
   const positions = [0, 0, 1], faces = [];
   for (let k = 1; k <= rings; k++) {
